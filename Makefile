@@ -1,0 +1,14 @@
+# Two entry points (README quick start): `make run` and `make test`. Both set up if needed.
+.PHONY: setup run test bench lint
+setup:
+	@bash scripts/setup.sh
+run: setup
+	.venv/bin/fflight trim
+	.venv/bin/fflight trim --eta 1 --zeta 0
+	.venv/bin/fflight linearize --eta 1 --zeta 0
+test: setup
+	.venv/bin/python -m pytest -q tests
+bench: setup
+	.venv/bin/fflight bench --duration 120
+lint: setup
+	.venv/bin/ruff check fflight_ros tests

@@ -1,0 +1,254 @@
+"""The ``fflight`` command: trims, wake increments, linear models, maps and benchmarks.
+
+Bad input gives one line on stderr naming the problem and exit status 2.
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import os
+import sys
+import tempfile
+from pathlib import Path
+
+from .config import FflightError
+
+__all__ = ["main"]
+
+
+class _Parser(argparse.ArgumentParser):
+    def error(self, message):  # one line, exit 2, as for every other bad input
+        raise FflightError(f"{self.prog}: {message}")
+
+
+def _models(args):
+    from .sim.setup import Models
+    return Models(args.config_dir)
+
+
+def _fixed_pairs(items):
+    out = {}
+    for item in items or []:
+        key, sep, value = item.partition("=")
+        if not sep:
+            raise FflightError(f"--fix expects NAME=VALUE, found '{item}'")
+        try:
+            out[key.strip()] = float(value)
+        except ValueError:
+            raise FflightError(f"--fix {key}: '{value}' is not a number") from None
+    return out
+
+
+def _warn_validity(eta: float) -> None:
+    if abs(eta) < 1.0:
+        print(f"fflight: warning: |eta| = {abs(eta):g} < 1: the wake model is valid only outside one span "
+              "(thesis L897)", file=sys.stderr)
+
+
+def _print(result: dict, as_json: bool, fmt: str = "{:>16s}  {:.4f}") -> None:
+    if as_json:
+        print(json.dumps(result, indent=2))
+        return
+    for key, value in result.items():
+        if isinstance(value, float):
+            print(fmt.format(key, value))
+        else:
+            print(f"{key:>16s}  {value}")
+
+
+def cmd_trim(args) -> int:
+    """`fflight trim`: isolated trim of a Table 4.1 condition, or the follower's in the wake."""
+    m = _models(args)
+    fixed = _fixed_pairs(args.fix) or None
+    if args.eta is None:
+        if args.zeta is not None:
+            raise FflightError("--zeta needs --eta (the follower's lateral separation)")
+        result = m.isolated_trim(args.condition, fixed)
+        report = result.report()
+    else:
+        zeta = 0.0 if args.zeta is None else args.zeta
+        _warn_validity(args.eta)
+        result = m.follower_trim(args.eta, zeta, args.mode, fixed)
+        report = result.report()
+        leader = m.leader_trim
+        report["thrust_saving_pct"] = 100.0 * (1.0 - result.T_h / leader.T_h)
+        report["fuel_saving_pct"] = 100.0 * (1.0 - result.fuel_flow / leader.fuel_flow)
+        limit = m.airframe.actuators.aileron.max_deg
+        if abs(report["aileron_deg"]) > limit:
+            print(f"fflight: warning: aileron {report['aileron_deg']:.1f} deg beyond its +/-{limit:g} deg "
+                  "limit: not trimmable with these surfaces", file=sys.stderr)
+    _print(report, args.json)
+    return 0
+
+
+def cmd_wake(args) -> int:
+    """`fflight wake`: the six wake increments at a separation."""
+    from .models.wake import increments
+    m = _models(args)
+    m.check_separation(args.eta, args.zeta)
+    _warn_validity(args.eta)
+    CL = m.leader_trim.CL
+    inc = increments(m.wake_at(args.eta, args.zeta, CL), CL)
+    _print(inc._asdict(), args.json, "{:>16s}  {:.6f}")
+    return 0
+
+
+def cmd_linearize(args) -> int:
+    """`fflight linearize`: eigenvalues by mode about the isolated or formation trim."""
+    from .models.linearize import identify_modes, linearize
+    m = _models(args)
+    if args.eta is None:
+        if args.zeta is not None:
+            raise FflightError("--zeta needs --eta (the follower's lateral separation)")
+        model = linearize(m.plant, m.leader_trim, span=m.span)
+    else:
+        zeta = 0.0 if args.zeta is None else args.zeta
+        _warn_validity(args.eta)
+        tr = m.follower_trim(args.eta, zeta, args.mode)
+
+        def wake_at(eta, z):
+            return m.wake_at(eta, z)
+        wake_at.eta, wake_at.zeta = args.eta, zeta
+        model = linearize(m.plant, tr, wake_at, span=m.span)
+    modes = identify_modes(model)
+    if args.json:
+        print(json.dumps(modes, indent=2))
+        return 0
+    for name, poles in modes.items():
+        text = ", ".join(f"{re:+.5f}{im:+.5f}j" for re, im in poles) or "-"
+        print(f"{name:>13s}  {text}")
+    return 0
+
+
+def _save_figure(fig, out: Path) -> None:
+    """Write a figure atomically: nothing half-written on failure."""
+    out = Path(out)
+    if not out.parent.is_dir():
+        raise FflightError(f"{out.parent}: no such folder for the plot")
+    fd, tmp = tempfile.mkstemp(suffix=".png", dir=out.parent)
+    os.close(fd)
+    try:
+        fig.savefig(tmp, dpi=110)
+        os.replace(tmp, out)
+    finally:
+        if os.path.exists(tmp):
+            os.unlink(tmp)
+
+
+def cmd_wake_map(args) -> int:
+    """`fflight wake-map`: PNG of the wake increments."""
+    from .plots import wake_map
+    m = _models(args)
+    _save_figure(wake_map(m, args.points), args.out)
+    print(f"wrote {args.out}")
+    return 0
+
+
+def cmd_trim_map(args) -> int:
+    """`fflight trim-map`: PNG of the follower's trim thrust saving."""
+    from .plots import trim_map
+    m = _models(args)
+    _save_figure(trim_map(m, args.points, args.mode, progress=not args.quiet), args.out)
+    print(f"wrote {args.out}")
+    return 0
+
+
+def cmd_bench(args) -> int:
+    """`fflight bench`: real-time factor of the two aircraft models."""
+    from .sim.bench import bench_physics
+    m = _models(args)
+    result = bench_physics(m, args.duration, args.turbulence, seed=args.seed)
+    _print(result, args.json, "{:>24s}  {:.2f}")
+    return 0
+
+
+def _positive(text):
+    try:
+        v = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"'{text}' is not a number") from None
+    if not (v > 0 and math.isfinite(v)):
+        raise argparse.ArgumentTypeError(f"must be positive, found {text}")
+    return v
+
+
+def _finite(text):
+    try:
+        v = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"'{text}' is not a number") from None
+    if not math.isfinite(v):
+        raise argparse.ArgumentTypeError(f"must be finite, found {text}")
+    return v
+
+
+def build_parser() -> argparse.ArgumentParser:
+    """The argument parser of every subcommand."""
+    p = _Parser(prog="fflight", description=__doc__.splitlines()[0])
+    p.add_argument("--config-dir", type=Path, default=None,
+                   help="folder of the YAML configuration (default: the package's config/)")
+    sub = p.add_subparsers(dest="command", required=True, parser_class=_Parser)
+
+    t = sub.add_parser("trim", help="trim the isolated aircraft (Table 4.1) or the follower in the wake")
+    t.add_argument("--condition", default="1", help="Table 4.1 condition 1-4 (isolated)")
+    t.add_argument("--eta", type=_finite, help="follower lateral separation [b] (starboard +)")
+    t.add_argument("--zeta", type=_finite, help="follower vertical separation [b] (below +)")
+    t.add_argument("--mode", default="aileron", help="follower: aileron | rudder | thrust carry the wake roll")
+    t.add_argument("--fix", action="append", metavar="NAME=VALUE",
+                   help="fix a trim quantity instead (e.g. beta_deg=1.5, delta_T_kN=31); repeatable")
+    t.add_argument("--json", action="store_true")
+    t.set_defaults(func=cmd_trim)
+
+    w = sub.add_parser("wake", help="wake coefficient increments on the follower (Eq. 3.17)")
+    w.add_argument("--eta", type=_finite, required=True)
+    w.add_argument("--zeta", type=_finite, required=True)
+    w.add_argument("--json", action="store_true")
+    w.set_defaults(func=cmd_wake)
+
+    li = sub.add_parser("linearize", help="linear models about a trim, eigenvalues by mode")
+    li.add_argument("--eta", type=_finite)
+    li.add_argument("--zeta", type=_finite)
+    li.add_argument("--mode", default="aileron", help="follower trim mode (see trim)")
+    li.add_argument("--json", action="store_true")
+    li.set_defaults(func=cmd_linearize)
+
+    wm = sub.add_parser("wake-map", help="PNG of the wake increments over eta, zeta (Figs. 3.10-3.11)")
+    wm.add_argument("--out", type=Path, default=Path("wake_map.png"))
+    wm.add_argument("--points", type=int, default=111, help="grid points per axis")
+    wm.set_defaults(func=cmd_wake_map)
+
+    tm = sub.add_parser("trim-map", help="PNG of the follower's trim thrust saving over eta, zeta (Fig. 4.3)")
+    tm.add_argument("--out", type=Path, default=Path("trim_map.png"))
+    tm.add_argument("--points", type=int, default=23, help="grid points per axis")
+    tm.add_argument("--mode", default="aileron")
+    tm.add_argument("--quiet", action="store_true", help="no progress bar")
+    tm.set_defaults(func=cmd_trim_map)
+
+    b = sub.add_parser("bench", help="benchmark: simulated seconds per wall second of both aircraft")
+    b.add_argument("--duration", type=_positive, default=120.0, help="simulated seconds")
+    b.add_argument("--turbulence", default="light")
+    b.add_argument("--seed", type=int, default=1)
+    b.add_argument("--json", action="store_true")
+    b.set_defaults(func=cmd_bench)
+    return p
+
+
+def main(argv=None) -> int:
+    """Entry point; returns the exit status (2 for bad input)."""
+    parser = build_parser()
+    try:
+        args = parser.parse_args(argv)
+        if getattr(args, "points", 10) < 5 or getattr(args, "points", 10) > 1001:
+            raise FflightError(f"--points must be between 5 and 1001, found {args.points}")
+        return args.func(args)
+    except FflightError as exc:
+        print(f"fflight: error: {exc}", file=sys.stderr)
+        return 2
+    except KeyboardInterrupt:
+        print("fflight: interrupted", file=sys.stderr)
+        return 130
+
+
+if __name__ == "__main__":
+    sys.exit(main())

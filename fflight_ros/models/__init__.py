@@ -1,0 +1,4 @@
+"""Physics components: atmosphere, airframe, engines, actuators, wake, turbulence, trim.
+
+Pure Python (numpy / scipy); nothing here imports rclpy.
+"""

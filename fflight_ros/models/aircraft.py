@@ -1,0 +1,116 @@
+"""One aircraft as a component: actuators, four engines and the 6-DOF rigid body.
+
+``Aircraft.step`` advances one exchange tick: the commands of the tick drive the
+actuators and engines (exact per-tick updates), whose outputs are held while the
+rigid body is integrated by RK4 sub-steps (DESIGN: state(k) -> state(k+1) with
+the commands of tick k).
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from typing import NamedTuple
+
+from ..config import ConfigError, field_range, load
+from .actuators import SurfaceActuators
+from .aerodynamics import air_data, stability_coefficients
+from .dynamics import NO_GUST, Plant, derivatives, rk4
+from .engine import EngineSet
+from .wake import NO_WAKE
+
+__all__ = ["Commands", "Integration", "Aircraft", "load_integration"]
+
+
+class Commands(NamedTuple):
+    """Actuator and engine commands: surfaces [rad], total and differential thrust [N]."""
+
+    delta_e: float
+    delta_a: float
+    delta_r: float
+    T_h: float
+    delta_T: float
+
+
+@dataclass(frozen=True)
+class Integration:
+    """``config/sim.yaml``: exchange rate and integration sub-steps per tick."""
+
+    exchange_rate_hz: float = field(metadata=field_range(1.0, 1000.0))
+    rk4_substeps: int = field(metadata=field_range(1, 100))
+
+    @property
+    def dt(self) -> float:
+        """Exchange tick [s]."""
+        return 1.0 / self.exchange_rate_hz
+
+    def check(self) -> None:
+        if abs(round(self.exchange_rate_hz) - self.exchange_rate_hz) > 1e-9:
+            raise ConfigError("'exchange_rate_hz' must be a whole number of ticks per second")
+
+
+def load_integration(directory=None, overrides=None) -> Integration:
+    """Tick and integration settings from ``config/sim.yaml``."""
+    return load(Integration, "sim.yaml", section="integration", directory=directory, overrides=overrides)
+
+
+class Aircraft:
+    """A 747 with actuators and engines, started from a trim.
+
+    Parameters
+    ----------
+    plant : Plant
+    airframe : Airframe
+    engine : EngineParams
+    trim : TrimResult
+        Initial state and control positions.
+    dt : float
+        Exchange tick [s].
+    substeps : int
+        RK4 sub-steps per tick.
+    position : (N, E, D) [m]
+    heading : float
+        Psi [rad].
+    """
+
+    def __init__(self, plant: Plant, airframe, engine, trim, dt: float, substeps: int = 1,
+                 position=(0.0, 0.0, 0.0), heading: float = 0.0):
+        self.plant = plant
+        self.dt = dt
+        self.h = dt / substeps
+        self.substeps = substeps
+        self.x = trim.state(position=position, heading=heading)
+        self.surfaces = SurfaceActuators(airframe.actuators, (trim.delta_e, trim.delta_a, trim.delta_r))
+        self.engines = EngineSet(engine, dt, trim.T_h, trim.delta_T)
+        self.u = (trim.delta_e, trim.delta_a, trim.delta_r, trim.T_h, trim.delta_T)
+
+    def step(self, cmd: Commands, gust=NO_GUST, wake=NO_WAKE) -> list:
+        """Advance one tick with ``cmd``; returns the new state (list of 12)."""
+        de, da, dr = self.surfaces.step(cmd.delta_e, cmd.delta_a, cmd.delta_r, self.dt)
+        Th, dT = self.engines.step(cmd.T_h, cmd.delta_T)
+        self.u = u = (de, da, dr, Th, dT)
+        x, h, p = self.x, self.h, self.plant
+        for _ in range(self.substeps):
+            x = rk4(p, x, u, gust, wake, h)
+        if not all(map(math.isfinite, x)):
+            raise FloatingPointError("aircraft state diverged (non-finite)")
+        self.x = x
+        return x
+
+    def air(self, gust=NO_GUST):
+        """(airspeed [m/s], alpha [rad], beta [rad]) relative to the air."""
+        x = self.x
+        return air_data(x[0] - gust[0], x[1] - gust[1], x[2] - gust[2])
+
+    def lift_coefficient(self, gust=NO_GUST) -> float:
+        """Isolated stability-axis C_L (Eq. 3.10) in the current state, alpha-dot included."""
+        x = self.x
+        _, alpha_dot = derivatives(self.plant, *x[:9], self.u, gust, NO_WAKE)
+        Vt, alpha, beta = self.air(gust)
+        de, da, dr = self.u[:3]
+        return stability_coefficients(self.plant.aero, Vt, alpha, beta, x[3] - gust[3], x[4] - gust[4],
+                                      x[5] - gust[5], alpha_dot, de, da, dr)[0]
+
+    @property
+    def fuel_flow(self) -> float:
+        """Total fuel flow [kg/s]."""
+        return self.engines.fuel_flow

@@ -1,0 +1,157 @@
+"""von Karman turbulence, MIL-F-8785C forms (thesis §3.9, Eq. 3.20; digest §12).
+
+Band-limited white noise of power pi through forming filters gives body-axis gust
+velocities (u_g, v_g, w_g) [m/s] and rates (p_g, q_g, r_g) [rad/s]. The printed
+filters mix the MIL-F-8785C and MIL-HDBK-1797 conventions; with L_u = L_v = L_w =
+762 m the 8785C forms are used (docs/model-choices.md). Each filter is built as a
+python-control transfer function and discretised exactly for noise held over one
+tick (zero-order hold), so the output variance is sigma^2 at any tick length.
+
+The field is frozen: the follower flies through the leader's gusts t* = xi b / V
+later (:class:`FrozenField`).
+"""
+from __future__ import annotations
+
+import math
+from collections import deque
+from dataclasses import dataclass, field
+
+import control
+import numpy as np
+
+from ..config import ConfigError, field_range, load
+
+__all__ = ["TurbulenceParams", "forming_filters", "Turbulence", "FrozenField", "load_turbulence"]
+
+CHANNELS = ("u", "v", "w", "p", "q", "r")
+_BLOCK = 1024
+
+
+@dataclass(frozen=True)
+class TurbulenceParams:
+    """``config/turbulence.yaml``: scale length and the intensity of each named level."""
+
+    scale_length_m: float = field(metadata=field_range(0.0, None, lo_open=True))
+    noise_power: float = field(metadata=field_range(0.0, None, lo_open=True))
+    intensity_m_s: dict[str, float] = field(metadata=field_range(0.0))
+
+    def sigma(self, level: str) -> float:
+        """Intensity [m/s] of a level ('none' is zero)."""
+        if level == "none":
+            return 0.0
+        if level not in self.intensity_m_s:
+            raise ConfigError(f"turbulence level '{level}' unknown (choose from none, "
+                              f"{', '.join(self.intensity_m_s)})")
+        return self.intensity_m_s[level]
+
+
+def forming_filters(sigma: float, L: float, V: float, b: float):
+    """Transfer functions (control.TransferFunction) of Eq. 3.20 from unit-power noise.
+
+    Returns dict channel -> (tf, noise source); q is driven by w's noise, r by v's.
+    sigma [m/s], L scale length [m], V airspeed [m/s], b span [m].
+    """
+    s = control.tf("s")
+    T = L / V
+    Hu = (sigma * math.sqrt(2.0 * L / (math.pi * V)) * (1 + 0.25 * T * s)
+          / (1 + 1.357 * T * s + 0.1987 * T ** 2 * s ** 2))
+    Hv = (sigma * math.sqrt(L / (math.pi * V)) * (1 + 2.7478 * T * s + 0.3398 * T ** 2 * s ** 2)
+          / (1 + 2.9958 * T * s + 1.9754 * T ** 2 * s ** 2 + 0.1539 * T ** 3 * s ** 3))
+    Hw = Hv
+    Hp = (sigma * math.sqrt(0.8 / V) * (math.pi / (4.0 * b)) ** (1.0 / 6.0)
+          / (L ** (1.0 / 3.0) * (1 + 4.0 * b / (math.pi * V) * s)))
+    Hq = (s / V) / (1 + 4.0 * b / (math.pi * V) * s) * Hw
+    Hr = (s / V) / (1 + 3.0 * b / (math.pi * V) * s) * Hv
+    return {"u": (Hu, 0), "v": (Hv, 1), "w": (Hw, 2), "p": (Hp, 3), "q": (Hq, 2), "r": (Hr, 1)}
+
+
+class Turbulence:
+    """Seeded discrete generator of the leader's gusts, one sample per tick.
+
+    Parameters
+    ----------
+    params : TurbulenceParams
+    level : str
+        'none', 'light', 'moderate', 'severe' (or any level the config names).
+    airspeed, span : float
+        [m/s], [m].
+    dt : float
+        Tick [s]; the noise is held over a tick (variance noise_power / dt).
+    rng : numpy.random.Generator
+    """
+
+    def __init__(self, params: TurbulenceParams, level: str, airspeed: float, span: float,
+                 dt: float, rng: np.random.Generator):
+        self.sigma = params.sigma(level)
+        self.rng = rng
+        self.noise_std = math.sqrt(params.noise_power / dt)
+        blocks = []
+        for ch in CHANNELS:
+            tf, src = forming_filters(1.0, params.scale_length_m, airspeed, span)[ch]
+            sysd = control.c2d(control.ss(tf), dt, method="zoh")
+            blocks.append((np.asarray(sysd.A), np.asarray(sysd.B)[:, 0], np.asarray(sysd.C)[0],
+                           float(np.asarray(sysd.D)[0, 0]), src))
+        n = sum(b[0].shape[0] for b in blocks)
+        self.A = np.zeros((n, n))
+        self.B = np.zeros((n, 4))
+        self.C = np.zeros((6, n))
+        self.D = np.zeros((6, 4))
+        i = 0
+        for row, (A, B, C, D, src) in enumerate(blocks):
+            k = A.shape[0]
+            self.A[i:i + k, i:i + k] = A
+            self.B[i:i + k, src] = B
+            self.C[row, i:i + k] = C
+            self.D[row, src] = D
+            i += k
+        self.x = np.zeros(n)
+        self.active = self.sigma > 0.0
+        self._noise = np.empty((0, 4))
+        self._next = 0
+
+    def step(self) -> tuple:
+        """Gusts of this tick (u, v, w, p, q, r); advances the filter state."""
+        if not self.active:
+            return (0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
+        if self._next == len(self._noise):
+            # drawn in blocks: the same sequence as one draw per tick, with less overhead
+            self._noise = self.rng.standard_normal((_BLOCK, 4)) * self.noise_std
+            self._next = 0
+        n = self._noise[self._next]
+        self._next += 1
+        y = self.sigma * (self.C @ self.x + self.D @ n)
+        self.x = self.A @ self.x + self.B @ n
+        return tuple(y.tolist())
+
+
+class FrozenField:
+    """Delay line: the follower sees the leader's gust history t* later (linear interpolation).
+
+    ``push(gust)`` once per tick with the leader's sample; ``delayed(t_star)``
+    returns the sample t_star seconds old (zero before the history is long enough).
+    """
+
+    def __init__(self, dt: float, max_delay_s: float):
+        self.dt = dt
+        self.buffer = deque(maxlen=int(math.ceil(max_delay_s / dt)) + 2)
+
+    def push(self, gust) -> None:
+        self.buffer.appendleft(tuple(gust))
+
+    def delayed(self, t_star: float) -> tuple:
+        if t_star < 0.0:
+            raise ValueError("negative time separation: follower ahead of the leader")
+        pos = t_star / self.dt
+        i = int(pos)
+        if i + 1 >= len(self.buffer):
+            if i + 1 >= self.buffer.maxlen:
+                raise ValueError(f"time separation {t_star:.2f} s beyond the delay line")
+            return (0.0,) * 6
+        f = pos - i
+        a, b = self.buffer[i], self.buffer[i + 1]
+        return tuple(x + f * (y - x) for x, y in zip(a, b))
+
+
+def load_turbulence(directory=None, overrides=None) -> TurbulenceParams:
+    """Turbulence parameters from ``config/turbulence.yaml``."""
+    return load(TurbulenceParams, "turbulence.yaml", directory=directory, overrides=overrides)

@@ -1,0 +1,65 @@
+"""Benchmarks that print figures (real-time factors), never timed tests."""
+from __future__ import annotations
+
+import math
+import time
+
+import numpy as np
+
+from ..models.aircraft import Aircraft, Commands
+from ..models.separation import effective, separation, time_separation
+from ..models.turbulence import FrozenField, Turbulence
+
+__all__ = ["bench_physics"]
+
+#: benchmark formation: far enough out that the open-loop follower stays near trim
+BENCH_SEPARATION_B = (10.0, 4.0, 1.0)
+
+
+def bench_physics(models, duration_s: float, turbulence: str = "light", seed: int = 1) -> dict:
+    """Step leader and follower (wake, frozen turbulence) open loop at trim for ``duration_s``.
+
+    Returns the real-time factor (simulated seconds per wall second) of the two
+    aircraft models in-process, with the tick and sub-steps of config/sim.yaml.
+    """
+    integ = models.integration
+    dt, b, V = integ.dt, models.span, models.airspeed
+    xi, eta, zeta = BENCH_SEPARATION_B
+    lead_trim = models.leader_trim
+    fol_trim = models.follower_trim(eta, zeta)
+    leader = Aircraft(models.plant, models.airframe, models.engine, lead_trim, dt, integ.rk4_substeps)
+    follower = Aircraft(models.plant, models.airframe, models.engine, fol_trim, dt, integ.rk4_substeps,
+                        position=(-xi * b, eta * b, zeta * b))
+    turb = Turbulence(models.turbulence, turbulence, V, b, dt, np.random.default_rng(seed))
+    field = FrozenField(dt, 4.0 * xi * b / V)
+    cmd_l = Commands(*lead_trim.controls)
+    cmd_f = Commands(*fol_trim.controls)
+    n = int(round(duration_s / dt))
+    CL = lead_trim.CL
+    t0 = time.perf_counter()
+    for _ in range(n):
+        g_l = turb.step()
+        field.push(g_l)
+        xl = leader.x
+        xf = follower.x
+        Vl, _, beta_l = leader.air(g_l)
+        sep = separation(xl[9:12], xl[8] + beta_l, xf[9:12], b)
+        g_f = field.delayed(time_separation(sep.xi, b, V))
+        Vf = follower.air(g_f)[0]
+        eff = effective(sep, g_f[1], g_f[2], Vf)
+        wake = models.wake_at(eff.eta, eff.zeta, CL)
+        leader.step(cmd_l, g_l)
+        follower.step(cmd_f, g_f, wake)
+    wall = time.perf_counter() - t0
+    final = separation(leader.x[9:12], leader.x[8], follower.x[9:12], b)
+    return {
+        "sim_seconds": n * dt,
+        "wall_seconds": wall,
+        "real_time_factor": n * dt / wall,
+        "tick_us": wall / n * 1e6,
+        "exchange_rate_hz": integ.exchange_rate_hz,
+        "rk4_substeps": float(integ.rk4_substeps),
+        "final_eta_b": final.eta,
+        "final_zeta_b": final.zeta,
+        "final_bank_deg": math.degrees(follower.x[6]),
+    }

@@ -1,0 +1,24 @@
+<?xml version="1.0"?>
+<?xml-model href="http://download.ros.org/schema/package_format3.xsd" schematypens="http://www.w3.org/2001/XMLSchema"?>
+<package format="3">
+  <name>fflight_ros</name>
+  <version>0.1.0</version>
+  <description>Extended formation flight of two Boeing 747s: leader wake (Bizinos), autopilots,
+    complementary filter and extremum seeking, after "Optimal Control for Minimum Thrust Demand
+    in Extended Formation Flight".</description>
+  <maintainer email="fflight@example.com">fflight_ros developers</maintainer>
+  <license>MIT</license>
+
+  <exec_depend>rclpy</exec_depend>
+  <exec_depend>std_msgs</exec_depend>
+  <exec_depend>python3-numpy</exec_depend>
+  <exec_depend>python3-scipy</exec_depend>
+  <exec_depend>python3-yaml</exec_depend>
+  <exec_depend>python3-matplotlib</exec_depend>
+
+  <test_depend>python3-pytest</test_depend>
+
+  <export>
+    <build_type>ament_python</build_type>
+  </export>
+</package>

@@ -1,0 +1,79 @@
+"""The fflight command line: JSON contracts and one-line errors with exit status 2."""
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+from fflight_ros.cli import main
+
+ROOT = Path(__file__).resolve().parents[1]
+TRIM_KEYS = {"alpha_deg", "theta_deg", "elevator_deg", "aileron_deg", "rudder_deg", "beta_deg",
+             "phi_deg", "thrust_kN", "diff_thrust_kN", "fuel_flow_kg_s"}
+
+
+def _run(capsys, *argv):
+    rc = main(list(argv))
+    out = capsys.readouterr()
+    return rc, out.out, out.err
+
+
+def test_trim_json(capsys):
+    rc, out, _ = _run(capsys, "trim", "--json")
+    assert rc == 0 and TRIM_KEYS <= set(json.loads(out))
+    rc, out, _ = _run(capsys, "trim", "--eta", "1.5", "--zeta", "0", "--json")
+    data = json.loads(out)
+    assert rc == 0 and TRIM_KEYS <= set(data) and data["thrust_kN"] < 175.0
+
+
+def test_wake_and_linearize_json(capsys):
+    rc, out, _ = _run(capsys, "wake", "--eta", "1", "--zeta", "0", "--json")
+    assert rc == 0 and set(json.loads(out)) == {"dCL", "dCD", "dCY", "dCl", "dCm", "dCn"}
+    rc, out, _ = _run(capsys, "linearize", "--json")
+    modes = json.loads(out)
+    assert rc == 0 and {"short_period", "phugoid", "dutch_roll", "roll", "spiral"} <= set(modes)
+    assert all(len(p) == 2 for v in modes.values() for p in v)
+
+
+@pytest.mark.parametrize("argv, needle", [
+    (["trim", "--condition", "7"], "trim condition '7' unknown"),
+    (["trim", "--eta", "nan"], "must be finite"),
+    (["trim", "--eta", "abc"], "not a number"),
+    (["trim", "--zeta", "0.1"], "--zeta needs --eta"),
+    (["wake", "--eta", "0.3927", "--zeta", "0"], "inside the leader's vortex core"),
+    (["wake", "--eta", "50", "--zeta", "0"], "eta = 50 out of range"),
+    (["trim", "--eta", "1", "--mode", "flaps"], "formation trim mode 'flaps' unknown"),
+    (["trim", "--fix", "beta_deg"], "NAME=VALUE"),
+    (["trim", "--fix", "gamma_deg=1", "--fix", "beta_deg=0"], "unknown trim variable 'gamma_deg'"),
+    (["wake-map", "--points", "2"], "--points must be between"),
+    (["wake-map", "--out", "/nonexistent/dir/x.png"], "no such folder"),
+    (["frobnicate"], "invalid choice"),
+])
+def test_bad_input_one_line_exit_2(capsys, argv, needle):
+    rc, out, err = _run(capsys, *argv)
+    assert rc == 2
+    assert err.count("\n") == 1 and needle in err and "Traceback" not in err
+
+
+def test_bad_config_file(tmp_path, capsys):
+    import shutil
+    cfg = tmp_path / "config"
+    shutil.copytree(ROOT / "config", cfg)
+    text = (cfg / "airframe.yaml").read_text().replace("mass_kg: 288770.0", "mass_kg: -5.0")
+    (cfg / "airframe.yaml").write_text(text)
+    rc, _, err = _run(capsys, "--config-dir", str(cfg), "trim")
+    assert rc == 2 and "'mass_kg' = -5 out of range" in err and err.count("\n") == 1
+
+
+def test_console_script_runs():
+    exe = Path(sys.executable).parent / "fflight"
+    res = subprocess.run([str(exe), "wake", "--eta", "0.39", "--zeta", "0"], capture_output=True, text=True)
+    assert res.returncode == 2 and res.stderr.startswith("fflight: error:") and res.stdout == ""
+
+
+def test_wake_map_png(tmp_path, capsys):
+    out = tmp_path / "w.png"
+    rc, _, _ = _run(capsys, "wake-map", "--out", str(out), "--points", "21")
+    assert rc == 0 and out.read_bytes()[:4] == b"\x89PNG"
+    assert list(tmp_path.iterdir()) == [out]  # nothing half-written left beside it

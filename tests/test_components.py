@@ -1,0 +1,87 @@
+"""Engines, actuators, dynamics and separation components."""
+import math
+
+import pytest
+
+from fflight_ros.models.actuators import Actuator
+from fflight_ros.models.aircraft import Aircraft, Commands
+from fflight_ros.models.dynamics import derivatives
+from fflight_ros.models.engine import Engine, EngineSet
+from fflight_ros.models.separation import effective, separation, time_separation
+from fflight_ros.models.thrust import combine, distribute, thrust_gains
+
+
+def test_fuel_map_through_the_thesis_points(models):
+    e = models.engine
+    # L2158-L2162: 175.8 kN -> 2.91 kg/s, 130 kN -> 2.21 kg/s (four engines)
+    assert 4 * e.fuel_flow_ss(175.8e3 / 4) == pytest.approx(2.91, abs=0.002)
+    assert 4 * e.fuel_flow_ss(130e3 / 4) == pytest.approx(2.21, abs=0.002)
+
+
+def test_engine_step_response(models):
+    dt = 0.02
+    eng = Engine(models.engine, dt, 44e3)
+    T = [eng.step(40e3) for _ in range(int(60 / dt))]
+    assert T[-1] == pytest.approx(40e3, rel=1e-4)
+    slew = models.engine.thrust_slew_kN_s * 1e3 * dt
+    assert max(abs(b - a) for a, b in zip([44e3] + T, T)) <= slew + 1e-9
+    eng = Engine(models.engine, dt, 44e3)
+    assert all(eng.step(44e3) == pytest.approx(44e3, rel=1e-12) for _ in range(100))  # steady at trim
+
+
+def test_engine_saturates_command(models):
+    eng = Engine(models.engine, 0.02, 44e3)
+    for _ in range(5000):
+        eng.step(1e9)
+    assert eng.thrust == pytest.approx(models.engine.thrust_max_kN * 1e3, rel=1e-3)
+    assert eng.fuel_flow <= models.engine.fuel_flow_max_kg_s
+
+
+def test_engine_set_differential(models):
+    es = EngineSet(models.engine, 0.02, 176e3, 20e3)
+    assert es.output == pytest.approx((176e3, 20e3))
+    assert combine(distribute(100.0, 10.0)) == pytest.approx((100.0, 10.0))
+
+
+def test_actuator_limits(models):
+    a = Actuator(models.airframe.actuators.aileron, lag_enabled=False)
+    pos = [a.step(math.radians(50), 0.02) for _ in range(100)]
+    assert max(pos) == pytest.approx(math.radians(20))
+    assert pos[0] == pytest.approx(math.radians(40) * 0.02)  # 40 deg/s rate limit
+
+
+def test_thrust_gains_match_digest(models):
+    g = thrust_gains(models.airframe.engines)
+    # digest §6.3 [D]
+    assert g.M_Th == pytest.approx(2.3605, abs=1e-4)
+    assert g.L_dT == pytest.approx(-16.496, abs=1e-3)
+    assert g.N_dT == pytest.approx(-16.396, abs=1e-3)
+
+
+def test_alpha_dot_solution_is_consistent(models, leader):
+    """alpha-dot returned equals (U Wdot - W Udot)/(U^2 + W^2) of the derivative it returns."""
+    x = leader.state()
+    x[2] += 3.0
+    x[4] = 0.01
+    xdot, adot = derivatives(models.plant, *x[:9], leader.controls)
+    U, W = x[0], x[2]
+    assert adot == pytest.approx((U * xdot[2] - W * xdot[0]) / (U * U + W * W), rel=1e-12)
+
+
+def test_trimmed_leader_holds_cruise(models, leader):
+    ac = Aircraft(models.plant, models.airframe, models.engine, leader, 0.02)
+    for _ in range(3000):  # 60 s
+        x = ac.step(Commands(*leader.controls))
+    assert abs(x[11]) < 0.05 and abs(x[0] - leader.state()[0]) < 1e-3
+
+
+def test_separation_signs():
+    # leader north-bound at origin; follower 10 b behind, 1 b to starboard, 0.5 b below
+    b = 59.7
+    s = separation((0, 0, 0), 0.0, (-10 * b, 1 * b, 0.5 * b), b)
+    assert s == pytest.approx((10.0, 1.0, 0.5))
+    s = separation((0, 0, 0), math.pi / 2, (0.0, -10 * b, 0.0), b)  # leader east-bound
+    assert s == pytest.approx((10.0, 0.0, 0.0))
+    e = effective(s, 1.0, -2.0, 236.0)
+    assert e.eta == pytest.approx(-10.0 / 236.0) and e.zeta == pytest.approx(20.0 / 236.0)
+    assert time_separation(10.0, b, 236.0) == pytest.approx(2.530, abs=1e-3)

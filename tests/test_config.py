@@ -1,0 +1,55 @@
+"""Configuration validation: every bad key or value is named."""
+import shutil
+from pathlib import Path
+
+import pytest
+
+from fflight_ros.config import ConfigError
+from fflight_ros.sim.setup import Models
+
+ROOT = Path(__file__).resolve().parents[1]
+
+
+def _with(tmp_path, filename, old, new):
+    cfg = tmp_path / "config"
+    shutil.copytree(ROOT / "config", cfg)
+    text = (cfg / filename).read_text()
+    assert old in text
+    (cfg / filename).write_text(text.replace(old, new))
+    return cfg
+
+
+@pytest.mark.parametrize("filename, old, new, needle", [
+    ("airframe.yaml", "  mass_kg:", "  massx_kg:", "unknown key 'massx_kg'"),
+    ("airframe.yaml", "span_m: 59.7", "span_m: -59.7", "'span_m' = -59.7 out of range"),
+    ("airframe.yaml", "span_m: 59.7", "span_m: wide", "'span_m' must be a number"),
+    ("airframe.yaml", "model: thesis", "model: magic", "'model' = 'magic' unknown"),
+    ("airframe.yaml", "mass:", "mass: [", "YAML syntax error"),
+    ("atmosphere.yaml", "density_kg_m3: 0.30502", "", "missing key 'density_kg_m3'"),
+    ("engine.yaml", "thrust_max_kN: 70.0", "thrust_max_kN: 1.0", "'thrust_min_kN' must be below"),
+    ("wake.yaml", "core_radius_b: 0.03", "core_radius_b: 0.0", "'core_radius_b' = 0 out of range"),
+    ("turbulence.yaml", "light: 0.06", "light: -0.06", "out of range"),
+    ("sim.yaml", "exchange_rate_hz: 50.0", "exchange_rate_hz: 0.0", "'exchange_rate_hz' = 0 out of range"),
+    ("trim.yaml", "beta_deg: 1.0", "betta_deg: 1.0", "unknown trim variable 'betta_deg'"),
+])
+def test_bad_config_is_named(tmp_path, filename, old, new, needle):
+    cfg = _with(tmp_path, filename, old, new)
+    with pytest.raises(ConfigError, match=None) as info:
+        Models(cfg)
+    assert needle in str(info.value)
+    assert str(cfg) in str(info.value) or filename == "trim.yaml"
+
+
+def test_missing_file(tmp_path):
+    cfg = tmp_path / "config"
+    shutil.copytree(ROOT / "config", cfg)
+    (cfg / "wake.yaml").unlink()
+    with pytest.raises(ConfigError, match="wake.yaml: no such file"):
+        Models(cfg)
+
+
+def test_isa_option(tmp_path):
+    cfg = _with(tmp_path, "atmosphere.yaml", "density_model: calibrated", "density_model: isa")
+    m = Models(cfg)
+    assert m.atmosphere.rho == pytest.approx(0.30156, abs=1e-4)  # digest §2
+    assert m.leader_trim.alpha > Models().leader_trim.alpha  # thinner air, higher alpha (4.51 deg)

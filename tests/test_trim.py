@@ -1,0 +1,114 @@
+"""Trim: Table 4.1 (thesis L966-L974) and the follower in the wake (§4.1.2, L994-L1027)."""
+import math
+
+import numpy as np
+import pytest
+
+from fflight_ros.models.dynamics import derivatives
+from fflight_ros.models.trim import TrimError, parse_fixed, trim
+
+deg = math.degrees
+
+
+def _rounds_to(value, printed, decimals):
+    """True if ``value`` prints as ``printed`` at the thesis' rounding."""
+    return abs(value - printed) <= 0.5 * 10 ** -decimals + 1e-12
+
+
+def test_condition_one_table_4_1(models):
+    r = models.isolated_trim("1").report()
+    # L969: alpha 4.43 deg, delta_E 0.47 deg, T_h 175.81 kN
+    assert _rounds_to(r["alpha_deg"], 4.43, 2)
+    assert _rounds_to(r["elevator_deg"], 0.47, 2)
+    assert _rounds_to(r["thrust_kN"], 175.81, 2)
+    assert r["theta_deg"] == r["alpha_deg"]
+
+
+@pytest.mark.parametrize("cond, printed", [
+    # L970: beta = 1 deg, delta_T = 0
+    ("2", {"alpha_deg": (4.42, 2), "elevator_deg": (0.49, 2), "aileron_deg": (19.4, 1),
+           "rudder_deg": (1.58, 2), "phi_deg": (1.07, 2), "thrust_kN": (180.1, 1)}),
+    # L971: delta_A = 20 deg, delta_T = 0
+    ("3", {"alpha_deg": (4.42, 2), "elevator_deg": (0.49, 2), "beta_deg": (1.03, 2),
+           "rudder_deg": (1.63, 2), "phi_deg": (1.1, 1), "thrust_kN": (180.2, 1)}),
+    # L972: delta_A = 20 deg, delta_R = 0 (alpha printed 4.64: a typo, digest G21)
+    ("4", {"elevator_deg": (0.43, 2), "phi_deg": (0.79, 2), "thrust_kN": (177.1, 1)}),
+])
+def test_conditions_two_to_four(models, cond, printed):
+    r = models.isolated_trim(cond).report()
+    for key, (value, decimals) in printed.items():
+        assert _rounds_to(r[key], value, decimals), (key, r[key], value)
+
+
+def test_condition_four_sideslip_and_differential_thrust(models):
+    r = models.isolated_trim("4").report()
+    # digest §16.1 item 4: beta 0.56 +/- 0.02 deg, delta_T 33 kN +/- 5 %
+    assert abs(r["beta_deg"] - 0.56) <= 0.02
+    assert abs(r["diff_thrust_kN"] - 33.0) <= 0.05 * 33.0
+    assert abs(r["alpha_deg"] - 4.43) < 0.01  # 4.64 is not reachable with delta_E = 0.43
+
+
+def test_trim_is_an_equilibrium_of_the_full_model(models):
+    for cond in "1234":
+        tr = models.isolated_trim(cond)
+        xdot, _ = derivatives(models.plant, *tr.state()[:9], tr.controls)
+        assert max(abs(v) for v in xdot[:6]) < 1e-9
+        assert abs(xdot[6]) < 1e-12 and abs(xdot[7]) < 1e-12
+
+
+def test_fuel_flow_of_the_leader(leader):
+    # L2158: leader 2.91 kg/s at 175.8 kN
+    assert abs(leader.fuel_flow - 2.91) < 0.005
+
+
+def test_follower_saving_at_one_span(models, leader):
+    fol = models.follower_trim(1.0, 0.0, "aileron")
+    saving = 100 * (1 - fol.T_h / leader.T_h)
+    # L1002: about 30 % at (1, 0); digest tolerance +/- 3 points
+    assert abs(saving - 30.0) <= 3.0
+    # L1951: "51 kN from 176 kN"; this model: 50.1 kN
+    assert abs((leader.T_h - fol.T_h) / 1e3 - 51.0) < 2.0
+
+
+def test_wake_optimum_near_eta_0_78(models, leader):
+    etas = np.arange(0.70, 0.90, 0.005)
+    savings = [1 - models.follower_trim(float(e), 0.0).T_h / leader.T_h for e in etas]
+    eta_opt = etas[int(np.argmax(savings))]
+    assert abs(eta_opt - 0.78) <= 0.02  # L854, L1144, L2237
+    for z in (-0.1, 0.1):
+        assert models.follower_trim(float(eta_opt), z).T_h > models.follower_trim(float(eta_opt), 0.0).T_h
+
+
+def test_wake_trim_table_digest(models, leader):
+    # digest §13.3 / §17: rudder filter with beta capped at 1.5 deg -> ~42 kN (L2020), and
+    # rudder + delta_T capped at 31 kN -> follower ~130 kN (L2158)
+    capped = models.follower_trim(1.0, 0.0, fixed={"beta_deg": 1.5, "delta_T_kN": 0.0})
+    assert abs((leader.T_h - capped.T_h) / 1e3 - 42.0) < 1.5
+    dt_cap = models.follower_trim(1.0, 0.0, fixed={"delta_a_deg": 0.0, "delta_T_kN": 31.0})
+    assert abs(dt_cap.T_h / 1e3 - 130.0) < 2.0
+    assert dt_cap.beta < math.radians(1.5)
+
+
+def test_aileron_conflict_resolves_with_saturated_aileron(models, leader):
+    """L1960-L1962: ~20 deg aileron and phi, beta ~ -0.5 deg at (1, 0) without the filter.
+
+    With beta = 0 the trim needs -31.5 deg (beyond the 20 deg limit); with the aileron held
+    at its limit the sideslip and bank settle at ~0.6-0.7 deg, carrying the rest of the roll
+    through C_l_beta. The thesis' negative signs are those of a port-side follower (eta = -1).
+    """
+    free = models.follower_trim(1.0, 0.0, "aileron")
+    assert deg(free.delta_a) < -30.0
+    sat = models.follower_trim(1.0, 0.0, fixed={"delta_a_deg": -20.0, "delta_T_kN": 0.0})
+    assert 0.4 < deg(sat.beta) < 0.8 and 0.4 < deg(sat.phi) < 0.9
+    assert deg(sat.delta_r) < 3.0
+    assert 23.0 < 100 * (1 - sat.T_h / leader.T_h) < 29.0
+    port = models.follower_trim(-1.0, 0.0, fixed={"delta_a_deg": 20.0, "delta_T_kN": 0.0})
+    assert deg(port.beta) == pytest.approx(-deg(sat.beta), abs=1e-4)
+    assert deg(port.phi) == pytest.approx(-deg(sat.phi), abs=1e-4)  # solver tolerance ~1e-5 deg
+
+
+def test_trim_rejects_bad_requests(models):
+    with pytest.raises(TrimError, match="unknown trim variable 'bogus_deg'"):
+        parse_fixed({"bogus_deg": 1.0})
+    with pytest.raises(TrimError, match="at least 2 fixed"):
+        trim(models.plant, parse_fixed({"beta_deg": 0.0}), 236.0)
