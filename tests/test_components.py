@@ -1,11 +1,12 @@
 """Engines, actuators, dynamics and separation components."""
 import math
 
+import numpy as np
 import pytest
 
 from fflight_ros.models.actuators import Actuator
 from fflight_ros.models.aircraft import Aircraft, Commands
-from fflight_ros.models.dynamics import derivatives
+from fflight_ros.models.dynamics import NO_GUST, NO_WAKE_VECTOR, derivatives
 from fflight_ros.models.engine import Engine, EngineSet
 from fflight_ros.models.separation import effective, separation, time_separation
 from fflight_ros.models.thrust import combine, distribute, thrust_gains
@@ -40,6 +41,7 @@ def test_engine_saturates_command(models):
 def test_engine_set_differential(models):
     es = EngineSet(models.engine, 0.02, 176e3, 20e3)
     assert es.output == pytest.approx((176e3, 20e3))
+    assert es.fuel_flow == pytest.approx(2 * models.engine.fuel_flow_ss(39e3) + 2 * models.engine.fuel_flow_ss(49e3))
     assert combine(distribute(100.0, 10.0)) == pytest.approx((100.0, 10.0))
 
 
@@ -60,10 +62,10 @@ def test_thrust_gains_match_digest(models):
 
 def test_alpha_dot_solution_is_consistent(models, leader):
     """alpha-dot returned equals (U Wdot - W Udot)/(U^2 + W^2) of the derivative it returns."""
-    x = leader.state()
+    x = np.array(leader.state())
     x[2] += 3.0
     x[4] = 0.01
-    xdot, adot = derivatives(models.plant, *x[:9], leader.controls)
+    xdot, adot = derivatives(models.plant.c, x, np.array(leader.controls), NO_GUST, NO_WAKE_VECTOR)
     U, W = x[0], x[2]
     assert adot == pytest.approx((U * xdot[2] - W * xdot[0]) / (U * U + W * W), rel=1e-12)
 

@@ -4,7 +4,7 @@ import math
 import numpy as np
 import pytest
 
-from fflight_ros.models.dynamics import derivatives
+from fflight_ros.models.dynamics import NO_GUST, NO_WAKE_VECTOR, derivatives
 from fflight_ros.models.trim import TrimError, parse_fixed, trim
 
 deg = math.degrees
@@ -51,7 +51,8 @@ def test_condition_four_sideslip_and_differential_thrust(models):
 def test_trim_is_an_equilibrium_of_the_full_model(models):
     for cond in "1234":
         tr = models.isolated_trim(cond)
-        xdot, _ = derivatives(models.plant, *tr.state()[:9], tr.controls)
+        xdot, _ = derivatives(models.plant.c, np.array(tr.state()), np.array(tr.controls), NO_GUST,
+                              NO_WAKE_VECTOR)
         assert max(abs(v) for v in xdot[:6]) < 1e-9
         assert abs(xdot[6]) < 1e-12 and abs(xdot[7]) < 1e-12
 

@@ -42,14 +42,14 @@ def test_long_run_matches_the_forming_filters(models):
 def test_seeded_and_repeatable(models):
     def run(seed):
         t = Turbulence(models.turbulence, "light", 236.0, 59.7, 0.02, np.random.default_rng(seed))
-        return [t.step() for _ in range(2000)]
-    assert run(3) == run(3)
-    assert run(3) != run(4)
+        return np.array([t.step() for _ in range(2000)])
+    assert np.array_equal(run(3), run(3))
+    assert not np.array_equal(run(3), run(4))
 
 
 def test_none_is_calm(models):
     t = Turbulence(models.turbulence, "none", 236.0, 59.7, 0.02, np.random.default_rng(1))
-    assert t.step() == (0.0,) * 6
+    assert not t.step().any()
 
 
 def test_frozen_field_delay():

@@ -4,54 +4,59 @@ Coefficients are expanded about the linearization point in stability axes
 (Eq. 3.10), rotated to body axes by alpha only (Eq. 3.11) and scaled by the
 dynamic pressure (Eq. 3.12). Rates are normalised by c/(2 V_LP) or b/(2 V_LP);
 the Mach increment is (V - V_LP) / a. Control terms use absolute deflections.
+
+The constants travel as one float64 vector (``aero_constants``; indices ``K_*``)
+so the compiled kernels take them at the cost of one array.
 """
 from __future__ import annotations
 
 import math
 
-__all__ = ["AeroConstants", "air_data", "stability_coefficients", "body_coefficients"]
+import numpy as np
+
+from ._jit import njit
+
+__all__ = ["AERO_CONSTANTS", "aero_constants", "air_data", "stability_coefficients"]
+
+#: layout of the aero constant vector; rate derivatives are pre-multiplied by c/(2V) or b/(2V)
+AERO_CONSTANTS = (
+    "rho", "S", "cbar", "b", "a_sound", "V_lp", "alpha_lp", "CL_lp", "CD_lp", "Cm_lp",
+    "CL_a", "CL_ad", "CL_de", "CL_M", "CL_q",
+    "CD_a", "CD_M", "CD_b", "CD_dr",
+    "CY_b", "CY_p", "CY_r", "CY_da", "CY_dr",
+    "Cl_b", "Cl_p", "Cl_r", "Cl_da", "Cl_dr",
+    "Cm_a", "Cm_ad", "Cm_M", "Cm_q", "Cm_de", "Cm_dr", "Cm_b",
+    "Cn_b", "Cn_p", "Cn_r", "Cn_da", "Cn_dr",
+)
+(K_rho, K_S, K_cbar, K_b, K_a_sound, K_V_lp, K_alpha_lp, K_CL_lp, K_CD_lp, K_Cm_lp,
+ K_CL_a, K_CL_ad, K_CL_de, K_CL_M, K_CL_q,
+ K_CD_a, K_CD_M, K_CD_b, K_CD_dr,
+ K_CY_b, K_CY_p, K_CY_r, K_CY_da, K_CY_dr,
+ K_Cl_b, K_Cl_p, K_Cl_r, K_Cl_da, K_Cl_dr,
+ K_Cm_a, K_Cm_ad, K_Cm_M, K_Cm_q, K_Cm_de, K_Cm_dr, K_Cm_b,
+ K_Cn_b, K_Cn_p, K_Cn_r, K_Cn_da, K_Cn_dr) = range(len(AERO_CONSTANTS))
 
 
-class AeroConstants:
-    """Flat constants of Eq. 3.10, rate derivatives pre-multiplied by c/(2 V_LP) or b/(2 V_LP).
-
-    Plain floats in slots: the coefficient model is evaluated four times per
-    integration step, and attribute chains cost more than the arithmetic.
-    """
-
-    __slots__ = (
-        "rho", "S", "cbar", "b", "a_sound", "V_lp", "alpha_lp", "CL_lp", "CD_lp", "Cm_lp",
-        "CL_a", "CL_ad", "CL_de", "CL_M", "CL_q",
-        "CD_a", "CD_M", "CD_b", "CD_dr",
-        "CY_b", "CY_p", "CY_r", "CY_da", "CY_dr",
-        "Cl_b", "Cl_p", "Cl_r", "Cl_da", "Cl_dr",
-        "Cm_a", "Cm_ad", "Cm_M", "Cm_q", "Cm_de", "Cm_dr", "Cm_b",
-        "Cn_b", "Cn_p", "Cn_r", "Cn_da", "Cn_dr",
-    )
-
-    def __init__(self, airframe, atmosphere):
-        lp = airframe.linearization_point
-        g = airframe.geometry
-        d = airframe.aerodynamics
-        self.rho = atmosphere.rho
-        self.S, self.cbar, self.b = g.wing_area_m2, g.mac_m, g.span_m
-        self.a_sound = atmosphere.speed_of_sound
-        self.V_lp = lp.airspeed_m_s
-        self.alpha_lp = math.radians(lp.alpha_deg)
-        self.CL_lp, self.CD_lp, self.Cm_lp = lp.CL, lp.CD, lp.Cm
-        ch = g.mac_m / (2.0 * lp.airspeed_m_s)
-        bh = g.span_m / (2.0 * lp.airspeed_m_s)
-        self.CL_a, self.CL_ad, self.CL_de, self.CL_M, self.CL_q = (
-            d.CL_alpha, ch * d.CL_alpha_dot, d.CL_delta_e, d.CL_M, ch * d.CL_q)
-        self.CD_a, self.CD_M, self.CD_b, self.CD_dr = d.CD_alpha, d.CD_M, d.CD_beta, d.CD_delta
-        self.CY_b, self.CY_p, self.CY_r, self.CY_da, self.CY_dr = (
-            d.CY_beta, bh * d.CY_p, bh * d.CY_r, d.CY_delta_a, d.CY_delta_r)
-        self.Cl_b, self.Cl_p, self.Cl_r, self.Cl_da, self.Cl_dr = (
-            d.Cl_beta, bh * d.Cl_p, bh * d.Cl_r, d.Cl_delta_a, d.Cl_delta_r)
-        self.Cm_a, self.Cm_ad, self.Cm_M, self.Cm_q, self.Cm_de, self.Cm_dr, self.Cm_b = (
-            d.Cm_alpha, ch * d.Cm_alpha_dot, d.Cm_M, ch * d.Cm_q, d.Cm_delta_e, d.Cm_delta_r, d.Cm_beta)
-        self.Cn_b, self.Cn_p, self.Cn_r, self.Cn_da, self.Cn_dr = (
-            d.Cn_beta, bh * d.Cn_p, bh * d.Cn_r, d.Cn_delta_a, d.Cn_delta_r)
+def aero_constants(airframe, atmosphere) -> np.ndarray:
+    """The aero constant vector, shape (len(AERO_CONSTANTS),), SI units and radians."""
+    lp = airframe.linearization_point
+    g = airframe.geometry
+    d = airframe.aerodynamics
+    ch = g.mac_m / (2.0 * lp.airspeed_m_s)
+    bh = g.span_m / (2.0 * lp.airspeed_m_s)
+    values = {
+        "rho": atmosphere.rho, "S": g.wing_area_m2, "cbar": g.mac_m, "b": g.span_m,
+        "a_sound": atmosphere.speed_of_sound, "V_lp": lp.airspeed_m_s, "alpha_lp": math.radians(lp.alpha_deg),
+        "CL_lp": lp.CL, "CD_lp": lp.CD, "Cm_lp": lp.Cm,
+        "CL_a": d.CL_alpha, "CL_ad": ch * d.CL_alpha_dot, "CL_de": d.CL_delta_e, "CL_M": d.CL_M, "CL_q": ch * d.CL_q,
+        "CD_a": d.CD_alpha, "CD_M": d.CD_M, "CD_b": d.CD_beta, "CD_dr": d.CD_delta,
+        "CY_b": d.CY_beta, "CY_p": bh * d.CY_p, "CY_r": bh * d.CY_r, "CY_da": d.CY_delta_a, "CY_dr": d.CY_delta_r,
+        "Cl_b": d.Cl_beta, "Cl_p": bh * d.Cl_p, "Cl_r": bh * d.Cl_r, "Cl_da": d.Cl_delta_a, "Cl_dr": d.Cl_delta_r,
+        "Cm_a": d.Cm_alpha, "Cm_ad": ch * d.Cm_alpha_dot, "Cm_M": d.Cm_M, "Cm_q": ch * d.Cm_q,
+        "Cm_de": d.Cm_delta_e, "Cm_dr": d.Cm_delta_r, "Cm_b": d.Cm_beta,
+        "Cn_b": d.Cn_beta, "Cn_p": bh * d.Cn_p, "Cn_r": bh * d.Cn_r, "Cn_da": d.Cn_delta_a, "Cn_dr": d.Cn_delta_r,
+    }
+    return np.array([values[name] for name in AERO_CONSTANTS], dtype=np.float64)
 
 
 def air_data(U: float, V: float, W: float) -> tuple[float, float, float]:
@@ -60,27 +65,23 @@ def air_data(U: float, V: float, W: float) -> tuple[float, float, float]:
     return Vt, math.atan2(W, U), math.asin(V / Vt)
 
 
-def stability_coefficients(k: AeroConstants, Vt, alpha, beta, P, Q, R, alpha_dot,
-                           delta_e, delta_a, delta_r):
+@njit
+def stability_coefficients(k, Vt, alpha, beta, P, Q, R, alpha_dot, delta_e, delta_a, delta_r):
     """Eq. 3.10: (C_L, C_D, C_Y, C_l, C_m, C_n) in stability axes, isolated flight.
 
-    Angles [rad], air-relative rates [rad/s], alpha_dot [rad/s], airspeed [m/s].
+    k : constant vector (aero_constants); angles [rad], air-relative rates [rad/s],
+    alpha_dot [rad/s], airspeed [m/s].
     """
-    da = alpha - k.alpha_lp
-    dM = (Vt - k.V_lp) / k.a_sound
-    CL = k.CL_lp + k.CL_a * da + k.CL_ad * alpha_dot + k.CL_de * delta_e + k.CL_M * dM + k.CL_q * Q
+    da = alpha - k[K_alpha_lp]
+    dM = (Vt - k[K_V_lp]) / k[K_a_sound]
+    CL = (k[K_CL_lp] + k[K_CL_a] * da + k[K_CL_ad] * alpha_dot + k[K_CL_de] * delta_e + k[K_CL_M] * dM
+          + k[K_CL_q] * Q)
     # |beta| and sign(beta) as printed; the table's C_D_delta_a multiplies delta_R (gap G19).
-    sgn = (beta > 0.0) - (beta < 0.0)
-    CD = k.CD_lp + k.CD_a * da + k.CD_M * dM + k.CD_b * abs(beta) + sgn * k.CD_dr * delta_r
-    CY = k.CY_b * beta + k.CY_p * P + k.CY_r * R + k.CY_da * delta_a + k.CY_dr * delta_r
-    Cl = k.Cl_b * beta + k.Cl_p * P + k.Cl_r * R + k.Cl_da * delta_a + k.Cl_dr * delta_r
-    Cm = (k.Cm_lp + k.Cm_a * da + k.Cm_ad * alpha_dot + k.Cm_M * dM + k.Cm_q * Q
-          + k.Cm_de * delta_e + k.Cm_dr * delta_r + k.Cm_b * beta)
-    Cn = k.Cn_b * beta + k.Cn_p * P + k.Cn_r * R + k.Cn_da * delta_a + k.Cn_dr * delta_r
+    sgn = 1.0 if beta > 0.0 else (-1.0 if beta < 0.0 else 0.0)
+    CD = k[K_CD_lp] + k[K_CD_a] * da + k[K_CD_M] * dM + k[K_CD_b] * abs(beta) + sgn * k[K_CD_dr] * delta_r
+    CY = k[K_CY_b] * beta + k[K_CY_p] * P + k[K_CY_r] * R + k[K_CY_da] * delta_a + k[K_CY_dr] * delta_r
+    Cl = k[K_Cl_b] * beta + k[K_Cl_p] * P + k[K_Cl_r] * R + k[K_Cl_da] * delta_a + k[K_Cl_dr] * delta_r
+    Cm = (k[K_Cm_lp] + k[K_Cm_a] * da + k[K_Cm_ad] * alpha_dot + k[K_Cm_M] * dM + k[K_Cm_q] * Q
+          + k[K_Cm_de] * delta_e + k[K_Cm_dr] * delta_r + k[K_Cm_b] * beta)
+    Cn = k[K_Cn_b] * beta + k[K_Cn_p] * P + k[K_Cn_r] * R + k[K_Cn_da] * delta_a + k[K_Cn_dr] * delta_r
     return CL, CD, CY, Cl, Cm, Cn
-
-
-def body_coefficients(alpha: float, CL: float, CD: float) -> tuple[float, float]:
-    """Eq. 3.11: body-axis force coefficients (C_X, C_Z) from stability-axis (C_L, C_D)."""
-    ca, sa = math.cos(alpha), math.sin(alpha)
-    return -CD * ca + CL * sa, -CL * ca - CD * sa

@@ -13,10 +13,11 @@ from typing import NamedTuple
 
 from ..config import ConfigError, field_range, load
 from .actuators import SurfaceActuators
+import numpy as np
+
 from .aerodynamics import air_data, stability_coefficients
-from .dynamics import NO_GUST, Plant, derivatives, rk4
+from .dynamics import NO_GUST, NO_WAKE_VECTOR, Plant, derivatives, rk4
 from .engine import EngineSet
-from .wake import NO_WAKE
 
 __all__ = ["Commands", "Integration", "Aircraft", "load_integration"]
 
@@ -78,20 +79,22 @@ class Aircraft:
         self.dt = dt
         self.h = dt / substeps
         self.substeps = substeps
-        self.x = trim.state(position=position, heading=heading)
+        self.x = np.array(trim.state(position=position, heading=heading))
         self.surfaces = SurfaceActuators(airframe.actuators, (trim.delta_e, trim.delta_a, trim.delta_r))
         self.engines = EngineSet(engine, dt, trim.T_h, trim.delta_T)
-        self.u = (trim.delta_e, trim.delta_a, trim.delta_r, trim.T_h, trim.delta_T)
+        self.u = np.array(trim.controls)
 
-    def step(self, cmd: Commands, gust=NO_GUST, wake=NO_WAKE) -> list:
-        """Advance one tick with ``cmd``; returns the new state (list of 12)."""
+    def step(self, cmd: Commands, gust=NO_GUST, wake=NO_WAKE_VECTOR) -> np.ndarray:
+        """Advance one tick with ``cmd``.
+
+        gust : ndarray (6,), body-axis air motion; wake : ndarray (8,), WakeLoads.vector().
+        Returns the new state, ndarray (12,).
+        """
         de, da, dr = self.surfaces.step(cmd.delta_e, cmd.delta_a, cmd.delta_r, self.dt)
         Th, dT = self.engines.step(cmd.T_h, cmd.delta_T)
-        self.u = u = (de, da, dr, Th, dT)
-        x, h, p = self.x, self.h, self.plant
-        for _ in range(self.substeps):
-            x = rk4(p, x, u, gust, wake, h)
-        if not all(map(math.isfinite, x)):
+        self.u = u = np.array((de, da, dr, Th, dT))
+        x = rk4(self.plant.c, self.x, u, gust, wake, self.h, self.substeps)
+        if not math.isfinite(x.sum()):
             raise FloatingPointError("aircraft state diverged (non-finite)")
         self.x = x
         return x
@@ -104,10 +107,10 @@ class Aircraft:
     def lift_coefficient(self, gust=NO_GUST) -> float:
         """Isolated stability-axis C_L (Eq. 3.10) in the current state, alpha-dot included."""
         x = self.x
-        _, alpha_dot = derivatives(self.plant, *x[:9], self.u, gust, NO_WAKE)
+        _, alpha_dot = derivatives(self.plant.c, x, self.u, gust, NO_WAKE_VECTOR)
         Vt, alpha, beta = self.air(gust)
-        de, da, dr = self.u[:3]
-        return stability_coefficients(self.plant.aero, Vt, alpha, beta, x[3] - gust[3], x[4] - gust[4],
+        de, da, dr = self.u[0], self.u[1], self.u[2]
+        return stability_coefficients(self.plant.c, Vt, alpha, beta, x[3] - gust[3], x[4] - gust[4],
                                       x[5] - gust[5], alpha_dot, de, da, dr)[0]
 
     @property

@@ -129,26 +129,40 @@ class Engine:
 
 
 class EngineSet:
-    """The four engines (port outer, port inner, starboard inner, starboard outer), Eq. 3.6."""
+    """The four engines (port outer, port inner, starboard inner, starboard outer), Eq. 3.6.
 
-    __slots__ = ("engines",)
+    Eq. 3.6 gives both engines of a side the same command, and they start alike, so one
+    engine model per side stands for the pair: the same numbers at half the cost.
+    """
+
+    __slots__ = ("port", "starboard")
 
     def __init__(self, params: EngineParams, dt: float, T_h: float, delta_T: float = 0.0):
-        self.engines = tuple(Engine(params, dt, t) for t in distribute(T_h, delta_T))
+        port, _, stbd, _ = distribute(T_h, delta_T)
+        self.port = Engine(params, dt, port)
+        self.starboard = Engine(params, dt, stbd)
 
     def step(self, T_hc: float, delta_Tc: float) -> tuple[float, float]:
         """Advance a tick with commanded totals; returns actual (T_h, delta_T) [N]."""
-        cmds = distribute(T_hc, delta_Tc)
-        return combine([e.step(c) for e, c in zip(self.engines, cmds)])
+        port, _, stbd, _ = distribute(T_hc, delta_Tc)
+        tp, ts = self.port.step(port), self.starboard.step(stbd)
+        return combine((tp, tp, ts, ts))
+
+    @property
+    def thrusts(self) -> tuple[float, float, float, float]:
+        """Per-engine thrust [N]: port outer, port inner, starboard inner, starboard outer."""
+        tp, ts = self.port.thrust, self.starboard.thrust
+        return tp, tp, ts, ts
 
     @property
     def output(self) -> tuple[float, float]:
-        return combine([e.thrust for e in self.engines])
+        """Actual (T_h, delta_T) [N]."""
+        return combine(self.thrusts)
 
     @property
     def fuel_flow(self) -> float:
-        """Total fuel flow [kg/s] (L700)."""
-        return sum(e.fuel_flow for e in self.engines)
+        """Total fuel flow of the four engines [kg/s] (L700)."""
+        return 2.0 * (self.port.fuel_flow + self.starboard.fuel_flow)
 
 
 def load_engine(directory=None, overrides=None) -> EngineParams:

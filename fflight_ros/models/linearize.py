@@ -72,7 +72,7 @@ def linearize(plant: Plant, trim, wake_at: Callable | None = None, span: float =
     def f(z, u):
         x = _body(z)
         wake = wake_at(x[10] / span, x[11] / span) if follower else NO_WAKE
-        xdot, _ = derivatives(plant, *x[:9], tuple(u), NO_GUST, wake)
+        xdot, _ = derivatives(plant.c, np.array(x), u, NO_GUST, wake.vector())
         # polar-state derivative through the chain rule of _polar at x
         U, V, W = x[0], x[1], x[2]
         Vt2 = U * U + V * V + W * W

@@ -16,8 +16,8 @@ import numpy as np
 from scipy.optimize import least_squares
 
 from ..config import FflightError
-from .dynamics import NO_GUST, Plant, derivatives
 from .aerodynamics import stability_coefficients
+from .dynamics import NO_GUST, Plant, derivatives
 from .thrust import distribute
 from .wake import NO_WAKE
 
@@ -104,10 +104,10 @@ def parse_fixed(fixed_user: dict) -> dict:
 
 def _residual(plant: Plant, V: float, values: dict, wake):
     a, b = values["alpha"], values["beta"]
-    x = (V * math.cos(a) * math.cos(b), V * math.sin(b), V * math.sin(a) * math.cos(b),
-         0.0, 0.0, 0.0, values["phi"], a, 0.0)
-    u = (values["delta_e"], values["delta_a"], values["delta_r"], values["T_h"], values["delta_T"])
-    xdot, _ = derivatives(plant, *x, u, NO_GUST, wake(values) if callable(wake) else wake)
+    x = np.array([V * math.cos(a) * math.cos(b), V * math.sin(b), V * math.sin(a) * math.cos(b),
+                  0.0, 0.0, 0.0, values["phi"], a, 0.0])
+    u = np.array([values["delta_e"], values["delta_a"], values["delta_r"], values["T_h"], values["delta_T"]])
+    xdot, _ = derivatives(plant.c, x, u, NO_GUST, wake)
     m = plant.m
     # forces in 1e5 N and moments in 1e6 N m, so all six weigh alike
     return np.array([m * xdot[0] / 1e5, m * xdot[1] / 1e5, m * xdot[2] / 1e5,
@@ -146,6 +146,7 @@ def trim(plant: Plant, fixed: dict, airspeed: float, wake=NO_WAKE, engine=None,
     if guess is not None:
         values.update({n: getattr(guess, n) for n in TRIM_VARIABLES})
     values.update(fixed)
+    wake = wake.vector()
     scale = np.array([1e5 if n in ("T_h", "delta_T") else 0.01 for n in free])
 
     def fun(z):
@@ -162,7 +163,7 @@ def trim(plant: Plant, fixed: dict, airspeed: float, wake=NO_WAKE, engine=None,
             or abs(values["beta"]) > math.radians(30.0):
         raise TrimError(f"no physical trim for fixed {_describe(fixed)} (attitude beyond 30 deg)")
     Vt, a, b = airspeed, values["alpha"], values["beta"]
-    CL = stability_coefficients(plant.aero, Vt, a, b, 0.0, 0.0, 0.0, 0.0,
+    CL = stability_coefficients(plant.c, Vt, a, b, 0.0, 0.0, 0.0, 0.0,
                                 values["delta_e"], values["delta_a"], values["delta_r"])[0]
     fuel = math.nan
     if engine is not None:

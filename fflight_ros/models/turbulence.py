@@ -109,10 +109,10 @@ class Turbulence:
         self._noise = np.empty((0, 4))
         self._next = 0
 
-    def step(self) -> tuple:
-        """Gusts of this tick (u, v, w, p, q, r); advances the filter state."""
+    def step(self) -> np.ndarray:
+        """Gusts of this tick, shape (6,): u, v, w [m/s], p, q, r [rad/s]; advances the filter state."""
         if not self.active:
-            return (0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
+            return np.zeros(6)
         if self._next == len(self._noise):
             # drawn in blocks: the same sequence as one draw per tick, with less overhead
             self._noise = self.rng.standard_normal((_BLOCK, 4)) * self.noise_std
@@ -121,7 +121,7 @@ class Turbulence:
         self._next += 1
         y = self.sigma * (self.C @ self.x + self.D @ n)
         self.x = self.A @ self.x + self.B @ n
-        return tuple(y.tolist())
+        return y
 
 
 class FrozenField:
@@ -136,9 +136,11 @@ class FrozenField:
         self.buffer = deque(maxlen=int(math.ceil(max_delay_s / dt)) + 2)
 
     def push(self, gust) -> None:
-        self.buffer.appendleft(tuple(gust))
+        """Add the leader's gust sample of this tick, ndarray (6,)."""
+        self.buffer.appendleft(np.asarray(gust, dtype=np.float64))
 
-    def delayed(self, t_star: float) -> tuple:
+    def delayed(self, t_star: float) -> np.ndarray:
+        """The gust sample of t_star seconds ago, ndarray (6,)."""
         if t_star < 0.0:
             raise ValueError("negative time separation: follower ahead of the leader")
         pos = t_star / self.dt
@@ -146,10 +148,10 @@ class FrozenField:
         if i + 1 >= len(self.buffer):
             if i + 1 >= self.buffer.maxlen:
                 raise ValueError(f"time separation {t_star:.2f} s beyond the delay line")
-            return (0.0,) * 6
+            return np.zeros(6)
         f = pos - i
-        a, b = self.buffer[i], self.buffer[i + 1]
-        return tuple(x + f * (y - x) for x, y in zip(a, b))
+        a = self.buffer[i]
+        return a + f * (self.buffer[i + 1] - a)
 
 
 def load_turbulence(directory=None, overrides=None) -> TurbulenceParams:

@@ -18,6 +18,8 @@ import math
 from dataclasses import dataclass, field
 from typing import NamedTuple
 
+import numpy as np
+
 from ..config import field_range, load
 
 __all__ = [
@@ -107,6 +109,10 @@ class WakeLoads(NamedTuple):
     dCn_fixed: float
     dCn_per_CLk: float
     total_lift: bool
+
+    def vector(self) -> np.ndarray:
+        """The loads as the dynamics kernel takes them, shape (8,) (total_lift as 0.0 / 1.0)."""
+        return np.array(self, dtype=np.float64)
 
 
 class Increments(NamedTuple):

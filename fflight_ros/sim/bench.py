@@ -35,9 +35,12 @@ def bench_physics(models, duration_s: float, turbulence: str = "light", seed: in
     cmd_l = Commands(*lead_trim.controls)
     cmd_f = Commands(*fol_trim.controls)
     n = int(round(duration_s / dt))
+    warmup = int(round(1.0 / dt))  # one simulated second untimed: JIT load, caches
     CL = lead_trim.CL
     t0 = time.perf_counter()
-    for _ in range(n):
+    for k in range(n + warmup):
+        if k == warmup:
+            t0 = time.perf_counter()
         g_l = turb.step()
         field.push(g_l)
         xl = leader.x
@@ -47,7 +50,7 @@ def bench_physics(models, duration_s: float, turbulence: str = "light", seed: in
         g_f = field.delayed(time_separation(sep.xi, b, V))
         Vf = follower.air(g_f)[0]
         eff = effective(sep, g_f[1], g_f[2], Vf)
-        wake = models.wake_at(eff.eta, eff.zeta, CL)
+        wake = models.wake_at(eff.eta, eff.zeta, CL).vector()
         leader.step(cmd_l, g_l)
         follower.step(cmd_f, g_f, wake)
     wall = time.perf_counter() - t0

@@ -1,0 +1,38 @@
+"""The compiled kernels and their plain-Python source give the same trajectories."""
+import json
+import os
+import subprocess
+import sys
+
+import numpy as np
+
+from fflight_ros.models import _jit
+
+SCRIPT = r"""
+import json, numpy as np
+from fflight_ros.models import _jit
+from fflight_ros.sim.setup import Models
+from fflight_ros.models.aircraft import Aircraft, Commands
+m = Models()
+tr = m.follower_trim(1.5, 0.0)
+ac = Aircraft(m.plant, m.airframe, m.engine, tr, 0.02)
+wake = m.wake_at(1.5, 0.0).vector()
+gust = np.array([0.3, -0.2, 0.1, 0.001, -0.002, 0.0005])
+for _ in range(500):
+    x = ac.step(Commands(*tr.controls), gust, wake)
+print(json.dumps({"jit": _jit.ENABLED, "x": x.tolist()}))
+"""
+
+
+def _run(jit: str):
+    env = dict(os.environ, FFLIGHT_JIT=jit)
+    out = subprocess.run([sys.executable, "-c", SCRIPT], env=env, capture_output=True, text=True, check=True)
+    return json.loads(out.stdout)
+
+
+def test_jit_matches_python():
+    assert _jit.ENABLED, "numba is pinned in requirements.txt: the JIT should be on"
+    compiled, plain = _run("1"), _run("0")
+    assert compiled["jit"] and not plain["jit"]
+    # 10 s of flight in gusts and wake: no fastmath, so the compiled code rounds as Python does
+    np.testing.assert_array_equal(compiled["x"], plain["x"])
