@@ -20,5 +20,11 @@ pip_install() {
 }
 pip_install -r "$root/requirements.txt"
 pip_install --no-deps --no-build-isolation -e "$root"
+# setup.cfg puts the executables in lib/fflight_ros, where `ros2 run` looks on a ROS install;
+# in the venv they are also linked into bin/ so they are on the venv's PATH.
+for exe in "$venv"/lib/fflight_ros/*; do
+  [ -x "$exe" ] && ln -sf "$exe" "$venv/bin/$(basename "$exe")"
+done
+test -x "$venv/bin/fflight"
 "$venv/bin/python" -c "import numpy, scipy, control, yaml, matplotlib, tqdm, mcap, fflight_ros" 
 echo "$want" > "$stamp"
