@@ -77,3 +77,9 @@ def test_wake_map_png(tmp_path, capsys):
     rc, _, _ = _run(capsys, "wake-map", "--out", str(out), "--points", "21")
     assert rc == 0 and out.read_bytes()[:4] == b"\x89PNG"
     assert list(tmp_path.iterdir()) == [out]  # nothing half-written left beside it
+
+
+def test_trim_map_png(tmp_path, capsys):
+    out = tmp_path / "t.png"
+    rc, _, _ = _run(capsys, "trim-map", "--out", str(out), "--points", "7", "--quiet")
+    assert rc == 0 and out.read_bytes()[:4] == b"\x89PNG"
