@@ -154,6 +154,23 @@ def cmd_trim_map(args) -> int:
     return 0
 
 
+def cmd_design(args) -> int:
+    """`fflight design`: derive every gain from config/design.yaml, write config/gains.yaml, print the loops."""
+    import warnings
+
+    from .control.design import design, write_gains
+    m = _models(args)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        gains, reports = design(m)
+    for r in reports:
+        print(r.line())
+    out = args.out or (m.dir / "gains.yaml")
+    write_gains(gains, reports, out)
+    print(f"wrote {out}")
+    return 0
+
+
 def cmd_bench(args) -> int:
     """`fflight bench`: real-time factor of the two aircraft models."""
     from .sim.bench import bench_physics
@@ -224,6 +241,10 @@ def build_parser() -> argparse.ArgumentParser:
     tm.add_argument("--mode", default="aileron")
     tm.add_argument("--quiet", action="store_true", help="no progress bar")
     tm.set_defaults(func=cmd_trim_map)
+
+    d = sub.add_parser("design", help="derive the controller gains from the specs (config/design.yaml)")
+    d.add_argument("--out", type=Path, default=None, help="gains file (default: config/gains.yaml)")
+    d.set_defaults(func=cmd_design)
 
     b = sub.add_parser("bench", help="benchmark: simulated seconds per wall second of both aircraft")
     b.add_argument("--duration", type=_positive, default=120.0, help="simulated seconds")

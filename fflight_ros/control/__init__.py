@@ -1,0 +1,1 @@
+"""Control components: autopilots, formation-hold, complementary filter, gain design (no rclpy)."""

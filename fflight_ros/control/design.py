@@ -1,0 +1,426 @@
+"""Gain design from the specifications (thesis Ch. 5-6; controllers digest §13).
+
+The thesis prints no gains. Every loop is designed here on the linearized Condition
+One model with python-control, in the thesis' order: the DQ law by pole placement,
+climb rate and auto-thrust together (they are coupled, L1207), altitude P then PID,
+the DPDR law by LQR with input mixing, the cross-track velocity and separation loops
+and the lateral PID, and the xi-hold gain as a fraction of the ultimate gain. The
+cascade is assembled with ``control.interconnect`` from the laws of
+:mod:`fflight_ros.control.longitudinal` and :mod:`fflight_ros.control.lateral`.
+Gains are chosen by minimising the distance to the specified settling time with
+scipy.optimize, subject to the overshoot bound; each loop's achieved poles, damping
+and settling time are reported against its spec.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import control as ct
+import numpy as np
+from scipy.optimize import minimize, minimize_scalar
+
+from ..config import FflightError, field_range, load
+from ..models.linearize import linearize
+
+__all__ = ["DesignSpecs", "LoopReport", "design", "load_specs", "longitudinal_loop", "lateral_loop",
+           "write_gains"]
+
+_T_LONG = np.linspace(0.0, 600.0, 3001)
+_T_MID = np.linspace(0.0, 300.0, 3001)
+_T_FAST = np.linspace(0.0, 60.0, 3001)
+
+
+@dataclass(frozen=True)
+class _DQSpec:
+    short_period_poles: tuple[tuple[float, float], tuple[float, float]] = field(metadata=field_range())
+    integrator_pole: float = field(metadata=field_range(None, 0.0))
+
+
+@dataclass(frozen=True)
+class _TimeSpec:
+    settling_time_s: float = field(metadata=field_range(0.0, None, lo_open=True))
+    max_overshoot_pct: float = field(metadata=field_range(0.0, 100.0))
+    pid_zero_lead: float = field(default=1.2, metadata=field_range(1.0, 5.0))
+
+
+@dataclass(frozen=True)
+class _DPDRSpec:
+    max_state_deg: float = field(metadata=field_range(0.0, None, lo_open=True))
+    max_input_deg: float = field(metadata=field_range(0.0, None, lo_open=True))
+    roll_per_sideslip: float = field(metadata=field_range(-30.0, 30.0))
+
+
+@dataclass(frozen=True)
+class _CrossTrackSpec:
+    velocity_settling_time_s: float = field(metadata=field_range(0.0, None, lo_open=True))
+    settling_time_s: float = field(metadata=field_range(0.0, None, lo_open=True))
+    max_overshoot_pct: float = field(metadata=field_range(0.0, 100.0))
+    pid_zero_lead: float = field(metadata=field_range(1.0, 5.0))
+
+
+@dataclass(frozen=True)
+class _FormationSpec:
+    xi_settling_time_s: float = field(metadata=field_range(0.0, None, lo_open=True))
+    xi_max_overshoot_pct: float = field(metadata=field_range(0.0, 100.0))
+
+
+@dataclass(frozen=True)
+class DesignSpecs:
+    """``config/design.yaml``."""
+
+    dq: _DQSpec
+    climb_rate: _TimeSpec
+    autothrust: _TimeSpec
+    altitude: _TimeSpec
+    dpdr: _DPDRSpec
+    cross_track: _CrossTrackSpec
+    formation: _FormationSpec
+
+
+def load_specs(directory=None) -> DesignSpecs:
+    """Design specifications from ``config/design.yaml``."""
+    return load(DesignSpecs, "design.yaml", directory=directory)
+
+
+@dataclass
+class LoopReport:
+    """What one designed loop achieves, against its spec."""
+
+    loop: str
+    spec: str
+    poles: list
+    damping: float
+    settling_time_s: float
+    overshoot_pct: float
+    ok: bool
+
+    def line(self) -> str:
+        poles = ", ".join(f"{p.real:+.3f}{p.imag:+.3f}j" for p in self.poles[:4])
+        return (f"{self.loop:<22s} t_s {self.settling_time_s:7.1f} s  OS {self.overshoot_pct:5.1f} %  "
+                f"zeta {self.damping:5.2f}  {'ok ' if self.ok else 'MISS'}  spec: {self.spec}  poles: {poles}")
+
+
+def _damping(poles) -> float:
+    """Damping of the dominant (slowest) pole pair; for two real poles the equivalent zeta."""
+    poles = sorted(poles, key=lambda p: abs(p))
+    p = poles[0]
+    if abs(p.imag) > 1e-9:
+        return -p.real / abs(p)
+    reals = [q.real for q in poles if abs(q.imag) <= 1e-9][:2]
+    if len(reals) < 2:
+        return 1.0
+    return -(reals[0] + reals[1]) / (2.0 * math.sqrt(reals[0] * reals[1]))
+
+
+def _info(sys, T):
+    """(5 % settling time [s], overshoot [%]) of the unit step; inf for a response that never settles."""
+    try:
+        info = ct.step_info(sys, T=T, SettlingTimeThreshold=0.05)
+    except (IndexError, ValueError):
+        return math.inf, math.inf
+    return float(info["SettlingTime"]), float(info["Overshoot"])
+
+
+# ---------------------------------------------------------------------------- longitudinal
+
+def _long_plant(lin, V):
+    """Outputs v, alpha, q, zdot (down +, V(alpha - theta)), zddot (V(alpha_dot - q)); inputs de, T."""
+    A, B = lin.A_long, lin.B_long
+    C = np.array([[1, 0, 0, 0], [0, 1, 0, 0], [0, 0, 1, 0], [0, V, 0, -V]], dtype=float)
+    D = np.zeros((4, 2))
+    C = np.vstack([C, V * (A[1, :] - np.array([0, 0, 1.0, 0]))])
+    D = np.vstack([D, V * B[1, :]])
+    return ct.ss(A, B, C, D, inputs=["de", "T"], outputs=["v", "alpha", "q", "zdot", "zddot"], name="plant")
+
+
+def longitudinal_loop(lin, V, g: dict, outer: str = "climb"):
+    """The closed longitudinal cascade (linear) with gains ``g``.
+
+    outer = 'climb': inputs (zdot_c, v_c), outputs (v, zdot); 'altitude': inputs (r_z, v_c)
+    with the P loop; 'altitude_pid': (z_c, v_c) with the PID around it; both output (v, zdot, z).
+    """
+    dq = ct.ss([[0.0]], [[0.0, 0.0, -1.0, 1.0]], [[-g["K_zddot_i"]]],
+               [[-g["K_alpha"], -g["K_q"], 0.0, g["K_zddot_f"]]],
+               inputs=["alpha", "q", "zddot", "zddot_c"], outputs=["de"], name="dq")
+    climb = ct.ss([], [], [], [[g["K_zdot"], -g["K_zdot"]]], inputs=["zdot_c", "zdot"], outputs=["zddot_c"],
+                  name="climb")
+    at = ct.ss([[0.0]], [[1.0, -1.0]], [[g["K_v_p"] * g["K_v_i"]]], [[0.0, -g["K_v_p"]]],
+               inputs=["v_c", "v"], outputs=["T"], name="autothrust")
+    blocks = [_long_plant(lin, V), dq, climb, at]
+    inputs, outputs = ["zdot_c", "v_c"], ["v", "zdot"]
+    if outer in ("altitude", "altitude_pid"):
+        outputs = ["v", "zdot", "z"]
+        blocks.append(ct.ss([[0.0]], [[1.0]], [[1.0]], [[0.0]], inputs=["zdot"], outputs=["z"], name="zint"))
+        blocks.append(ct.ss([], [], [], [[g["K_z"], -g["K_z"]]], inputs=["r_z", "z"], outputs=["zdot_c"],
+                            name="altitude"))
+        if outer == "altitude_pid":
+            # r_z = K_zi (x_zi + K_zp e - K_zd zdot), x_zi' = e = z_c - z
+            Ki, Kp, Kd = g["K_z_pid_i"], g["K_z_pid_p"], g["K_z_pid_d"]
+            blocks.append(ct.ss([[0.0]], [[1.0, -1.0, 0.0]], [[Ki]], [[Ki * Kp, -Ki * Kp, -Ki * Kd]],
+                                inputs=["z_c", "z", "zdot"], outputs=["r_z"], name="pid"))
+            inputs = ["z_c", "v_c"]
+        else:
+            inputs = ["r_z", "v_c"]
+    return ct.interconnect(blocks, inputs=inputs, outputs=outputs)
+
+
+def _design_dq(lin, V, spec):
+    A, B = lin.A_long, lin.B_long
+    Asp, Bsp = A[1:3, 1:3], B[1:3, 0:1]
+    Cz = V * (Asp[0, :] - np.array([0.0, 1.0]))
+    Dz = V * Bsp[0, 0]
+    Aa = np.block([[Asp, np.zeros((2, 1))], [-Cz[None, :], np.zeros((1, 1))]])
+    Ba = np.vstack([Bsp, [[-Dz]]])
+    poles = [complex(*p) for p in spec.short_period_poles] + [spec.integrator_pole]
+    K = ct.place(Aa, Ba, poles)[0]
+    g = {"K_alpha": float(K[0]), "K_q": float(K[1]), "K_zddot_i": float(K[2]),
+         "K_zddot_f": float(K[2] / spec.integrator_pole)}
+    achieved = np.linalg.eigvals(Aa - Ba @ K[None, :])
+    sp = max(achieved, key=lambda p: p.imag)
+    ok = all(min(abs(a - p) for a in achieved) < 1e-6 for p in poles)
+    return g, LoopReport("DQ (pole placement)", f"poles {poles[0]:.3f}, {spec.integrator_pole}", list(achieved),
+                         -sp.real / abs(sp), float("nan"), float("nan"), ok)
+
+
+def _design_climb_and_autothrust(lin, V, g, climb, at):
+    def cost(p):
+        trial = dict(g, K_zdot=math.exp(p[0]), K_v_p=math.exp(p[1]), K_v_i=math.exp(p[2]))
+        sys = longitudinal_loop(lin, V, trial)
+        if np.max(np.linalg.eigvals(sys.A).real) >= 0.0:
+            return 1e3
+        ts1, os1 = _info(sys[1, 0], _T_MID)
+        ts2, os2 = _info(sys[0, 1], _T_LONG)
+        return (((ts1 - climb.settling_time_s) / climb.settling_time_s) ** 2
+                + ((ts2 - at.settling_time_s) / at.settling_time_s) ** 2
+                + max(0.0, os1 - climb.max_overshoot_pct) ** 2 + max(0.0, os2 - at.max_overshoot_pct) ** 2)
+
+    res = minimize(cost, np.log([0.3, 3.0e4, 0.04]), method="Nelder-Mead",
+                   options={"xatol": 1e-3, "fatol": 1e-7, "maxiter": 400})
+    g = dict(g, K_zdot=math.exp(res.x[0]), K_v_p=math.exp(res.x[1]), K_v_i=math.exp(res.x[2]))
+    sys = longitudinal_loop(lin, V, g)
+    poles = list(np.linalg.eigvals(sys.A))
+    ts1, os1 = _info(sys[1, 0], _T_MID)
+    ts2, os2 = _info(sys[0, 1], _T_LONG)
+    reps = [
+        LoopReport("climb rate", f"t_s {climb.settling_time_s:g} s, OS < {climb.max_overshoot_pct:g} %", poles,
+                   _damping(poles), ts1, os1,
+                   abs(ts1 - climb.settling_time_s) <= 0.1 * climb.settling_time_s
+                   and os1 <= climb.max_overshoot_pct + 0.5),
+        LoopReport("auto-thrust", f"t_s {at.settling_time_s:g} s, OS < {at.max_overshoot_pct:g} %", poles,
+                   _damping(poles), ts2, os2,
+                   abs(ts2 - at.settling_time_s) <= 0.1 * at.settling_time_s and os2 <= at.max_overshoot_pct + 0.5),
+    ]
+    return g, reps
+
+
+def _scalar_design(make, ts_target, os_max, T, lo, hi):
+    """Gain in [lo, hi] (log scale) whose step settles nearest ts_target with overshoot <= os_max."""
+    def cost(p):
+        sys = ct.ss(make(math.exp(p)))
+        if np.max(np.linalg.eigvals(sys.A).real) >= 0.0:
+            return 1e3
+        ts, os_ = _info(sys, T)
+        return ((ts - ts_target) / ts_target) ** 2 + max(0.0, os_ - os_max) ** 2
+
+    res = minimize_scalar(cost, bounds=(math.log(lo), math.log(hi)), method="bounded",
+                          options={"xatol": 1e-4})
+    return math.exp(res.x)
+
+
+def _pid_zeros(p_loop_poles, lead: float):
+    """(K_p, K_d) putting the PID's complex zero pair just in front of the slowest complex pole pair.
+
+    The thesis places the zeros "close to, but in front of the complex pole pair, and in line
+    with the pole pair breakaway point" (L1492, L1911): here at ``lead`` times that pair.
+    The PID is K_i (K_d s^2 + K_p s + 1) / s.
+    """
+    pairs = [p for p in p_loop_poles if p.imag > 1e-9]
+    if not pairs:
+        raise FflightError("PID design: the P loop has no complex pole pair to place the zeros at")
+    z = lead * min(pairs, key=abs)
+    mag2 = abs(z) ** 2
+    return float(-2.0 * z.real / mag2), float(1.0 / mag2)
+
+
+def _design_altitude(lin, V, g, spec):
+    Kz = _scalar_design(lambda k: longitudinal_loop(lin, V, dict(g, K_z=k), "altitude")[2, 0],
+                        spec.settling_time_s, spec.max_overshoot_pct, _T_LONG, 1e-3, 1.0)
+    g = dict(g, K_z=Kz)
+    p_sys = longitudinal_loop(lin, V, g, "altitude")
+    ts_p, os_p = _info(p_sys[2, 0], _T_LONG)
+    p_poles = list(np.linalg.eigvals(p_sys.A))
+
+    kp, kd = _pid_zeros(p_poles, spec.pid_zero_lead)
+    ki = _scalar_design(lambda k: longitudinal_loop(lin, V, dict(g, K_z_pid_i=k, K_z_pid_p=kp, K_z_pid_d=kd),
+                                                    "altitude_pid")[2, 0],
+                        spec.settling_time_s, spec.max_overshoot_pct, _T_LONG, 1e-4, 10.0)
+    g = dict(g, K_z_pid_i=ki, K_z_pid_p=kp, K_z_pid_d=kd)
+    sys = longitudinal_loop(lin, V, g, "altitude_pid")
+    ts, os_ = _info(sys[2, 0], _T_LONG)
+    poles = list(np.linalg.eigvals(sys.A))
+    spec_txt = f"t_s {spec.settling_time_s:g} s, OS < {spec.max_overshoot_pct:g} %"
+    return g, [
+        LoopReport("altitude P", spec_txt, p_poles, _damping(p_poles), ts_p, os_p,
+                   ts_p <= 1.1 * spec.settling_time_s and os_p <= spec.max_overshoot_pct + 0.5),
+        LoopReport("altitude PID", spec_txt, poles, _damping(poles), ts, os_,
+                   abs(ts - spec.settling_time_s) <= 0.1 * spec.settling_time_s
+                   and os_ <= spec.max_overshoot_pct + 0.5),
+    ]
+
+
+# ---------------------------------------------------------------------------- lateral
+
+def lateral_loop(lin, g: dict, outer: str = "velocity", gravity: float = 9.81):
+    """The closed lateral cascade (linear), cross-track y [m] starboard +, with gains ``g``.
+
+    outer = 'dpdr': inputs (phi_c, beta_c), outputs (phi, beta); 'velocity': input ydot_c;
+    'track': input r_y (P loop); 'track_pid': input y_c. Outputs ydot (and y for the track loops).
+    """
+    A, B = lin.A_lat, lin.B_lat[:, :2]
+    K = np.array(g["K_dpdr"])
+    M = np.array(g["M_dpdr"])
+    plant = ct.ss(A, B, np.eye(4), np.zeros((4, 2)), inputs=["da", "dr"],
+                  outputs=["beta", "p", "r", "phi"], name="plant")
+    dpdr = ct.ss([], [], [], np.hstack([M, -K]), inputs=["phi_c", "beta_c", "beta", "p", "r", "phi"],
+                 outputs=["da", "dr"], name="dpdr")
+    blocks = [plant, dpdr]
+    if outer == "dpdr":
+        return ct.interconnect(blocks, inputs=["phi_c", "beta_c"], outputs=["phi", "beta"])
+    # yddot = g phi (Eq. 5.26); beta_c = 0
+    blocks.append(ct.ss([[0.0]], [[gravity]], [[1.0]], [[0.0]], inputs=["phi"], outputs=["ydot"], name="turn"))
+    blocks.append(ct.ss([], [], [], [[g["K_ydot"], -g["K_ydot"]], [0.0, 0.0]], inputs=["ydot_c", "ydot"],
+                        outputs=["phi_c", "beta_c"], name="velocity"))
+    inputs, outputs = ["ydot_c"], ["ydot"]
+    if outer in ("track", "track_pid"):
+        outputs = ["ydot", "y"]
+        blocks.append(ct.ss([[0.0]], [[1.0]], [[1.0]], [[0.0]], inputs=["ydot"], outputs=["y"], name="yint"))
+        blocks.append(ct.ss([], [], [], [[g["K_y"], -g["K_y"]]], inputs=["r_y", "y"], outputs=["ydot_c"],
+                            name="track"))
+        inputs = ["r_y"]
+        if outer == "track_pid":
+            Ki, Kp, Kd = g["K_y_pid_i"], g["K_y_pid_p"], g["K_y_pid_d"]
+            blocks.append(ct.ss([[0.0]], [[1.0, -1.0, 0.0]], [[Ki]], [[Ki * Kp, -Ki * Kp, -Ki * Kd]],
+                                inputs=["y_c", "y", "ydot"], outputs=["r_y"], name="pid"))
+            inputs = ["y_c"]
+    return ct.interconnect(blocks, inputs=inputs, outputs=outputs)
+
+
+def _design_dpdr(lin, spec):
+    A, B = lin.A_lat, lin.B_lat[:, :2]
+    q = 1.0 / math.radians(spec.max_state_deg) ** 2
+    r = 1.0 / math.radians(spec.max_input_deg) ** 2
+    K, _, _ = ct.lqr(A, B, q * np.eye(4), r * np.eye(2))
+    K = np.asarray(K)
+    Acl = A - B @ K
+    C = np.array([[0, 0, 0, 1.0], [1.0, 0, 0, 0]])  # (phi, beta)
+    G0 = -C @ np.linalg.solve(Acl, B)
+    M = np.linalg.solve(G0, np.array([[1.0, spec.roll_per_sideslip], [0.0, 1.0]]))
+    g = {"K_dpdr": K.tolist(), "M_dpdr": M.tolist()}
+    poles = list(np.linalg.eigvals(Acl))
+    zeta = min(-p.real / abs(p) for p in poles)   # least-damped closed-loop lateral pole
+    sys = lateral_loop(lin, g, "dpdr")
+    ts_roll, os_roll = _info(sys[0, 0], _T_FAST)
+    return g, LoopReport("DPDR (LQR)", f"Q 1/{spec.max_state_deg:g} deg^2, R 1/{spec.max_input_deg:g} deg^2; "
+                         "roll step t_s about 4 s, no overshoot (L1584)", poles, zeta, ts_roll, os_roll,
+                         ts_roll <= 4.4 and os_roll <= 0.5)
+
+
+def _design_cross_track(lin, g, spec):
+    Kyd = _scalar_design(lambda k: lateral_loop(lin, dict(g, K_ydot=k), "velocity")[0, 0],
+                         spec.velocity_settling_time_s, 0.5, _T_MID, 1e-4, 1.0)
+    g = dict(g, K_ydot=Kyd)
+    v_sys = lateral_loop(lin, g, "velocity")
+    ts_v, os_v = _info(v_sys[0, 0], _T_MID)
+    Ky = _scalar_design(lambda k: lateral_loop(lin, dict(g, K_y=k), "track")[1, 0],
+                        spec.settling_time_s, 0.5, _T_LONG, 1e-3, 2.0)
+    g = dict(g, K_y=Ky)
+    p_sys = lateral_loop(lin, g, "track")
+    ts_p, os_p = _info(p_sys[1, 0], _T_LONG)
+
+    kp, kd = _pid_zeros(list(np.linalg.eigvals(p_sys.A)), spec.pid_zero_lead)
+    ki = _scalar_design(lambda k: lateral_loop(lin, dict(g, K_y_pid_i=k, K_y_pid_p=kp, K_y_pid_d=kd),
+                                               "track_pid")[1, 0],
+                        spec.settling_time_s, spec.max_overshoot_pct, _T_LONG, 1e-4, 10.0)
+    g = dict(g, K_y_pid_i=ki, K_y_pid_p=kp, K_y_pid_d=kd)
+    sys = lateral_loop(lin, g, "track_pid")
+    ts, os_ = _info(sys[1, 0], _T_LONG)
+    reps = []
+    for name, s, t, o, target, os_max in (
+            ("cross-track velocity", v_sys, ts_v, os_v, spec.velocity_settling_time_s, 0.5),
+            ("cross-track P", p_sys, ts_p, os_p, spec.settling_time_s, 0.5),
+            ("cross-track PID", sys, ts, os_, spec.settling_time_s, spec.max_overshoot_pct)):
+        poles = list(np.linalg.eigvals(s.A))
+        reps.append(LoopReport(name, f"t_s {target:g} s, OS < {os_max:g} %", poles, _damping(poles), t, o,
+                               abs(t - target) <= 0.1 * target and o <= os_max + 0.5))
+    return g, reps
+
+
+def _design_xi(lin, V, g, span, spec):
+    """xi-hold: v_c = K_xi b (xi - xi_c), xi' = -v / b (L1799-L1818).
+
+    The thesis takes 0.125 of the experimentally found ultimate gain (Ziegler-Nichols, Eq. 6.1).
+    Here the ultimate gain is the linear loop's gain margin, and K_xi is chosen for the
+    specified settling and overshoot; the report gives its fraction of the ultimate gain.
+    """
+    loop = longitudinal_loop(lin, V, g, "climb")
+    L = loop[0, 1] * ct.tf([1.0], [1.0, 0.0])       # K_xi * L is the loop gain (v_c -> v -> xi)
+    gm, _, wcg, _ = ct.margin(L)
+    if not np.isfinite(gm):
+        raise FflightError("xi-hold design: the loop has no ultimate gain (infinite gain margin)")
+    T = np.linspace(0.0, 1200.0, 6001)
+    K_xi = _scalar_design(lambda k: ct.feedback(k * L, 1.0), spec.xi_settling_time_s,
+                          spec.xi_max_overshoot_pct, T, 1e-3 * gm, 0.5 * gm)
+    g = dict(g, K_xi=float(K_xi), K_xi_ultimate=float(gm))
+    closed = ct.feedback(K_xi * L, 1.0)             # xi_c -> xi
+    ts, os_ = _info(closed, T)
+    poles = list(closed.poles())
+    return g, LoopReport("xi-hold", f"t_s {spec.xi_settling_time_s:g} s, OS < {spec.xi_max_overshoot_pct:g} %; "
+                         f"K_xi = {K_xi / gm:.3f} x ultimate gain {gm:.4g} 1/s (thesis 0.125)",
+                         poles, _damping(poles), ts, os_,
+                         abs(ts - spec.xi_settling_time_s) <= 0.1 * spec.xi_settling_time_s
+                         and os_ <= spec.xi_max_overshoot_pct)
+
+
+def design(models, specs: DesignSpecs | None = None):
+    """Design every gain; returns (gains dict, list of LoopReport)."""
+    specs = specs or load_specs(models.dir)
+    trim = models.leader_trim
+    lin = linearize(models.plant, trim, span=models.span)
+    V = trim.airspeed
+    g, rep = _design_dq(lin, V, specs.dq)
+    reports = [rep]
+    g, reps = _design_climb_and_autothrust(lin, V, g, specs.climb_rate, specs.autothrust)
+    reports += reps
+    g, reps = _design_altitude(lin, V, g, specs.altitude)
+    reports += reps
+    gl, rep = _design_dpdr(lin, specs.dpdr)
+    reports.append(rep)
+    gl, reps = _design_cross_track(lin, gl, specs.cross_track)
+    reports += reps
+    g, rep = _design_xi(lin, V, g, models.span, specs.formation)
+    reports.append(rep)
+    g.update(gl)
+    return g, reports
+
+
+def write_gains(gains: dict, reports, path) -> None:
+    """Write config/gains.yaml atomically, each loop's achieved figures as comments."""
+    import os
+    import tempfile
+
+    import yaml
+
+    lines = ["# Controller gains derived by `fflight design` from config/design.yaml on the linearized",
+             "# Condition One model (thesis Ch. 5-6 print no gains). SI units and radians:",
+             "# K_v_p [N/(m/s)]; K_v_i, K_zdot, K_z, K_y, K_xi [1/s]; K_ydot [rad/(m/s)];",
+             "# K_dpdr [rad/rad, rad/(rad/s)].",
+             "# Achieved (linear design model):"]
+    lines += ["#   " + r.line() for r in reports]
+    clean = {k: (np.asarray(v).tolist() if isinstance(v, (list, np.ndarray)) else float(v)) for k, v in gains.items()}
+    text = "\n".join(lines) + "\n" + yaml.safe_dump(clean, sort_keys=True, width=120)
+    path = os.fspath(path)
+    fd, tmp = tempfile.mkstemp(dir=os.path.dirname(path) or ".", suffix=".yaml")
+    with os.fdopen(fd, "w") as fh:
+        fh.write(text)
+    os.replace(tmp, path)

@@ -1,0 +1,73 @@
+"""Gain design re-run from config/design.yaml: each loop against the thesis' specs (digest §14)."""
+import math
+import warnings
+
+import control as ct
+import numpy as np
+import pytest
+import yaml
+
+from fflight_ros.config import config_dir
+from fflight_ros.control.design import _info, design, lateral_loop
+from fflight_ros.models.linearize import linearize
+
+
+@pytest.fixture(scope="module")
+def designed(models):
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        gains, reports = design(models)
+    return gains, {r.loop: r for r in reports}
+
+
+def test_dq_poles(designed):
+    _, rep = designed
+    poles = sorted(rep["DQ (pole placement)"].poles, key=lambda p: p.imag)
+    # Table 5.1 (L1264-L1267): -0.899 +/- 0.442i, integrator -0.125
+    assert abs(poles[0] - complex(-0.899, -0.442)) < 1e-6 and abs(poles[2] - complex(-0.899, 0.442)) < 1e-6
+    assert abs(poles[1] + 0.125) < 1e-6
+
+
+@pytest.mark.parametrize("loop, ts, os_max", [
+    ("climb rate", 15.0, 5.0),            # L1338
+    ("auto-thrust", 90.0, 1.5),           # L1417, over-damped
+    ("altitude P", 30.0, 5.0),            # L1476-L1483
+    ("altitude PID", 30.0, 5.0),          # L1501
+    ("cross-track velocity", 10.0, 0.5),  # L1660, no overshoot
+    ("cross-track P", 30.0, 0.5),         # L1669
+    ("cross-track PID", 30.0, 5.0),       # L1919
+])
+def test_loop_settling(designed, loop, ts, os_max):
+    r = designed[1][loop]
+    assert abs(r.settling_time_s - ts) <= 0.1 * ts, r.line()  # digest §14: +/- 10 % on settling
+    assert r.overshoot_pct <= os_max, r.line()
+    assert all(p.real < 0 for p in r.poles)
+
+
+def test_dpdr_steps(models, designed):
+    gains, rep = designed
+    assert rep["DPDR (LQR)"].settling_time_s <= 4.4 and rep["DPDR (LQR)"].overshoot_pct < 0.5  # roll step, L1584
+    lin = linearize(models.plant, models.leader_trim, span=models.span)
+    sys = lateral_loop(lin, gains, "dpdr")
+    T = np.linspace(0, 60, 6001)
+    # (L1591's peak sideslip < 0.06 deg for a 1 deg roll step is 0.068 deg here with the thesis'
+    # weights: a known deviation of this lateral model, docs/controller-design.md)
+    # 1 deg sideslip command: steady roll -5 deg (L1600), settles in about 6 s
+    dc = ct.dcgain(sys)
+    assert dc[0, 1] == pytest.approx(-5.0, abs=1e-6) and dc[1, 1] == pytest.approx(1.0, abs=1e-6)
+    ts, _ = _info(sys[1, 1], T)
+    assert ts <= 6.6
+
+
+def test_xi_hold_within_overshoot(designed):
+    r = designed[1]["xi-hold"]
+    assert r.overshoot_pct <= 5.0 and all(p.real < 0 for p in r.poles)  # L1818: OS < 5 %
+
+
+def test_shipped_gains_are_the_design(designed):
+    shipped = yaml.safe_load((config_dir() / "gains.yaml").read_text())
+    gains, _ = designed
+    assert set(shipped) == set(gains)
+    for key, value in gains.items():
+        np.testing.assert_allclose(np.asarray(shipped[key]), np.asarray(value), rtol=1e-6, err_msg=key)
+    assert math.isfinite(shipped["K_xi"])
