@@ -30,3 +30,19 @@ def test_round_trip(path):
         if key != "header":
             assert getattr(decoded, key) == value
     assert decoded.header.stamp.nanosec == 340000000
+
+
+@pytest.mark.parametrize("path", sorted(MSG_DIR.glob("*.msg")), ids=lambda p: p.stem)
+def test_fast_codec_matches_mcap_ros2(path):
+    from fflight_ros.sim.messages import message_type, schema_text
+    mt = message_type(path.stem)
+    name = mt.full_name
+    values = [("follower" if ftype == "string" else (123456789 if ftype == "uint64" else -0.1 * i))
+              for i, (ftype, _) in enumerate(mt.fields)]
+    for frame in ("ned", "follower/base_link", ""):
+        ours = mt.pack(7, 20000000, frame, values)
+        msg = {"header": {"stamp": {"sec": 7, "nanosec": 20000000}, "frame_id": frame}}
+        msg.update(dict(zip(mt.field_names, values)))
+        theirs = serialize_dynamic(name, schema_text(path.stem))[name](msg)
+        assert ours == theirs
+        assert mt.unpack(ours) == (7, 20000000, frame, values)

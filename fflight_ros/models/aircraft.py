@@ -19,7 +19,7 @@ from .aerodynamics import air_data, stability_coefficients
 from .dynamics import NO_GUST, NO_WAKE_VECTOR, Plant, derivatives, rk4
 from .engine import EngineSet
 
-__all__ = ["Commands", "Integration", "Aircraft", "load_integration"]
+__all__ = ["Commands", "State", "Integration", "Aircraft", "load_integration"]
 
 
 class Commands(NamedTuple):
@@ -30,6 +30,40 @@ class Commands(NamedTuple):
     delta_r: float
     T_h: float
     delta_T: float
+
+
+class State(NamedTuple):
+    """What one aircraft reports each tick (the AircraftState message's fields after tick and name).
+
+    Position NED [m]; body velocities [m/s] and rates [rad/s]; Euler angles [rad]; inertial
+    vertical rate and acceleration [m/s, m/s^2] (down +); air data relative to the gusts;
+    actual surfaces [rad], thrust and differential thrust [N], fuel flow [kg/s]; isolated C_L.
+    """
+
+    north_m: float
+    east_m: float
+    down_m: float
+    u_m_s: float
+    v_m_s: float
+    w_m_s: float
+    p_rad_s: float
+    q_rad_s: float
+    r_rad_s: float
+    phi_rad: float
+    theta_rad: float
+    psi_rad: float
+    down_rate_m_s: float
+    down_accel_m_s2: float
+    airspeed_m_s: float
+    alpha_rad: float
+    beta_rad: float
+    elevator_rad: float
+    aileron_rad: float
+    rudder_rad: float
+    thrust_n: float
+    diff_thrust_n: float
+    fuel_flow_kg_s: float
+    lift_coefficient: float
 
 
 @dataclass(frozen=True)
@@ -98,6 +132,24 @@ class Aircraft:
             raise FloatingPointError("aircraft state diverged (non-finite)")
         self.x = x
         return x
+
+    def measure(self, gust=NO_GUST, wake=NO_WAKE_VECTOR) -> State:
+        """The state report of this tick (before integrating it), in the gusts and wake acting now."""
+        x, u = self.x, self.u
+        xdot, alpha_dot = derivatives(self.plant.c, x, u, gust, wake)
+        U, V, W, P, Q, R, phi, theta = (float(v) for v in x[:8])
+        sph, cph, sth, cth = math.sin(phi), math.cos(phi), math.sin(theta), math.cos(theta)
+        # inertial acceleration in body axes = body-frame derivative + omega x v
+        ax = xdot[0] + Q * W - R * V
+        ay = xdot[1] + R * U - P * W
+        az = xdot[2] + P * V - Q * U
+        Vt, alpha, beta = air_data(U - gust[0], V - gust[1], W - gust[2])
+        CL = stability_coefficients(self.plant.c, Vt, alpha, beta, P - gust[3], Q - gust[4], R - gust[5],
+                                    alpha_dot, u[0], u[1], u[2])[0]
+        return State(float(x[9]), float(x[10]), float(x[11]), U, V, W, P, Q, R, phi, theta, float(x[8]),
+                     float(xdot[11]), float(-sth * ax + cth * sph * ay + cth * cph * az), Vt, alpha, beta,
+                     float(u[0]), float(u[1]), float(u[2]), float(u[3]), float(u[4]), self.engines.fuel_flow,
+                     float(CL))
 
     def air(self, gust=NO_GUST):
         """(airspeed [m/s], alpha [rad], beta [rad]) relative to the air."""

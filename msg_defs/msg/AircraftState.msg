@@ -15,6 +15,8 @@ float64 r_rad_s
 float64 phi_rad            # Euler 3-2-1
 float64 theta_rad
 float64 psi_rad
+float64 down_rate_m_s      # inertial vertical velocity and acceleration (down +)
+float64 down_accel_m_s2
 float64 airspeed_m_s       # air-relative (gusts included)
 float64 alpha_rad
 float64 beta_rad

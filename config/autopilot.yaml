@@ -1,0 +1,16 @@
+# Autopilot limits and the formation-hold / complementary-filter settings (thesis Ch. 5-6;
+# controllers digest §§4-5, 8). The gains themselves are in gains.yaml (`fflight design`).
+limits:                            # values the thesis does not print (gap G2)
+  zddot_command_max_m_s2: 2.0      # normal-acceleration command
+  zdot_command_max_m_s: 5.0        # climb-rate command
+  roll_command_max_deg: 25.0       # bank command of the cross-track loop
+formation:
+  xi_command_rate_m_s: 1.0         # command rate limiters outside the loops (L1844, L1933; xi: G13)
+  eta_command_rate_m_s: 1.0
+  zeta_command_rate_m_s: 1.0
+  cross_track_rate_from: heading   # y-dot from 'heading' (Eq. 5.32 as printed) or 'course' (G11)
+complementary_filter:              # §6.2 (L1994-L2085); mode chosen per scenario
+  aileron_to_rudder_time_constant_s: 60.0     # tau_1 (G6)
+  rudder_to_thrust_time_constant_s: 120.0     # tau_2
+  rudder_gearing_sign: -1.0        # the rudder path must replace the aileron's roll (G7; checked in tests)
+  sideslip_limit_deg: 1.5          # L2029

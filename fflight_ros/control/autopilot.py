@@ -1,0 +1,118 @@
+"""Autopilot limits, the leader's conventional autopilot, and bumpless initialisation (thesis Ch. 5)."""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from ..config import field_range, load
+from ..models.aircraft import Commands
+from .lateral import LateralAutopilot, LatMeasurement
+from .longitudinal import LongitudinalAutopilot, LongMeasurement
+
+__all__ = ["Limits", "FormationSettings", "FilterSettings", "AutopilotConfig", "load_autopilot",
+           "ConventionalAutopilot", "thrust_range", "initialize_bumpless"]
+
+
+@dataclass(frozen=True)
+class Limits:
+    """Command saturations the thesis uses but does not print (gap G2)."""
+
+    zddot_command_max_m_s2: float = field(metadata=field_range(0.0, None, lo_open=True))
+    zdot_command_max_m_s: float = field(metadata=field_range(0.0, None, lo_open=True))
+    roll_command_max_deg: float = field(metadata=field_range(0.0, 60.0, lo_open=True))
+
+
+@dataclass(frozen=True)
+class FormationSettings:
+    """Separation command rate limits (outside the loops) and the y-dot definition."""
+
+    xi_command_rate_m_s: float = field(metadata=field_range(0.0, None, lo_open=True))
+    eta_command_rate_m_s: float = field(metadata=field_range(0.0, None, lo_open=True))
+    zeta_command_rate_m_s: float = field(metadata=field_range(0.0, None, lo_open=True))
+    cross_track_rate_from: str = field(metadata={"choices": ("heading", "course")})
+
+
+@dataclass(frozen=True)
+class FilterSettings:
+    """Complementary filter constants (thesis §6.2)."""
+
+    aileron_to_rudder_time_constant_s: float = field(metadata=field_range(0.0, None, lo_open=True))
+    rudder_to_thrust_time_constant_s: float = field(metadata=field_range(0.0, None, lo_open=True))
+    rudder_gearing_sign: float = field(metadata=field_range(-1.0, 1.0))
+    sideslip_limit_deg: float = field(metadata=field_range(0.0, 10.0, lo_open=True))
+
+
+@dataclass(frozen=True)
+class AutopilotConfig:
+    """``config/autopilot.yaml``."""
+
+    limits: Limits
+    formation: FormationSettings
+    complementary_filter: FilterSettings
+
+
+def load_autopilot(directory=None, overrides=None) -> AutopilotConfig:
+    """Autopilot settings from ``config/autopilot.yaml``."""
+    return load(AutopilotConfig, "autopilot.yaml", directory=directory, overrides=overrides)
+
+
+def thrust_range(engine) -> tuple[float, float]:
+    """Total thrust command range [N] of four engines."""
+    return 4e3 * engine.thrust_min_kN, 4e3 * engine.thrust_max_kN
+
+
+def initialize_bumpless(lon: LongitudinalAutopilot, lat: LateralAutopilot, ml: LongMeasurement,
+                        mt: LatMeasurement, trim) -> None:
+    """Set the integrators so the first commands equal ``trim``'s controls (no start-up transient).
+
+    Longitudinal exactly; lateral in the least-squares sense (one integrator, two surfaces).
+    """
+    g, ref = lon.g, lon.trim
+    v = ml.airspeed - ref.airspeed
+    lon.x_v = (trim.T_h - ref.T_h + g["K_v_p"] * v) / (g["K_v_p"] * g["K_v_i"])
+    lon.x_dq = (ref.delta_e - g["K_alpha"] * (ml.alpha - ref.alpha) - g["K_q"] * ml.q - trim.delta_e) / g["K_zddot_i"]
+    if lon.pid:  # r_z = z, so that the climb-rate command is zero
+        lon.x_z = ml.z / g["K_z_pid_i"] + g["K_z_pid_d"] * ml.zdot
+    gl, ref_l = lat.g, lat.trim
+    x = np.array([mt.beta - ref_l.beta, mt.p, mt.r, mt.phi - ref_l.phi])
+    need = np.array([trim.delta_a - ref_l.delta_a, trim.delta_r - ref_l.delta_r]) + lat.K @ x
+    phi_c = float(np.linalg.lstsq(lat.M[:, :1], need, rcond=None)[0][0])
+    if lat.pid:  # invert phi_c = K_ydot (K_y (r_y - y) - ydot), r_y = K_yi (x_y - K_yd ydot) at zero error
+        r_y = (phi_c / gl["K_ydot"] + mt.ydot) / gl["K_y"] + mt.y
+        lat.x_y = r_y / gl["K_y_pid_i"] + gl["K_y_pid_d"] * mt.ydot
+
+
+class ConventionalAutopilot:
+    """The leader's autopilot: holds its initial altitude, the trim airspeed and its initial track.
+
+    Track: the straight line through the initial position along the initial heading (no
+    waypoints, L1608).
+    """
+
+    def __init__(self, gains, config: AutopilotConfig, trim, airframe, engine, dt, x0):
+        act = airframe.actuators
+        self.lon = LongitudinalAutopilot(gains, config.limits, trim, act.elevator, thrust_range(engine), dt)
+        self.lat = LateralAutopilot(gains, config.limits, trim, act.aileron, act.rudder, dt)
+        self.trim = trim
+        self.D_ref = float(x0[11])
+        self.track = float(x0[8])
+        self.source = (float(x0[9]), float(x0[10]))
+
+    def measure(self, s):
+        """Longitudinal and lateral measurements from an AircraftState."""
+        c, sn = math.cos(self.track), math.sin(self.track)
+        y = -sn * (s.north_m - self.source[0]) + c * (s.east_m - self.source[1])
+        ydot = s.airspeed_m_s * math.sin(s.psi_rad - self.track)
+        ml = LongMeasurement(s.down_m, s.down_rate_m_s, s.down_accel_m_s2, s.airspeed_m_s, s.alpha_rad, s.q_rad_s,
+                             s.elevator_rad)
+        mt = LatMeasurement(y, ydot, s.beta_rad, s.p_rad_s, s.r_rad_s, s.phi_rad, s.aileron_rad, s.rudder_rad)
+        return ml, mt
+
+    def step(self, s) -> Commands:
+        """Commands for AircraftState ``s``."""
+        ml, mt = self.measure(s)
+        de, T, _ = self.lon.step(ml, self.D_ref, self.trim.airspeed)
+        da, dr, _, _ = self.lat.step(mt, 0.0)
+        return Commands(de, da, dr, T, 0.0)

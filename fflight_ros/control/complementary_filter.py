@@ -1,0 +1,81 @@
+"""Complementary-filter control-authority distribution (thesis §6.2; controllers digest §8.3).
+
+Stage 1 splits the aileron demand: the high-pass part stays on the aileron, the low-pass
+part (tau_1) is geared by 1/K_ar onto the rudder, where the induced sideslip carries the
+wake's rolling moment through C_l_beta; the rudder share is limited so the sideslip
+stays below its limit, and what is clipped returns to the aileron. Stage 2 (optional)
+splits that rudder share again: the mid band stays on the rudder, the low-pass part
+(tau_2) is geared by K_rt onto differential thrust, limited to a fraction of the thrust
+command, the clipped part returning to the rudder. Each pair is exactly complementary
+(high-pass = input - low-pass).
+"""
+from __future__ import annotations
+
+import math
+
+from ..models.aircraft import Commands
+from .blocks import LowPass, clamp
+
+__all__ = ["MODES", "rudder_gearing", "thrust_gearing", "ComplementaryFilter"]
+
+MODES = ("off", "rudder", "rudder_thrust")
+
+
+def rudder_gearing(aero) -> float:
+    """K_ar of Eq. 6.5: degrees of aileron one degree of rudder replaces ((C_n_dr / C_n_b) C_l_b + C_l_dr) / C_l_da."""
+    return ((aero.Cn_delta_r / aero.Cn_beta) * aero.Cl_beta + aero.Cl_delta_r) / aero.Cl_delta_a
+
+
+def thrust_gearing(trim_three, trim_four) -> float:
+    """K_rt [N/rad]: delta_T of Table 4.1 Cond. Four over delta_R of Cond. Three (L2061)."""
+    return trim_four.delta_T / trim_three.delta_r
+
+
+class ComplementaryFilter:
+    """Actuator command from the raw demand.
+
+    Parameters
+    ----------
+    settings : FilterSettings; mode : 'off' | 'rudder' | 'rudder_thrust'
+    diff_thrust_limit_fraction : |delta_T| <= this x the thrust command (0.25 manoeuvres, 0.10 turbulence)
+    K_ar : rudder gearing [-]; K_rt : thrust gearing [N/rad]
+    sideslip_per_rudder : steady sideslip per added rudder in the closed DPDR loop [rad/rad] (gains G0_dpdr);
+        the rudder share is limited so that it induces at most the sideslip limit (gap G8)
+    dt : tick [s]
+    """
+
+    def __init__(self, settings, mode: str, diff_thrust_limit_fraction: float, K_ar: float, K_rt: float,
+                 sideslip_per_rudder: float, dt: float):
+        if mode not in MODES:
+            raise ValueError(f"complementary filter mode '{mode}' unknown")
+        self.mode = mode
+        self.s_ar = settings.rudder_gearing_sign
+        self.K_ar = abs(K_ar)
+        self.K_rt = K_rt
+        self.k_T = diff_thrust_limit_fraction
+        self.r1_max = math.radians(settings.sideslip_limit_deg) / sideslip_per_rudder
+        self.lp1 = LowPass(settings.aileron_to_rudder_time_constant_s, dt)
+        self.lp2 = LowPass(settings.rudder_to_thrust_time_constant_s, dt)
+        self.rudder_share = 0.0      # r1, for the status
+        self.saturated = False
+
+    def step(self, d: Commands) -> Commands:
+        """One tick: redistribute the aileron demand of ``d`` (its delta_T is ignored)."""
+        if self.mode == "off":
+            return d
+        x1 = self.lp1.step(d.delta_a)
+        a_hp = d.delta_a - x1
+        r1_raw = self.s_ar * x1 / self.K_ar
+        r1, sat1 = clamp(r1_raw, -self.r1_max, self.r1_max)
+        delta_a = a_hp + self.s_ar * self.K_ar * (r1_raw - r1)
+        self.rudder_share = r1
+        if self.mode == "rudder":
+            self.saturated = sat1
+            return Commands(d.delta_e, delta_a, d.delta_r + r1, d.T_h, 0.0)
+        x2 = self.lp2.step(r1)
+        r_hp = r1 - x2
+        t_raw = self.K_rt * x2
+        lim = self.k_T * d.T_h
+        dT, sat2 = clamp(t_raw, -lim, lim)
+        self.saturated = sat1 or sat2
+        return Commands(d.delta_e, delta_a, d.delta_r + r_hp + (t_raw - dT) / self.K_rt, d.T_h, dT)

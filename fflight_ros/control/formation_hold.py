@@ -1,0 +1,74 @@
+"""Formation-hold: the conventional loops remapped to the separations (thesis §6.1).
+
+xi through auto-thrust (a P loop on xi makes the airspeed command, L1799), zeta through
+the altitude loops (z -> zeta b, L1844), eta through the cross-track loops and their
+PID (y -> eta b, L1887). The separation commands pass rate limiters outside the loops
+(1 m/s, L1864, L1933). The follower uses its own states and only what the air-to-air
+link carries of the leader: N, E, D, heading, sideslip and vertical rate (the last so
+that the vertical loop's derivative is the relative one, matching z = zeta b).
+"""
+from __future__ import annotations
+
+import math
+
+from ..models.aircraft import Commands
+from ..models.separation import separation
+from .autopilot import AutopilotConfig, initialize_bumpless, thrust_range
+from .blocks import RateLimiter
+from .lateral import LateralAutopilot, LatMeasurement
+from .longitudinal import LongitudinalAutopilot, LongMeasurement
+
+__all__ = ["FormationHold"]
+
+
+class FormationHold:
+    """Raw surface and thrust demand of the follower for a separation command (xi_c, eta_c, zeta_c) [b].
+
+    Parameters
+    ----------
+    gains : dict; config : AutopilotConfig; trim : TrimResult the gains refer to (isolated cruise)
+    airframe, engine : parameters; span : b [m]; dt : tick [s]
+    initial : SeparationPoint at the start [b] (the rate limiters start there)
+    """
+
+    def __init__(self, gains, config: AutopilotConfig, trim, airframe, engine, span, dt, initial):
+        act = airframe.actuators
+        self.lon = LongitudinalAutopilot(gains, config.limits, trim, act.elevator, thrust_range(engine), dt)
+        self.lat = LateralAutopilot(gains, config.limits, trim, act.aileron, act.rudder, dt)
+        f = config.formation
+        self.course = f.cross_track_rate_from == "course"
+        self.b = span
+        self.K_xi = gains["K_xi"]
+        self.trim = trim
+        self.rl_xi = RateLimiter(f.xi_command_rate_m_s, dt, initial.xi_b * span)
+        self.rl_eta = RateLimiter(f.eta_command_rate_m_s, dt, initial.eta_b * span)
+        self.rl_zeta = RateLimiter(f.zeta_command_rate_m_s, dt, initial.zeta_b * span)
+
+    def measure(self, own, leader):
+        """(separation, longitudinal and lateral measurements) from the follower's and the linked leader's states."""
+        track = leader.psi_rad + leader.beta_rad
+        sep = separation((leader.north_m, leader.east_m, leader.down_m), track,
+                         (own.north_m, own.east_m, own.down_m), self.b)
+        heading = own.psi_rad + (own.beta_rad if self.course else 0.0)
+        ml = LongMeasurement(sep.zeta * self.b, own.down_rate_m_s - leader.down_rate_m_s, own.down_accel_m_s2,
+                             own.airspeed_m_s, own.alpha_rad, own.q_rad_s, own.elevator_rad)
+        mt = LatMeasurement(sep.eta * self.b, own.airspeed_m_s * math.sin(heading - track), own.beta_rad,
+                            own.p_rad_s, own.r_rad_s, own.phi_rad, own.aileron_rad, own.rudder_rad)
+        return sep, ml, mt
+
+    def initialize(self, own, leader, trim) -> None:
+        """Start the integrators at the follower's trim (bumpless)."""
+        _, ml, mt = self.measure(own, leader)
+        initialize_bumpless(self.lon, self.lat, ml, mt, trim)
+
+    def step(self, own, leader, command) -> Commands:
+        """Demand for this tick; ``command`` has xi_b, eta_b, zeta_b."""
+        sep, ml, mt = self.measure(own, leader)
+        xi_c = self.rl_xi.step(command.xi_b * self.b)
+        eta_c = self.rl_eta.step(command.eta_b * self.b)
+        zeta_c = self.rl_zeta.step(command.zeta_b * self.b)
+        # follower too far behind (xi > xi_c) -> fly faster
+        airspeed_c = self.trim.airspeed + self.K_xi * (sep.xi * self.b - xi_c)
+        de, T, _ = self.lon.step(ml, zeta_c, airspeed_c)
+        da, dr, _, _ = self.lat.step(mt, eta_c)
+        return Commands(de, da, dr, T, 0.0)

@@ -1,0 +1,75 @@
+"""Lateral autopilot: DPDR law and cross-track control with its PID (thesis §5.2, §6.1.3).
+
+The DPDR law (Eqs. 5.21-5.25) is full-state LQR feedback on (beta, p, r, phi) with a
+2x2 input mixing of the roll and sideslip commands. The cross-track loops (Eq. 5.31)
+are two cascaded P loops, y -> y-dot command -> bank command (saturated); in
+formation a PID around them removes the wake side force's steady error (L1887),
+reconstructed like the altitude PID (controllers digest §7.4). y is positive to
+starboard of the track.
+"""
+from __future__ import annotations
+
+import math
+from typing import NamedTuple
+
+import numpy as np
+
+from .blocks import clamp
+
+__all__ = ["LatMeasurement", "LateralAutopilot"]
+
+
+class LatMeasurement(NamedTuple):
+    """y [m] starboard of the track, ydot [m/s], beta [rad], p, r [rad/s], phi [rad];
+    aileron, rudder: actual positions [rad] (for anti-windup)."""
+
+    y: float
+    ydot: float
+    beta: float
+    p: float
+    r: float
+    phi: float
+    aileron: float
+    rudder: float
+
+
+class LateralAutopilot:
+    """Aileron and rudder commands from a cross-track command (and an optional sideslip command).
+
+    Parameters
+    ----------
+    gains : dict (config/gains.yaml); limits : autopilot limits (bank command)
+    trim : TrimResult; aileron, rudder : ActuatorLimits; dt : tick [s]; pid : cross-track PID on
+    """
+
+    def __init__(self, gains: dict, limits, trim, aileron, rudder, dt: float, pid: bool = True):
+        self.g = gains
+        self.K = np.asarray(gains["K_dpdr"], dtype=float)
+        self.M = np.asarray(gains["M_dpdr"], dtype=float)
+        self.dt = dt
+        self.pid = pid
+        self.phi_max = math.radians(limits.roll_command_max_deg)
+        self.da_lim = (math.radians(aileron.min_deg), math.radians(aileron.max_deg))
+        self.dr_lim = (math.radians(rudder.min_deg), math.radians(rudder.max_deg))
+        self.trim = trim
+        self.x_y = 0.0
+
+    def step(self, m: LatMeasurement, y_c: float, beta_c: float = 0.0):
+        """One tick: returns (delta_a command, delta_r command [rad], phi command [rad], any limit active)."""
+        g, K, M = self.g, self.K, self.M
+        e_y = y_c - m.y
+        r_y = g["K_y_pid_i"] * (self.x_y + g["K_y_pid_p"] * e_y - g["K_y_pid_d"] * m.ydot) if self.pid else y_c
+        ydot_c = g["K_y"] * (r_y - m.y)
+        phi_c, sat_phi = clamp(g["K_ydot"] * (ydot_c - m.ydot), -self.phi_max, self.phi_max)
+        x = (m.beta - self.trim.beta, m.p, m.r, m.phi - self.trim.phi)
+        da = self.trim.delta_a + M[0, 0] * phi_c + M[0, 1] * beta_c - (
+            K[0, 0] * x[0] + K[0, 1] * x[1] + K[0, 2] * x[2] + K[0, 3] * x[3])
+        dr = self.trim.delta_r + M[1, 0] * phi_c + M[1, 1] * beta_c - (
+            K[1, 0] * x[0] + K[1, 1] * x[1] + K[1, 2] * x[2] + K[1, 3] * x[3])
+        # anti-windup on the surfaces' actual positions: the raw demand may exceed a limit that the
+        # complementary filter then relieves, which is not a saturation of this loop (digest §4)
+        sat_a = not (self.da_lim[0] < m.aileron < self.da_lim[1])
+        sat_r = not (self.dr_lim[0] < m.rudder < self.dr_lim[1])
+        if self.pid and not (sat_phi or sat_a or sat_r):
+            self.x_y += self.dt * e_y
+        return da, dr, phi_c, sat_phi or sat_a or sat_r

@@ -1,0 +1,107 @@
+"""MCAP recording in the rosbag2 layout (profile ros2, ros2msg schemas, cdr, rosbag2 metadata record).
+
+The in-process runner and the distributed recorder write the same files: one schema
+per message type (the .msg text with its nested types), one channel per topic with
+its offered QoS in the channel metadata, messages stamped with sim time, and at the
+end the ``rosbag2`` metadata record with the per-topic counts.
+"""
+from __future__ import annotations
+
+import os
+from pathlib import Path
+
+import yaml
+from mcap.writer import CompressionType, Writer
+
+from ..config import FflightError
+from .messages import message_type, schema_text
+
+__all__ = ["QOS_RELIABLE_KEEP_LAST", "McapRecorder"]
+
+#: offered QoS written for every topic: reliable, volatile, keep last 10 (rosbag2's YAML form)
+QOS_RELIABLE_KEEP_LAST = (
+    "- history: 1\n  depth: 10\n  reliability: 1\n  durability: 2\n"
+    "  deadline:\n    sec: 9223372036\n    nsec: 854775807\n"
+    "  lifespan:\n    sec: 9223372036\n    nsec: 854775807\n"
+    "  liveliness: 1\n  liveliness_lease_duration:\n    sec: 9223372036\n    nsec: 854775807\n"
+    "  avoid_ros_namespace_conventions: false\n"
+)
+
+
+class McapRecorder:
+    """Write topics of fflight_msgs types to an MCAP file.
+
+    ``add_topic(topic, type_name)`` before the first message; ``write(topic, t_ns, data)``
+    with CDR bytes; ``close()`` writes the rosbag2 metadata and the summary.
+    """
+
+    def __init__(self, path: str | os.PathLike, chunk_size: int = 1 << 20):
+        self.path = Path(path)
+        if not self.path.parent.is_dir():
+            raise FflightError(f"{self.path.parent}: no such folder for the recording")
+        try:
+            self._file = open(self.path, "wb")
+        except OSError as exc:
+            raise FflightError(f"{self.path}: cannot write ({exc.strerror})") from None
+        self._writer = Writer(self._file, chunk_size=chunk_size, compression=CompressionType.ZSTD)
+        self._writer.start(profile="ros2", library="fflight_ros")
+        self._schemas: dict[str, int] = {}
+        self._channels: dict[str, int] = {}
+        self._types: dict[str, str] = {}
+        self._counts: dict[str, int] = {}
+        self._first = None
+        self._last = 0
+        self._seq = 0
+
+    def add_topic(self, topic: str, type_name: str, qos: str = QOS_RELIABLE_KEEP_LAST) -> None:
+        """Register ``topic`` carrying ``fflight_msgs/msg/<type_name>``."""
+        full = message_type(type_name).full_name
+        if full not in self._schemas:
+            self._schemas[full] = self._writer.register_schema(full, "ros2msg", schema_text(type_name).encode())
+        self._channels[topic] = self._writer.register_channel(
+            topic, "cdr", self._schemas[full], {"offered_qos_profiles": qos})
+        self._types[topic] = full
+        self._counts[topic] = 0
+
+    def write(self, topic: str, t_ns: int, data: bytes) -> None:
+        """One message, log and publish time ``t_ns`` (sim time) [ns]."""
+        self._seq += 1
+        self._writer.add_message(self._channels[topic], t_ns, data, t_ns, self._seq)
+        self._counts[topic] += 1
+        if self._first is None:
+            self._first = t_ns
+        self._last = t_ns
+
+    @property
+    def counts(self) -> dict:
+        return dict(self._counts)
+
+    def close(self) -> None:
+        """Finish the file: rosbag2 metadata record, summary, footer."""
+        if self._file.closed:
+            return
+        first = self._first or 0
+        info = {"rosbag2_bagfile_information": {
+            "version": 9, "storage_identifier": "mcap",
+            "duration": {"nanoseconds": self._last - first},
+            "starting_time": {"nanoseconds_since_epoch": first},
+            "message_count": sum(self._counts.values()),
+            "topics_with_message_count": [
+                {"topic_metadata": {"name": t, "type": self._types[t], "serialization_format": "cdr",
+                                    "offered_qos_profiles": QOS_RELIABLE_KEEP_LAST, "type_description_hash": ""},
+                 "message_count": n} for t, n in self._counts.items()],
+            "compression_format": "", "compression_mode": "",
+            "relative_file_paths": [self.path.name],
+            "files": [{"path": self.path.name, "starting_time": {"nanoseconds_since_epoch": first},
+                       "duration": {"nanoseconds": self._last - first},
+                       "message_count": sum(self._counts.values())}],
+            "custom_data": {}, "ros_distro": "kilted"}}
+        self._writer.add_metadata("rosbag2", {"serialized_metadata": yaml.safe_dump(info, sort_keys=False)})
+        self._writer.finish()
+        self._file.close()
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, *exc):
+        self.close()

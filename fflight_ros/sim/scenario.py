@@ -1,0 +1,78 @@
+"""Scenarios: what one run does (config/scenarios/*.yaml)."""
+from __future__ import annotations
+
+import dataclasses
+from dataclasses import dataclass, field
+from pathlib import Path
+
+from ..config import ConfigError, FflightError, build, config_dir, field_range, read_yaml
+
+__all__ = ["SeparationPoint", "FilterChoice", "Scenario", "load_scenario", "scenario_names"]
+
+
+@dataclass(frozen=True)
+class SeparationPoint:
+    """A separation [b] (xi behind +, eta starboard +, zeta below +), from ``time_s`` on for a command."""
+
+    xi_b: float = field(metadata=field_range(1.0, 100.0))
+    eta_b: float = field(metadata=field_range(-20.0, 20.0))
+    zeta_b: float = field(metadata=field_range(-20.0, 20.0))
+    time_s: float = field(default=0.0, metadata=field_range(0.0))
+
+
+@dataclass(frozen=True)
+class FilterChoice:
+    """Which complementary-filter stages run, and the differential-thrust limit (fraction of thrust)."""
+
+    mode: str = field(metadata={"choices": ("off", "rudder", "rudder_thrust")})
+    diff_thrust_limit_fraction: float = field(default=0.25, metadata=field_range(0.0, 1.0))
+
+
+@dataclass(frozen=True)
+class Scenario:
+    """One run: duration, seed, turbulence, initial separation, commands over time, filter stages."""
+
+    description: str
+    duration_s: float = field(metadata=field_range(0.0, 86400.0, lo_open=True))
+    seed: int = field(metadata=field_range(0, 2 ** 63 - 1))
+    turbulence: str = field(metadata={"choices": ("none", "light", "moderate", "severe")})
+    initial: SeparationPoint
+    commands: tuple = ()
+    complementary_filter: FilterChoice = FilterChoice("off")
+    name: str = ""
+
+    def command_at(self, t: float) -> SeparationPoint:
+        """The separation command in force at time t [s] (the initial separation before the first)."""
+        current = self.initial
+        for c in self.commands:
+            if c.time_s <= t + 1e-9:
+                current = c
+        return current
+
+
+def scenario_names(directory: Path | None = None) -> list[str]:
+    """Names of the scenarios under config/scenarios/."""
+    d = (directory or config_dir()) / "scenarios"
+    return sorted(p.stem for p in d.glob("*.yaml"))
+
+
+def load_scenario(name_or_path: str, directory: Path | None = None) -> Scenario:
+    """A scenario by name (config/scenarios/NAME.yaml) or path; errors name the file and key."""
+    path = Path(name_or_path)
+    if path.suffix not in (".yaml", ".yml"):
+        path = (directory or config_dir()) / "scenarios" / f"{name_or_path}.yaml"
+        if not path.is_file():
+            names = ", ".join(scenario_names(directory)) or "none"
+            raise FflightError(f"scenario '{name_or_path}' not found (available: {names})")
+    data = read_yaml(path)
+    where = str(path)
+    commands = data.pop("commands", [])
+    if not isinstance(commands, list):
+        raise ConfigError(f"{where}: 'commands' must be a list of separations with time_s")
+    if "name" in data:
+        raise ConfigError(f"{where}: unknown key 'name'")
+    scen = build(Scenario, data, where)
+    cmds = tuple(build(SeparationPoint, c, f"{where}: commands[{i}]") for i, c in enumerate(commands))
+    if [c.time_s for c in cmds] != sorted(c.time_s for c in cmds):
+        raise ConfigError(f"{where}: commands must be in time order")
+    return dataclasses.replace(scen, commands=cmds, name=path.stem)
