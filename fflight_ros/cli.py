@@ -171,6 +171,61 @@ def cmd_design(args) -> int:
     return 0
 
 
+def _bag_path(args, scenario_name: str) -> Path:
+    if args.bag is not None:
+        return Path(args.bag)
+    import time as _time
+
+    from .config import config_dir
+    bags = config_dir().parent / "bags"
+    bags.mkdir(exist_ok=True)
+    return bags / f"{scenario_name}-{_time.strftime('%Y%m%d-%H%M%S')}.mcap"
+
+
+def cmd_run(args) -> int:
+    """`fflight run SCENARIO --in-process`: run a scenario, record every topic to MCAP, print the report."""
+    import dataclasses
+
+    from .sim.recorder import McapRecorder
+    from .sim.report import summarize
+    from .sim.runner import run
+    from .sim.scenario import load_scenario
+    if not args.in_process:
+        raise FflightError("only --in-process runs exist so far (the distributed launch is `fflight launch`)")
+    m = _models(args)
+    scen = load_scenario(args.scenario, m.dir)
+    if args.seed is not None:
+        if args.seed < 0:
+            raise FflightError(f"--seed must be >= 0, found {args.seed}")
+        scen = dataclasses.replace(scen, seed=args.seed)
+    if args.duration is not None:
+        scen = dataclasses.replace(scen, duration_s=args.duration)
+    path = _bag_path(args, scen.name)
+    rec = McapRecorder(path)
+    try:
+        stats = run(m, scen, rec, progress=not args.quiet)
+    finally:
+        rec.close()
+    print(f"recorded {path} ({stats['ticks']} ticks, {stats['sim_s']:.0f} s simulated, "
+          f"real-time factor {stats['real_time_factor']:.0f}x)")
+    _print(summarize(path), args.json, "{:>28s}  {:.4f}")
+    return 0
+
+
+def cmd_report(args) -> int:
+    """`fflight report RUN`: summary of a recording (and its plots)."""
+    from .sim.report import plot_run, summarize
+    t_to = math.inf if args.to is None else args.to
+    if args.from_ < 0 or t_to <= args.from_:
+        raise FflightError(f"--from {args.from_:g} --to {t_to:g}: empty window")
+    rep = summarize(args.run, args.from_, t_to)
+    _print(rep, args.json, "{:>28s}  {:.4f}")
+    if args.plots is not None:
+        for f in plot_run(args.run, args.plots, args.from_, t_to):
+            print(f"wrote {f}", file=sys.stderr)
+    return 0
+
+
 def cmd_bench(args) -> int:
     """`fflight bench`: real-time factor of the two aircraft models."""
     from .sim.bench import bench_physics
@@ -245,6 +300,24 @@ def build_parser() -> argparse.ArgumentParser:
     d = sub.add_parser("design", help="derive the controller gains from the specs (config/design.yaml)")
     d.add_argument("--out", type=Path, default=None, help="gains file (default: config/gains.yaml)")
     d.set_defaults(func=cmd_design)
+
+    r = sub.add_parser("run", help="run a scenario (config/scenarios/NAME.yaml or a path) and record it")
+    r.add_argument("scenario")
+    r.add_argument("--in-process", action="store_true", help="all components in this process")
+    r.add_argument("--duration", type=_positive, help="simulated seconds (default: the scenario's)")
+    r.add_argument("--seed", type=int, help="turbulence seed (default: the scenario's)")
+    r.add_argument("--bag", type=Path, help="MCAP file to write (default: bags/<scenario>-<time>.mcap)")
+    r.add_argument("--json", action="store_true")
+    r.add_argument("--quiet", action="store_true", help="no progress bar")
+    r.set_defaults(func=cmd_run)
+
+    rp = sub.add_parser("report", help="summarise a recorded run")
+    rp.add_argument("run", type=Path)
+    rp.add_argument("--from", dest="from_", type=_finite, default=0.0, help="window start [s]")
+    rp.add_argument("--to", type=_finite, default=None, help="window end [s]")
+    rp.add_argument("--json", action="store_true")
+    rp.add_argument("--plots", type=Path, help="folder for the PNG figures")
+    rp.set_defaults(func=cmd_report)
 
     b = sub.add_parser("bench", help="benchmark: simulated seconds per wall second of both aircraft")
     b.add_argument("--duration", type=_positive, default=120.0, help="simulated seconds")

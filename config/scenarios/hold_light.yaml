@@ -1,6 +1,7 @@
-description: "Fig. 6.29 (L2158-L2162): 15 minutes at (1, 0), xi 10, light turbulence, rudder and differential-thrust filters (delta_T <= 10 %)"
+description: "Fig. 6.29 (L2158-L2162): 15 minutes at (1, 0), xi 10, light turbulence, rudder and differential-thrust filters (delta_T <= 25 %, as the 26 % of L2072); recorded after 10 minutes of settling"
 duration_s: 900.0
+warmup_s: 600.0
 seed: 1
 turbulence: light
 initial: {xi_b: 10.0, eta_b: 1.0, zeta_b: 0.0}
-complementary_filter: {mode: rudder_thrust, diff_thrust_limit_fraction: 0.10}
+complementary_filter: {mode: rudder_thrust, diff_thrust_limit_fraction: 0.25}

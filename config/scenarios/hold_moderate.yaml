@@ -1,5 +1,6 @@
-description: "15 minutes at (1, 0), xi 10, moderate turbulence (Table 6.1, L2091-L2114), rudder and differential-thrust filters (delta_T <= 10 %)"
+description: "Table 6.1 (L2091-L2114): 15 minutes at (1, 0), xi 10, moderate turbulence, rudder and differential-thrust filters (delta_T <= 10 %, L2141); recorded after 10 minutes of settling"
 duration_s: 900.0
+warmup_s: 600.0
 seed: 1
 turbulence: moderate
 initial: {xi_b: 10.0, eta_b: 1.0, zeta_b: 0.0}

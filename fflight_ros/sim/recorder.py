@@ -72,6 +72,10 @@ class McapRecorder:
             self._first = t_ns
         self._last = t_ns
 
+    def add_metadata(self, name: str, data: dict) -> None:
+        """A metadata record (string values), e.g. the run's scenario, seed and span."""
+        self._writer.add_metadata(name, {k: str(v) for k, v in data.items()})
+
     @property
     def counts(self) -> dict:
         return dict(self._counts)

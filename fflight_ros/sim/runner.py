@@ -172,15 +172,20 @@ def run(models, scenario, recorder=None, duration_s: float | None = None, progre
     f = Formation(models, scenario)
     duration = scenario.duration_s if duration_s is None else duration_s
     n = int(round(duration / f.dt))
+    warmup = int(round(scenario.warmup_s / f.dt))
     if recorder is not None:
         for topic, type_name in TOPICS.items():
             recorder.add_topic(topic, type_name)
+        recorder.add_metadata("fflight", {"scenario": scenario.name, "seed": scenario.seed,
+                                          "turbulence": scenario.turbulence, "span_m": models.span,
+                                          "exchange_rate_hz": models.integration.exchange_rate_hz,
+                                          "mode": "in-process"})
     t0 = time.perf_counter()
-    bar = tqdm(total=n, unit="tick", disable=not progress, mininterval=0.5, desc=scenario.name or "run")
+    bar = tqdm(total=n + warmup, unit="tick", disable=not progress, mininterval=0.5, desc=scenario.name or "run")
     every = max(1, int(round(1.0 / f.dt)))
-    for i in range(n):
+    for i in range(n + warmup):
         out = f.tick()
-        if recorder is not None:
+        if recorder is not None and i >= warmup:
             ns, msgs = _messages(out, f.dt_ns, out.follower.lift_coefficient)
             for topic, data in msgs:
                 recorder.write(topic, ns, data)
@@ -192,4 +197,5 @@ def run(models, scenario, recorder=None, duration_s: float | None = None, progre
             raise FflightError(f"follower state diverged at t = {i * f.dt:.2f} s")
     bar.close()
     wall = time.perf_counter() - t0
-    return {"ticks": n, "sim_s": n * f.dt, "wall_s": wall, "real_time_factor": n * f.dt / wall}
+    sim = (n + warmup) * f.dt
+    return {"ticks": n, "sim_s": sim, "wall_s": wall, "real_time_factor": sim / wall}

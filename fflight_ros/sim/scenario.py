@@ -30,7 +30,11 @@ class FilterChoice:
 
 @dataclass(frozen=True)
 class Scenario:
-    """One run: duration, seed, turbulence, initial separation, commands over time, filter stages."""
+    """One run: duration, seed, turbulence, initial separation, commands over time, filter stages.
+
+    ``warmup_s``: simulated first and not recorded, so a hold starts with the filters settled;
+    the recording's sim time starts there and lasts ``duration_s``.
+    """
 
     description: str
     duration_s: float = field(metadata=field_range(0.0, 86400.0, lo_open=True))
@@ -39,6 +43,7 @@ class Scenario:
     initial: SeparationPoint
     commands: tuple = ()
     complementary_filter: FilterChoice = FilterChoice("off")
+    warmup_s: float = field(default=0.0, metadata=field_range(0.0, 86400.0))
     name: str = ""
 
     def command_at(self, t: float) -> SeparationPoint:

@@ -1,0 +1,173 @@
+"""Summaries and plots of a recorded run (any MCAP of fflight_msgs topics, in-process or distributed)."""
+from __future__ import annotations
+
+import math
+from pathlib import Path
+
+import numpy as np
+
+from ..config import FflightError
+from .messages import PACKAGE, message_type
+
+__all__ = ["read_topics", "summarize", "plot_run"]
+
+_NEEDED = ("/leader/state", "/follower/state", "/follower/separation", "/follower/command")
+
+
+def read_topics(path, topics=None, t_from: float = 0.0, t_to: float = math.inf) -> dict:
+    """{topic: (times [s], {field: ndarray})} for the fflight_msgs topics of an MCAP file."""
+    from mcap.exceptions import McapError
+    from mcap.reader import make_reader
+
+    path = Path(path)
+    if not path.is_file():
+        raise FflightError(f"{path}: no such recording")
+    out: dict = {}
+    try:
+        with open(path, "rb") as fh:
+            reader = make_reader(fh)
+            rows: dict = {}
+            out["__metadata__"] = {m.name: dict(m.metadata) for m in reader.iter_metadata()}
+            for schema, channel, message in reader.iter_messages(topics=topics):
+                if schema is None or not schema.name.startswith(PACKAGE + "/msg/"):
+                    continue
+                t = message.log_time * 1e-9
+                if t < t_from - 1e-9 or t > t_to + 1e-9:
+                    continue
+                mt = message_type(schema.name.rsplit("/", 1)[1])
+                rows.setdefault(channel.topic, (mt, []))[1].append((t, mt.unpack(message.data)[3]))
+    except (McapError, ValueError, EOFError, OSError) as exc:
+        raise FflightError(f"{path}: not a readable MCAP recording ({exc.__class__.__name__}: {exc})") from None
+    for topic, (mt, items) in rows.items():
+        times = np.array([t for t, _ in items])
+        fields = {}
+        for i, (ftype, name) in enumerate(mt.fields):
+            if ftype != "string":
+                fields[name] = np.array([v[i] for _, v in items], dtype=float)
+        out[topic] = (times, fields)
+    return out
+
+
+def summarize(path, t_from: float = 0.0, t_to: float = math.inf) -> dict:
+    """The report of a run between t_from and t_to [s] (JSON keys: a contract)."""
+    data = read_topics(path, None, t_from, t_to)
+    missing = [t for t in _NEEDED if t not in data or len(data[t][0]) == 0]
+    if missing:
+        raise FflightError(f"{path}: no messages on {missing[0]} in the window")
+    tl, L = data["/leader/state"]
+    tf, F = data["/follower/state"]
+    _, S = data["/follower/separation"]
+    b = _span(data)
+    deg = np.degrees
+    sat = np.abs(F["aileron_rad"]) >= math.radians(20.0) - 1e-9
+    lt, ft = L["thrust_n"].mean() / 1e3, F["thrust_n"].mean() / 1e3
+    lf, ff = L["fuel_flow_kg_s"].mean(), F["fuel_flow_kg_s"].mean()
+    bank = float(np.max(np.abs(deg(F["phi_rad"]))))
+    rep = {
+        "duration_s": float(tf[-1] - tf[0]) if len(tf) > 1 else 0.0,
+        "leader_thrust_mean_kN": float(lt),
+        "follower_thrust_mean_kN": float(ft),
+        "thrust_saving_pct": float(100.0 * (1.0 - ft / lt)),
+        "leader_fuel_mean_kg_s": float(lf),
+        "follower_fuel_mean_kg_s": float(ff),
+        "fuel_saving_pct": float(100.0 * (1.0 - ff / lf)),
+        "xi_mean_b": float(S["xi_b"].mean()), "eta_mean_b": float(S["eta_b"].mean()),
+        "zeta_mean_b": float(S["zeta_b"].mean()),
+        "xi_std_b": float(S["xi_b"].std()), "eta_std_b": float(S["eta_b"].std()),
+        "zeta_std_b": float(S["zeta_b"].std()),
+        "eta_min_b": float(S["eta_b"].min()),
+        "aileron_mean_deg": float(deg(F["aileron_rad"]).mean()), "aileron_std_deg": float(deg(F["aileron_rad"]).std()),
+        "rudder_mean_deg": float(deg(F["rudder_rad"]).mean()), "rudder_std_deg": float(deg(F["rudder_rad"]).std()),
+        "elevator_std_deg": float(deg(F["elevator_rad"]).std()),
+        "beta_max_deg": float(np.max(np.abs(deg(F["beta_rad"])))),
+        "beta_mean_deg": float(deg(F["beta_rad"]).mean()),
+        "phi_mean_deg": float(deg(F["phi_rad"]).mean()),
+        "diff_thrust_mean_kN": float(F["diff_thrust_n"].mean() / 1e3),
+        "diff_thrust_std_kN": float(F["diff_thrust_n"].std() / 1e3),
+        "follower_thrust_std_kN": float(F["thrust_n"].std() / 1e3),
+        "aileron_saturated_pct": float(100.0 * sat.mean()),
+        "follower_max_bank_deg": bank,
+        "controlled": bool(bank < 30.0 and np.all(np.isfinite(F["down_m"]))),
+        # the leader flies the conventional autopilot in isolated flight (Table 5.2)
+        "leader_altitude_std_b": float(L["down_m"].std() / b),
+        "leader_airspeed_std_b_s": float(L["airspeed_m_s"].std() / b),
+        "leader_cross_track_std_b": float(L["east_m"].std() / b),
+        "leader_aileron_std_deg": float(deg(L["aileron_rad"]).std()),
+        "leader_rudder_std_deg": float(deg(L["rudder_rad"]).std()),
+        "leader_elevator_std_deg": float(deg(L["elevator_rad"]).std()),
+        "leader_thrust_std_kN": float(L["thrust_n"].std() / 1e3),
+    }
+    return rep
+
+
+def _span(data) -> float:
+    """The wingspan of the run, from the recording's 'fflight' metadata record."""
+    meta = data.get("__metadata__", {}).get("fflight", {})
+    try:
+        return float(meta["span_m"])
+    except (KeyError, ValueError):
+        raise FflightError("recording has no 'fflight' metadata with span_m") from None
+
+
+def plot_run(path, out_dir, t_from: float = 0.0, t_to: float = math.inf) -> list:
+    """PNG figures of a run like the thesis' Figs. 6.x: separations, attitude, surfaces, thrust."""
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    out_dir = Path(out_dir)
+    if not out_dir.is_dir():
+        raise FflightError(f"{out_dir}: no such folder for the plots")
+    data = read_topics(path, None, t_from, t_to)
+    ts, S = data["/follower/separation"]
+    tc, C = data.get("/follower/separation_command", (ts, {"xi_b": S["xi_b"], "eta_b": S["eta_b"],
+                                                              "zeta_b": S["zeta_b"]}))
+    tf, F = data["/follower/state"]
+    tl, L = data["/leader/state"]
+    deg = np.degrees
+    files = []
+
+    def save(fig, name):
+        p = out_dir / name
+        fig.savefig(p, dpi=100)
+        plt.close(fig)
+        files.append(str(p))
+
+    fig, ax = plt.subplots(3, 1, figsize=(10, 8), sharex=True, constrained_layout=True)
+    for a, key, label in zip(ax, ("xi_b", "eta_b", "zeta_b"), (r"$\xi$", r"$\eta$", r"$\zeta$ (below +)")):
+        a.plot(ts, S[key], label="separation")
+        a.plot(tc, C[key], "--", label="command")
+        a.set_ylabel(label + " [b]")
+        a.grid(True, lw=0.3)
+    ax[0].legend()
+    ax[-1].set_xlabel("time [s]")
+    save(fig, "separations.png")
+
+    fig, ax = plt.subplots(3, 1, figsize=(10, 8), sharex=True, constrained_layout=True)
+    for a, key, label in zip(ax, ("theta_rad", "phi_rad", "beta_rad"), ("pitch", "roll", "sideslip")):
+        a.plot(tf, deg(F[key]))
+        a.set_ylabel(label + " [deg]")
+        a.grid(True, lw=0.3)
+    ax[-1].set_xlabel("time [s]")
+    save(fig, "attitude.png")
+
+    fig, ax = plt.subplots(3, 1, figsize=(10, 8), sharex=True, constrained_layout=True)
+    for a, key, label in zip(ax, ("aileron_rad", "rudder_rad", "elevator_rad"), ("aileron", "rudder", "elevator")):
+        a.plot(tf, deg(F[key]))
+        a.set_ylabel(label + " [deg]")
+        a.grid(True, lw=0.3)
+    ax[-1].set_xlabel("time [s]")
+    save(fig, "surfaces.png")
+
+    fig, ax = plt.subplots(2, 1, figsize=(10, 6), sharex=True, constrained_layout=True)
+    ax[0].plot(tl, L["thrust_n"] / 1e3, label="leader")
+    ax[0].plot(tf, F["thrust_n"] / 1e3, label="follower")
+    ax[0].set_ylabel("thrust [kN]")
+    ax[0].legend()
+    ax[1].plot(tf, F["diff_thrust_n"] / 1e3)
+    ax[1].set_ylabel("differential thrust [kN]")
+    ax[1].set_xlabel("time [s]")
+    for a in ax:
+        a.grid(True, lw=0.3)
+    save(fig, "thrust.png")
+    return files
