@@ -207,9 +207,12 @@ def cmd_run(args) -> int:
     finally:
         rec.close()
     print(f"recorded {path} ({stats['ticks']} ticks, {stats['sim_s']:.0f} s simulated, "
-          f"real-time factor {stats['real_time_factor']:.0f}x)")
-    _print(summarize(path), args.json, "{:>28s}  {:.4f}")
-    return 0
+          f"real-time factor {stats['real_time_factor']:.0f}x)", file=sys.stderr if args.json else sys.stdout)
+    if stats["stopped"]:
+        print(f"fflight: run stopped: {stats['stopped']}", file=sys.stderr)
+    if stats["ticks"]:
+        _print(summarize(path), args.json, "{:>28s}  {:.4f}")
+    return 1 if stats["stopped"] else 0
 
 
 def cmd_report(args) -> int:

@@ -130,27 +130,32 @@ class MessageType:
         return st
 
     def unpack(self, data: bytes):
-        if len(data) < 16 or data[:2] != b"\x00\x01":
+        """(sec, nanosec, frame_id, values) from CDR bytes written by :meth:`pack` (or rclpy)."""
+        if len(data) < 16 or data[:2] != _CDR_LE:
             raise FflightError(f"{self.name}: not a little-endian CDR message")
-        body = memoryview(data)[4:]
-        sec, nanosec, n = struct.unpack_from("<iIi", body, 0)
-        off = 12
-        frame_id = bytes(body[off:off + n - 1]).decode()
-        off += n
-        values = []
-        for ftype, _ in self.fields:
+        # string lengths decide the layout: walk to each string's length word, then unpack at once
+        lengths = [struct.unpack_from("<I", data, 12)[0] - 1]
+        off = 12 + lengths[0] + 1
+        last = self._string_idx[-1] if self._string_idx else -1
+        for ftype, _ in self.fields[:last + 1]:
             if ftype == "string":
                 off += (-off) % 4
-                (n,) = struct.unpack_from("<I", body, off)
-                off += 4
-                values.append(bytes(body[off:off + n - 1]).decode())
-                off += n
+                n = struct.unpack_from("<I", data, 4 + off)[0]
+                lengths.append(n - 1)
+                off += 4 + n
             else:
-                code, size = _SCALARS[ftype]
-                off += (-off) % size
-                values.append(struct.unpack_from("<" + code, body, off)[0])
-                off += size
-        return sec, nanosec, frame_id, values
+                size = _SCALARS[ftype][1]
+                off += (-off) % size + size
+        items = self._layout(tuple(lengths)).unpack(data)
+        values, k = [], 5
+        for ftype, _ in self.fields:
+            if ftype == "string":
+                values.append(items[k + 1][:-1].decode())
+                k += 2
+            else:
+                values.append(items[k])
+                k += 1
+        return items[1], items[2], items[4][:-1].decode(), values
 
 
 @cache

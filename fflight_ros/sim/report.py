@@ -28,7 +28,8 @@ def read_topics(path, topics=None, t_from: float = 0.0, t_to: float = math.inf) 
             reader = make_reader(fh)
             rows: dict = {}
             out["__metadata__"] = {m.name: dict(m.metadata) for m in reader.iter_metadata()}
-            for schema, channel, message in reader.iter_messages(topics=topics):
+            # file order is tick order (every writer here appends in time): no re-sorting
+            for schema, channel, message in reader.iter_messages(topics=topics, log_time_order=False):
                 if schema is None or not schema.name.startswith(PACKAGE + "/msg/"):
                     continue
                 t = message.log_time * 1e-9
@@ -40,17 +41,15 @@ def read_topics(path, topics=None, t_from: float = 0.0, t_to: float = math.inf) 
         raise FflightError(f"{path}: not a readable MCAP recording ({exc.__class__.__name__}: {exc})") from None
     for topic, (mt, items) in rows.items():
         times = np.array([t for t, _ in items])
-        fields = {}
-        for i, (ftype, name) in enumerate(mt.fields):
-            if ftype != "string":
-                fields[name] = np.array([v[i] for _, v in items], dtype=float)
-        out[topic] = (times, fields)
+        numeric = [i for i, (ftype, _) in enumerate(mt.fields) if ftype != "string"]
+        table = np.array([[v[i] for i in numeric] for _, v in items], dtype=float).reshape(len(items), len(numeric))
+        out[topic] = (times, {mt.fields[i][1]: table[:, j] for j, i in enumerate(numeric)})
     return out
 
 
 def summarize(path, t_from: float = 0.0, t_to: float = math.inf) -> dict:
     """The report of a run between t_from and t_to [s] (JSON keys: a contract)."""
-    data = read_topics(path, None, t_from, t_to)
+    data = read_topics(path, list(_NEEDED), t_from, t_to)
     missing = [t for t in _NEEDED if t not in data or len(data[t][0]) == 0]
     if missing:
         raise FflightError(f"{path}: no messages on {missing[0]} in the window")
@@ -58,6 +57,7 @@ def summarize(path, t_from: float = 0.0, t_to: float = math.inf) -> dict:
     tf, F = data["/follower/state"]
     _, S = data["/follower/separation"]
     b = _span(data)
+    stopped = data.get("__metadata__", {}).get("fflight_outcome", {}).get("stopped", "")
     deg = np.degrees
     sat = np.abs(F["aileron_rad"]) >= math.radians(20.0) - 1e-9
     lt, ft = L["thrust_n"].mean() / 1e3, F["thrust_n"].mean() / 1e3
@@ -87,7 +87,8 @@ def summarize(path, t_from: float = 0.0, t_to: float = math.inf) -> dict:
         "follower_thrust_std_kN": float(F["thrust_n"].std() / 1e3),
         "aileron_saturated_pct": float(100.0 * sat.mean()),
         "follower_max_bank_deg": bank,
-        "controlled": bool(bank < 30.0 and np.all(np.isfinite(F["down_m"]))),
+        "controlled": bool(bank < 30.0 and not stopped),
+        "stopped": stopped,
         # the leader flies the conventional autopilot in isolated flight (Table 5.2)
         "leader_altitude_std_b": float(L["down_m"].std() / b),
         "leader_airspeed_std_b_s": float(L["airspeed_m_s"].std() / b),

@@ -26,7 +26,14 @@ from ..models.separation import effective, separation, time_separation
 from ..models.turbulence import FrozenField, Turbulence
 from .messages import message_type
 
-__all__ = ["TOPICS", "load_gains", "Formation", "run"]
+__all__ = ["TOPICS", "RunStopped", "load_gains", "Formation", "run"]
+
+#: bank angle [deg] beyond which a run counts as out of control and stops
+LOSS_OF_CONTROL_BANK_DEG = 60.0
+
+
+class RunStopped(FflightError):
+    """The simulated formation was lost (not bad input): the run stops, the recording is kept."""
 
 #: every recorded topic and its fflight_msgs type
 TOPICS = {
@@ -122,6 +129,7 @@ class Formation:
         link = s_l                                          # the air-to-air link (ideal for now)
         xl, xf = self.leader.x, self.follower.x
         sep = separation(xl[9:12], s_l.psi_rad + s_l.beta_rad, xf[9:12], b)
+        self._check(sep)
         t_star = time_separation(sep.xi, b, self.follower.air()[0])
         g_f = self.field.delayed(t_star)
         Vf = self.follower.air(g_f)[0]
@@ -137,6 +145,16 @@ class Formation:
         self.follower.step(cmd, g_f, wv)
         self.k += 1
         return out
+
+
+    def _check(self, sep) -> None:
+        t = self.k * self.dt
+        for name, ac in (("leader", self.leader), ("follower", self.follower)):
+            if abs(math.degrees(ac.x[6])) > LOSS_OF_CONTROL_BANK_DEG:
+                raise RunStopped(f"{name} lost control at t = {t:.1f} s (bank {math.degrees(ac.x[6]):.0f} deg)")
+        if sep.xi <= 1.0 or abs(sep.eta) > 50.0 or abs(sep.zeta) > 50.0:
+            raise RunStopped(f"follower lost the formation at t = {t:.1f} s "
+                             f"(xi {sep.xi:.2f}, eta {sep.eta:.2f}, zeta {sep.zeta:.2f} b)")
 
 
 def _messages(out: TickOutput, dt_ns: int, CL_follower: float):
@@ -183,8 +201,13 @@ def run(models, scenario, recorder=None, duration_s: float | None = None, progre
     t0 = time.perf_counter()
     bar = tqdm(total=n + warmup, unit="tick", disable=not progress, mininterval=0.5, desc=scenario.name or "run")
     every = max(1, int(round(1.0 / f.dt)))
+    stopped = ""
     for i in range(n + warmup):
-        out = f.tick()
+        try:
+            out = f.tick()
+        except (RunStopped, FloatingPointError) as exc:
+            stopped = str(exc) if isinstance(exc, RunStopped) else f"state diverged at t = {i * f.dt:.1f} s"
+            break
         if recorder is not None and i >= warmup:
             ns, msgs = _messages(out, f.dt_ns, out.follower.lift_coefficient)
             for topic, data in msgs:
@@ -193,9 +216,11 @@ def run(models, scenario, recorder=None, duration_s: float | None = None, progre
             wall = time.perf_counter() - t0
             bar.update(every)
             bar.set_postfix_str(f"sim {(i + 1) * f.dt:.0f} s, RTF {(i + 1) * f.dt / max(wall, 1e-9):.0f}x")
-        if not math.isfinite(out.follower.down_m):
-            raise FflightError(f"follower state diverged at t = {i * f.dt:.2f} s")
     bar.close()
     wall = time.perf_counter() - t0
-    sim = (n + warmup) * f.dt
-    return {"ticks": n, "sim_s": sim, "wall_s": wall, "real_time_factor": sim / wall}
+    done = f.k
+    if recorder is not None:
+        recorder.add_metadata("fflight_outcome", {"stopped": stopped, "ticks": max(0, done - warmup)})
+    sim = done * f.dt
+    return {"ticks": max(0, done - warmup), "sim_s": sim, "wall_s": wall,
+            "real_time_factor": sim / max(wall, 1e-9), "stopped": stopped}

@@ -1,0 +1,121 @@
+"""Closed-loop runs of the thesis' Chapter 6 scenarios, in-process and recorded (controllers digest §14).
+
+Each scenario is run once per module through `fflight run --in-process` and read back from its
+MCAP with `fflight report` logic, so the numbers checked are the recorded ones.
+"""
+import dataclasses
+import math
+
+import pytest
+
+from fflight_ros.sim.recorder import McapRecorder
+from fflight_ros.sim.report import read_topics, summarize
+from fflight_ros.sim.runner import TOPICS, run
+from fflight_ros.sim.scenario import load_scenario
+
+LEADER_TRIM_KN = 175.81  # Table 4.1 Cond. One (L969)
+
+
+def _run(models, tmp_path_factory, name, **changes):
+    scen = dataclasses.replace(load_scenario(name), **changes)
+    path = tmp_path_factory.mktemp(name) / f"{name}.mcap"
+    with McapRecorder(path) as rec:
+        stats = run(models, scen, rec, progress=False)
+    return path, stats
+
+
+@pytest.fixture(scope="module")
+def no_cf(models, tmp_path_factory):
+    return _run(models, tmp_path_factory, "maneuver_no_cf")
+
+
+@pytest.fixture(scope="module")
+def rudder_cf(models, tmp_path_factory):
+    return _run(models, tmp_path_factory, "maneuver_rudder_cf")
+
+
+@pytest.fixture(scope="module")
+def rudder_dt_cf(models, tmp_path_factory):
+    return _run(models, tmp_path_factory, "maneuver_rudder_dt_cf")
+
+
+@pytest.fixture(scope="module")
+def hold_light(models, tmp_path_factory):
+    return _run(models, tmp_path_factory, "hold_light")
+
+
+def test_recording_has_every_topic_every_tick(rudder_dt_cf):
+    path, stats = rudder_dt_cf
+    data = read_topics(path)
+    for topic in TOPICS:
+        assert len(data[topic][0]) == stats["ticks"], topic
+        assert data[topic][1]["tick"][-1] == stats["ticks"] - 1
+
+
+def test_no_filter_sits_on_the_aileron_limit(models, no_cf):
+    """L1951-L1962: the follower reaches (1, 0) with the aileron at ~20 deg and phi, beta ~0.5 deg.
+
+    The saving is that of the aileron-limited equilibrium (`fflight trim --eta 1 --fix
+    delta_a_deg=-20 --fix delta_T_kN=0`: 129.5 kN), not the beta = 0 trim's 51 kN, which needs
+    31.5 deg of aileron (docs/model-choices.md). On the limit the follower has no roll margin.
+    """
+    path, stats = no_cf
+    rep = summarize(path, 450.0, 650.0)
+    limited = models.follower_trim(1.0, 0.0, fixed={"delta_a_deg": -20.0, "delta_T_kN": 0.0})
+    assert abs(rep["eta_mean_b"] - 1.0) < 0.01 and abs(rep["zeta_mean_b"]) < 0.01
+    assert rep["aileron_mean_deg"] < -19.0                        # near saturation
+    assert abs(rep["follower_thrust_mean_kN"] - limited.T_h / 1e3) < 1.0
+    assert 0.4 < rep["beta_mean_deg"] < 0.8 and 0.4 < rep["phi_mean_deg"] < 0.9
+    assert abs(rep["rudder_mean_deg"]) < 3.0                      # "rudder application is minimal"
+
+
+def test_rudder_filter(rudder_cf):
+    """L2020-L2029: aileron trims near 0, sideslip capped at 1.5 deg, saving about 42 kN (23 %)."""
+    path, stats = rudder_cf
+    assert not stats["stopped"]
+    rep = summarize(path, 700.0, 900.0)
+    assert abs(rep["aileron_mean_deg"]) < 1.0
+    assert rep["beta_max_deg"] <= 1.6 and rep["beta_mean_deg"] > 1.4   # at the cap
+    assert abs(rep["thrust_saving_pct"] - 23.0) <= 3.0
+    assert abs(rep["eta_mean_b"] - 1.0) < 0.02
+
+
+def test_rudder_and_differential_thrust_filter(rudder_dt_cf):
+    """L2068-L2079: saving about 26 %, delta_T at its 25 % limit, sideslip below 1.5 deg, aileron ~0."""
+    path, stats = rudder_dt_cf
+    rep = summarize(path, 700.0, 900.0)
+    assert abs(rep["thrust_saving_pct"] - 26.0) <= 3.0
+    assert rep["diff_thrust_mean_kN"] == pytest.approx(0.25 * rep["follower_thrust_mean_kN"], rel=0.01)
+    assert rep["beta_max_deg"] < 1.5 and abs(rep["aileron_mean_deg"]) < 1.0
+
+
+def test_filters_relieve_the_aileron(no_cf, rudder_cf, rudder_dt_cf):
+    """The complementary filter moves the wake's roll trim off the aileron (rudder gearing sign -1)."""
+    a = [summarize(p, 600.0, 700.0)["aileron_mean_deg"] for p, _ in (no_cf, rudder_cf, rudder_dt_cf)]
+    assert a[0] < -19.0 and abs(a[1]) < 1.5 and abs(a[2]) < 1.5
+
+
+def test_hold_light_headline(hold_light):
+    """L2158-L2162: follower ~130 kN against the leader's 175.8 kN (26 % +/- 3), fuel 2.21 vs 2.91 (24 % +/- 3)."""
+    path, stats = hold_light
+    assert not stats["stopped"] and stats["ticks"] == 45000
+    rep = summarize(path)
+    assert rep["leader_thrust_mean_kN"] == pytest.approx(LEADER_TRIM_KN, abs=0.2)
+    assert abs(rep["thrust_saving_pct"] - 26.0) <= 3.0
+    assert abs(rep["fuel_saving_pct"] - 24.0) <= 3.0
+    assert rep["leader_fuel_mean_kg_s"] == pytest.approx(2.91, abs=0.01)
+    assert rep["beta_max_deg"] < 1.5 and rep["aileron_saturated_pct"] == 0.0
+    # Table 6.1 light, (1, 0): separation standard deviations below 0.01 b (L2110)
+    assert max(rep["eta_std_b"], rep["zeta_std_b"], rep["xi_std_b"]) < 0.01
+
+
+def test_same_seed_same_run(models, tmp_path_factory):
+    a, _ = _run(models, tmp_path_factory, "hold_light", warmup_s=0.0, duration_s=20.0)
+    b, _ = _run(models, tmp_path_factory, "hold_light", warmup_s=0.0, duration_s=20.0)
+    ra, rb = read_topics(a), read_topics(b)
+    for topic in TOPICS:
+        for key, values in ra[topic][1].items():
+            assert (values == rb[topic][1][key]).all(), (topic, key)
+    c, _ = _run(models, tmp_path_factory, "hold_light", warmup_s=0.0, duration_s=20.0, seed=2)
+    assert not (read_topics(c)["/follower/gust"][1]["w_m_s"] == ra["/follower/gust"][1]["w_m_s"]).all()
+    assert math.isfinite(summarize(a)["thrust_saving_pct"])
