@@ -10,5 +10,6 @@ test: setup
 	.venv/bin/python -m pytest -q tests
 bench: setup
 	.venv/bin/fflight bench --duration 120
+	.venv/bin/fflight bench --scenario hold_light --duration 300
 lint: setup
 	.venv/bin/ruff check fflight_ros tests

@@ -230,10 +230,14 @@ def cmd_report(args) -> int:
 
 
 def cmd_bench(args) -> int:
-    """`fflight bench`: real-time factor of the two aircraft models."""
-    from .sim.bench import bench_physics
+    """`fflight bench`: real-time factor of the two aircraft models, or of a whole scenario."""
+    from .sim.bench import bench_physics, bench_scenario
     m = _models(args)
-    result = bench_physics(m, args.duration, args.turbulence, seed=args.seed)
+    if args.scenario:
+        from .sim.scenario import load_scenario
+        result = bench_scenario(m, load_scenario(args.scenario, m.dir), args.duration)
+    else:
+        result = bench_physics(m, args.duration, args.turbulence, seed=args.seed)
     _print(result, args.json, "{:>24s}  {:.2f}")
     return 0
 
@@ -324,7 +328,8 @@ def build_parser() -> argparse.ArgumentParser:
 
     b = sub.add_parser("bench", help="benchmark: simulated seconds per wall second of both aircraft")
     b.add_argument("--duration", type=_positive, default=120.0, help="simulated seconds")
-    b.add_argument("--turbulence", default="light")
+    b.add_argument("--turbulence", default="light", help="aircraft-only bench: turbulence level")
+    b.add_argument("--scenario", help="bench a whole scenario in-process (all controllers), e.g. hold_light")
     b.add_argument("--seed", type=int, default=1)
     b.add_argument("--json", action="store_true")
     b.set_defaults(func=cmd_bench)

@@ -10,7 +10,7 @@ from ..models.aircraft import Aircraft, Commands
 from ..models.separation import effective, separation, time_separation
 from ..models.turbulence import FrozenField, Turbulence
 
-__all__ = ["bench_physics"]
+__all__ = ["bench_physics", "bench_scenario"]
 
 #: benchmark formation: far enough out that the open-loop follower stays near trim
 BENCH_SEPARATION_B = (10.0, 4.0, 1.0)
@@ -66,3 +66,28 @@ def bench_physics(models, duration_s: float, turbulence: str = "light", seed: in
         "final_zeta_b": final.zeta,
         "final_bank_deg": math.degrees(follower.x[6]),
     }
+
+
+def bench_scenario(models, scenario, duration_s: float) -> dict:
+    """Real-time factor of a whole scenario in-process (every component), without and with MCAP recording."""
+    import dataclasses
+    import os
+    import tempfile
+
+    from .recorder import McapRecorder
+    from .runner import run
+    scen = dataclasses.replace(scenario, warmup_s=0.0, duration_s=duration_s)
+    bare = run(models, scen, None, progress=False)
+    fd, path = tempfile.mkstemp(suffix=".mcap")
+    os.close(fd)
+    try:
+        with McapRecorder(path) as rec:
+            recorded = run(models, scen, rec, progress=False)
+        size = os.path.getsize(path)
+    finally:
+        os.unlink(path)
+    return {"sim_seconds": bare["sim_s"], "real_time_factor": bare["real_time_factor"],
+            "real_time_factor_recording": recorded["real_time_factor"],
+            "tick_us": 1e6 * bare["wall_s"] / max(bare["ticks"], 1),
+            "tick_us_recording": 1e6 * recorded["wall_s"] / max(recorded["ticks"], 1),
+            "recording_MB_per_sim_hour": size / 1e6 * 3600.0 / recorded["sim_s"]}
