@@ -119,3 +119,16 @@ def test_same_seed_same_run(models, tmp_path_factory):
     c, _ = _run(models, tmp_path_factory, "hold_light", warmup_s=0.0, duration_s=20.0, seed=2)
     assert not (read_topics(c)["/follower/gust"][1]["w_m_s"] == ra["/follower/gust"][1]["w_m_s"]).all()
     assert math.isfinite(summarize(a)["thrust_saving_pct"])
+
+
+def test_moderate_turbulence_filter_extends_control(models, tmp_path_factory):
+    """L2141: at (1, 0) in moderate turbulence the follower without the filter loses control.
+
+    Here it does within minutes; with the filter (delta_T <= 10 %) it holds several times longer
+    but, unlike the thesis' 15-minute runs, is eventually lost too (docs/controller-design.md).
+    """
+    _, without = _run(models, tmp_path_factory, "hold_moderate_no_cf")
+    _, with_cf = _run(models, tmp_path_factory, "hold_moderate")
+    assert without["stopped"] and without["sim_s"] < 300.0
+    t_with = with_cf["sim_s"] if with_cf["stopped"] else math.inf
+    assert t_with > 2.0 * without["sim_s"]

@@ -105,8 +105,8 @@ class Formation:
                                  position=(-init.xi_b * b, init.eta_b * b, init.zeta_b * b))
         rng = np.random.default_rng(scenario.seed)
         self.turbulence = Turbulence(m.turbulence, scenario.turbulence, V, b, dt, rng)
-        max_xi = max([init.xi_b] + [c.xi_b for c in scenario.commands])
-        self.field = FrozenField(dt, 2.0 * max_xi * b / V + 5.0)
+        self.max_xi = max([init.xi_b] + [c.xi_b for c in scenario.commands])
+        self.field = FrozenField(dt, 2.0 * self.max_xi * b / V + 5.0)
         self.autopilot = ConventionalAutopilot(self.gains, ap, lead_trim, m.airframe, m.engine, dt, self.leader.x)
         self.hold = FormationHold(self.gains, ap, lead_trim, m.airframe, m.engine, b, dt, init)
         aero = m.airframe.aerodynamics
@@ -152,7 +152,7 @@ class Formation:
         for name, ac in (("leader", self.leader), ("follower", self.follower)):
             if abs(math.degrees(ac.x[6])) > LOSS_OF_CONTROL_BANK_DEG:
                 raise RunStopped(f"{name} lost control at t = {t:.1f} s (bank {math.degrees(ac.x[6]):.0f} deg)")
-        if sep.xi <= 1.0 or abs(sep.eta) > 50.0 or abs(sep.zeta) > 50.0:
+        if sep.xi <= 1.0 or sep.xi > 2.0 * self.max_xi or abs(sep.eta) > 50.0 or abs(sep.zeta) > 50.0:
             raise RunStopped(f"follower lost the formation at t = {t:.1f} s "
                              f"(xi {sep.xi:.2f}, eta {sep.eta:.2f}, zeta {sep.zeta:.2f} b)")
 
