@@ -5,7 +5,7 @@ setup:
 run: setup
 	.venv/bin/fflight trim
 	.venv/bin/fflight trim --eta 1 --zeta 0
-	.venv/bin/fflight linearize --eta 1 --zeta 0
+	.venv/bin/fflight run hold_light --in-process
 test: setup
 	.venv/bin/python -m pytest -q tests
 bench: setup
