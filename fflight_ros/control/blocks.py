@@ -1,9 +1,9 @@
-"""Small discrete blocks shared by the control laws: saturation, rate limiter, first-order low-pass."""
+"""Small discrete blocks shared by the control laws: saturation, rate limiter, low-pass, LTI filter."""
 from __future__ import annotations
 
 import math
 
-__all__ = ["clamp", "RateLimiter", "LowPass"]
+__all__ = ["clamp", "RateLimiter", "LowPass", "DiscreteFilter"]
 
 
 def clamp(value: float, lo: float, hi: float) -> tuple[float, bool]:
@@ -41,3 +41,31 @@ class LowPass:
     def step(self, u: float) -> float:
         self.value += self.a * (u - self.value)
         return self.value
+
+
+class DiscreteFilter:
+    """A continuous LTI filter (A, B, C, D), SISO, discretised exactly for an input held over the tick.
+
+    ``step(u)`` returns y_k = C x_k + D u_k and advances x; ``settle(u)`` puts the state at the
+    steady state of a constant input (a Butterworth band-pass then starts at zero output).
+    """
+
+    __slots__ = ("Ad", "Bd", "C", "D", "x")
+
+    def __init__(self, A, B, C, D, dt: float):
+        import numpy as np
+        from scipy.signal import cont2discrete
+        Ad, Bd, Cd, Dd, _ = cont2discrete((np.atleast_2d(A), np.atleast_2d(B), np.atleast_2d(C),
+                                           np.atleast_2d(D)), dt, method="zoh")
+        self.Ad, self.Bd = Ad, Bd[:, 0]
+        self.C, self.D = Cd[0], float(Dd[0, 0])
+        self.x = np.zeros(Ad.shape[0])
+
+    def step(self, u: float) -> float:
+        y = float(self.C @ self.x) + self.D * u
+        self.x = self.Ad @ self.x + self.Bd * u
+        return y
+
+    def settle(self, u: float) -> None:
+        import numpy as np
+        self.x = np.linalg.solve(np.eye(len(self.x)) - self.Ad, self.Bd * u)

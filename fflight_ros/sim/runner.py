@@ -24,7 +24,12 @@ from ..control.formation_hold import FormationHold
 from ..models.aircraft import Aircraft
 from ..models.separation import effective, separation, time_separation
 from ..models.turbulence import FrozenField, Turbulence
+from ..control.extremum_seeking import EsStatus
 from .messages import message_type
+from .scenario import SeparationPoint
+
+#: the status recorded when the scenario runs no extremum seeking
+_IDLE = EsStatus("disengaged", 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
 
 __all__ = ["TOPICS", "RunStopped", "load_gains", "Formation", "run"]
 
@@ -48,6 +53,7 @@ TOPICS = {
     "/follower/separation_command": "SeparationCommand",
     "/follower/demand": "ActuatorCommand",
     "/follower/command": "ActuatorCommand",
+    "/follower/es_status": "EsStatus",
 }
 
 
@@ -80,6 +86,7 @@ class TickOutput:
     sep_cmd: object
     demand: object
     cmd: object
+    es: object
 
 
 class Formation:
@@ -114,6 +121,14 @@ class Formation:
         self.cf = ComplementaryFilter(ap.complementary_filter, cf.mode, cf.diff_thrust_limit_fraction,
                                       rudder_gearing(aero), thrust_gearing(m.isolated_trim("3"), m.isolated_trim("4")),
                                       abs(self.gains["G0_dpdr"][1][1]), dt)
+        self.es = None
+        if scenario.es is not None:
+            from ..control.extremum_seeking import ExtremumSeeker
+            from ..models.linearize import linearize
+            self.es = ExtremumSeeker(scenario.es, linearize(m.plant, lead_trim, span=b), lead_trim, dt)
+            if self.es.observer is not None:
+                self.es.observer.settle(fol_trim.delta_e, fol_trim.T_h)
+        self.last_cmd = (fol_trim.delta_e, fol_trim.T_h)
         self.k = 0
         s_l = self.leader.measure()
         s_f = self.follower.measure(wake=m.wake_at(init.eta_b, init.zeta_b).vector())
@@ -134,13 +149,25 @@ class Formation:
         g_f = self.field.delayed(t_star)
         Vf = self.follower.air(g_f)[0]
         eff = effective(sep, g_f[1], g_f[2], Vf)
-        wake = m.wake_at(eff.eta, eff.zeta, s_l.lift_coefficient)
+        shift = self.scenario.wake_shift
+        if shift is not None and self.k * self.dt >= shift.time_s:
+            # the wake moved: the follower sees it as if displaced the other way
+            eff_wake = (eff.eta - shift.eta_b, eff.zeta - shift.zeta_b)
+        else:
+            eff_wake = (eff.eta, eff.zeta)
+        wake = m.wake_at(*eff_wake, s_l.lift_coefficient)
         wv = wake.vector()
         s_f = self.follower.measure(g_f, wv)
         sep_cmd = self.scenario.command_at(self.k * self.dt)
+        status = _IDLE
+        if self.es is not None:
+            c, status = self.es.step(sep, s_f.theta_rad, *self.last_cmd, sep_cmd)
+            sep_cmd = SeparationPoint(*c)
         demand = self.hold.step(s_f, link, sep_cmd)
         cmd = self.cf.step(demand)
-        out = TickOutput(self.k, g_l, g_f, s_l, cmd_l, link, s_f, sep, eff, t_star, wake, sep_cmd, demand, cmd)
+        self.last_cmd = (cmd.delta_e, cmd.T_h)
+        out = TickOutput(self.k, g_l, g_f, s_l, cmd_l, link, s_f, sep, eff, t_star, wake, sep_cmd, demand, cmd,
+                         status)
         self.leader.step(cmd_l, g_l)
         self.follower.step(cmd, g_f, wv)
         self.k += 1
@@ -180,6 +207,7 @@ def _messages(out: TickOutput, dt_ns: int, CL_follower: float):
             sec, nsec, "leader/track", [k, out.sep_cmd.xi_b, out.sep_cmd.eta_b, out.sep_cmd.zeta_b])),
         ("/follower/demand", cmd.pack(sec, nsec, "follower/base_link", [k, "follower", *out.demand])),
         ("/follower/command", cmd.pack(sec, nsec, "follower/base_link", [k, "follower", *out.cmd])),
+        ("/follower/es_status", message_type("EsStatus").pack(sec, nsec, "leader/track", [k, *out.es])),
     ]
 
 

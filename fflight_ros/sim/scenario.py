@@ -7,7 +7,7 @@ from pathlib import Path
 
 from ..config import ConfigError, FflightError, build, config_dir, field_range, read_yaml
 
-__all__ = ["SeparationPoint", "FilterChoice", "Scenario", "load_scenario", "scenario_names"]
+__all__ = ["SeparationPoint", "SeparationShift", "FilterChoice", "Scenario", "load_scenario", "scenario_names"]
 
 
 @dataclass(frozen=True)
@@ -18,6 +18,15 @@ class SeparationPoint:
     eta_b: float = field(metadata=field_range(-20.0, 20.0))
     zeta_b: float = field(metadata=field_range(-20.0, 20.0))
     time_s: float = field(default=0.0, metadata=field_range(0.0))
+
+
+@dataclass(frozen=True)
+class SeparationShift:
+    """Move the leader's wake by (eta_b, zeta_b) [b] from ``time_s`` on (vortex wandering, L2447)."""
+
+    time_s: float = field(metadata=field_range(0.0))
+    eta_b: float = field(default=0.0, metadata=field_range(-2.0, 2.0))
+    zeta_b: float = field(default=0.0, metadata=field_range(-2.0, 2.0))
 
 
 @dataclass(frozen=True)
@@ -33,7 +42,8 @@ class Scenario:
     """One run: duration, seed, turbulence, initial separation, commands over time, filter stages.
 
     ``warmup_s``: simulated first and not recorded, so a hold starts with the filters settled;
-    the recording's sim time starts there and lasts ``duration_s``.
+    the recording's sim time starts there and lasts ``duration_s``. ``extremum_seeking`` in the
+    file (a mapping: ``enabled`` and any key of config/extremum_seeking.yaml) runs the ES supervisor.
     """
 
     description: str
@@ -44,7 +54,9 @@ class Scenario:
     commands: tuple = ()
     complementary_filter: FilterChoice = FilterChoice("off")
     warmup_s: float = field(default=0.0, metadata=field_range(0.0, 86400.0))
+    wake_shift: SeparationShift | None = None
     name: str = ""
+    es: object = None      # ESParams when the scenario runs the extremum-seeking supervisor
 
     def command_at(self, t: float) -> SeparationPoint:
         """The separation command in force at time t [s] (the initial separation before the first)."""
@@ -74,10 +86,26 @@ def load_scenario(name_or_path: str, directory: Path | None = None) -> Scenario:
     commands = data.pop("commands", [])
     if not isinstance(commands, list):
         raise ConfigError(f"{where}: 'commands' must be a list of separations with time_s")
-    if "name" in data:
-        raise ConfigError(f"{where}: unknown key 'name'")
+    for key in ("name", "es"):
+        if key in data:
+            raise ConfigError(f"{where}: unknown key '{key}'")
+    es_data = data.pop("extremum_seeking", None)
+    es = None
+    if es_data is not None:
+        if not isinstance(es_data, dict):
+            raise ConfigError(f"{where}: 'extremum_seeking' must be a mapping")
+        es_data = dict(es_data)
+        enabled = es_data.pop("enabled", True)
+        if not isinstance(enabled, bool):
+            raise ConfigError(f"{where}: extremum_seeking: 'enabled' must be true or false")
+        if enabled:
+            from ..control.extremum_seeking import load_es
+            try:
+                es = load_es(directory or config_dir(), overrides=es_data)
+            except ConfigError as exc:
+                raise ConfigError(f"{where}: extremum_seeking: {exc}") from None
     scen = build(Scenario, data, where)
     cmds = tuple(build(SeparationPoint, c, f"{where}: commands[{i}]") for i, c in enumerate(commands))
     if [c.time_s for c in cmds] != sorted(c.time_s for c in cmds):
         raise ConfigError(f"{where}: commands must be in time order")
-    return dataclasses.replace(scen, commands=cmds, name=path.stem)
+    return dataclasses.replace(scen, commands=cmds, name=path.stem, es=es)

@@ -1,0 +1,19 @@
+# Extremum-seeking supervisor (thesis Ch. 7; digest §§5-9). Gains and amplitudes were lost
+# (L2371: "included in Appendix A", they are not): the values below were tuned here
+# (docs/extremum-seeking.md). Separations in wingspans, angles in degrees.
+period_s: 30.0                    # dither period T_p (L2349); 20 s variant in es_dither20
+amplitude_eta_b: 0.04             # command amplitudes; realised about 0.02 b (L2375)
+amplitude_zeta_b: 0.04
+gain_eta_b_per_deg_s: 0.3         # integrator gains K_eta, K_zeta (digest G1: tuned on es_nominal)
+gain_zeta_b_per_deg_s: 0.3
+sync_periods: 2                   # phase synchronisation window (L2311)
+phase_mode: separation_based      # separation_based | thesis_literal (Eq. 7.3 as printed)
+observer: model                   # model (isolated linear model on the actuator commands) | none
+observer_washout_ratio: 0.1       # observer input wash-out at this fraction of the dither frequency (digest §7.3)
+fine_scale: 0.5                   # yellow zone: gains and amplitudes halved (L2358)
+zones:                            # Table 7.1 (L2362-L2369)
+  no_fly_eta_b: 1.0               # gray: eta < 1
+  green_eta_max_b: 1.5            # green: 1 < eta < 1.5, |zeta| < 0.5
+  green_zeta_max_b: 0.5
+  gain_pitch_deg: 4.1             # yellow below 4.1 deg mean pitch
+  optimum_pitch_deg: 3.9          # red below 3.9 deg: ES off, hold the estimate

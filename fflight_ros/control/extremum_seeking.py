@@ -1,0 +1,260 @@
+"""Extremum-seeking supervisor: find the minimum-pitch (minimum-thrust) separation (thesis Ch. 7).
+
+A slow circular dither on the separation commands (a_eta sin wt on eta, a_zeta sin(wt + pi/2)
+on zeta, L2270) makes the follower feel the wake's gradient in its pitch. The objective is the
+wake-induced pitch change delta_theta_w = Theta - Theta_z (Eq. 7.2), Theta_z the pitch an
+isolated-flight linear model predicts from the actuator commands (L2313-L2315). It is band-passed
+(3rd-order Butterworth, 0.5 w to 2 w), demodulated with each axis' dither delayed by its learned
+phase lag, low-passed (3rd-order Butterworth at w) and integrated into the estimate of the
+optimum (eta_hat, zeta_hat), to which the dither is added again (L2274). A logic controller
+(Table 7.1, Fig. 7.9 as reconstructed in the ES digest §8.4) engages it in the green zone, learns
+the phases over two dither periods, halves gains and amplitude when the mean pitch falls below
+4.1 deg, stops at 3.9 deg and re-engages if the mean pitch rises again; it never commands the
+inner wake (eta < 1).
+
+Separations in wingspans, the objective in degrees, time in seconds.
+"""
+from __future__ import annotations
+
+import math
+from collections import deque
+from dataclasses import dataclass, field
+from typing import NamedTuple
+
+import numpy as np
+from scipy.signal import butter
+
+from ..config import field_range, load
+from .blocks import DiscreteFilter, LowPass
+
+__all__ = ["Zones", "ESParams", "load_es", "PitchObserver", "EsStatus", "ExtremumSeeker", "MODES"]
+
+#: the approach counts as settled once eta and zeta moved less than this over a dither period [b]
+SETTLED_B = 0.01
+
+MODES = ("disengaged", "approach", "phase_sync", "coarse", "fine", "optimum_hold", "no_fly")
+
+
+@dataclass(frozen=True)
+class Zones:
+    """Table 7.1 boundaries (the red row's inequality read as Theta < 3.9 deg, digest §8.1)."""
+
+    no_fly_eta_b: float = field(metadata=field_range(0.0, 5.0))
+    green_eta_max_b: float = field(metadata=field_range(0.0, 5.0))
+    green_zeta_max_b: float = field(metadata=field_range(0.0, 5.0, lo_open=True))
+    gain_pitch_deg: float = field(metadata=field_range(0.0, 10.0))
+    optimum_pitch_deg: float = field(metadata=field_range(0.0, 10.0))
+
+
+@dataclass(frozen=True)
+class ESParams:
+    """``config/extremum_seeking.yaml`` (scenarios may override any key)."""
+
+    period_s: float = field(metadata=field_range(1.0, 600.0))
+    amplitude_eta_b: float = field(metadata=field_range(0.0, 0.5))
+    amplitude_zeta_b: float = field(metadata=field_range(0.0, 0.5))
+    gain_eta_b_per_deg_s: float = field(metadata=field_range(0.0, 10.0))
+    gain_zeta_b_per_deg_s: float = field(metadata=field_range(0.0, 10.0))
+    sync_periods: int = field(metadata=field_range(2, 20))
+    phase_mode: str = field(metadata={"choices": ("separation_based", "thesis_literal")})
+    observer: str = field(metadata={"choices": ("model", "none")})
+    observer_washout_ratio: float = field(metadata=field_range(0.0, 1.0))
+    fine_scale: float = field(metadata=field_range(0.0, 1.0, lo_open=True))
+    zones: Zones
+
+
+def load_es(directory=None, overrides=None) -> ESParams:
+    """ES parameters from ``config/extremum_seeking.yaml``."""
+    return load(ESParams, "extremum_seeking.yaml", directory=directory, overrides=overrides)
+
+
+class PitchObserver:
+    """Open-loop isolated-flight pitch: the linear longitudinal model driven by the actuator commands.
+
+    State [V, alpha, q, theta] deviations from the isolated trim; inputs (delta_e, T_h) commands
+    minus trim, washed out (s / (s + w_wo)) so that Theta_z returns to the trim pitch in steady
+    state, as L2250 says it is (digest §7.3). Returns Theta_z [rad].
+    """
+
+    def __init__(self, lin, trim, dt: float, washout_rad_s: float):
+        self.trim = trim
+        self.filter = [DiscreteFilter(lin.A_long, lin.B_long[:, [i]], np.eye(4)[3], 0.0, dt) for i in range(2)]
+        self.washout = [LowPass(1.0 / washout_rad_s, dt) if washout_rad_s > 0 else None for _ in range(2)]
+        self.u0 = (trim.delta_e, trim.T_h)
+
+    def step(self, delta_e: float, T_h: float) -> float:
+        theta = self.trim.theta
+        for i, u in enumerate((delta_e, T_h)):
+            du = u - self.u0[i]
+            if self.washout[i] is not None:
+                du -= self.washout[i].step(du)
+            theta += self.filter[i].step(du)
+        return theta
+
+    def settle(self, delta_e: float, T_h: float) -> None:
+        """Start the wash-outs at the current commands (no start-up step into the model)."""
+        for i, u in enumerate((delta_e, T_h)):
+            if self.washout[i] is not None:
+                self.washout[i].value = u - self.u0[i]
+
+
+class EsStatus(NamedTuple):
+    """The EsStatus message's fields after the tick."""
+
+    mode: str
+    phase_eta_rad: float
+    phase_zeta_rad: float
+    gradient_eta: float
+    gradient_zeta: float
+    eta_hat_b: float
+    zeta_hat_b: float
+    objective_deg: float
+    pitch_mean_deg: float
+    dither_scale: float
+    gain_scale: float
+
+
+def _butter_ss(order: int, band, btype: str):
+    from scipy.signal import tf2ss
+    b, a = butter(order, band, btype=btype, analog=True)
+    return tf2ss(b, a)
+
+
+class ExtremumSeeker:
+    """The ES loop and its logic controller; ``step`` once per tick.
+
+    Parameters
+    ----------
+    params : ESParams; lin : LinearModel of the isolated trim (observer); trim : TrimResult
+    dt : tick [s]
+    """
+
+    def __init__(self, params: ESParams, lin, trim, dt: float):
+        p = self.p = params
+        self.dt = dt
+        self.w = 2.0 * math.pi / p.period_s
+        self.n_period = int(round(p.period_s / dt))
+        bpf = _butter_ss(3, [0.5 * self.w, 2.0 * self.w], "bandpass")
+        lpf = _butter_ss(3, self.w, "lowpass")
+        self.bpf_J = DiscreteFilter(*bpf, dt)
+        self.bpf_eta = DiscreteFilter(*bpf, dt)
+        self.bpf_zeta = DiscreteFilter(*bpf, dt)
+        self.lpf = [DiscreteFilter(*lpf, dt), DiscreteFilter(*lpf, dt)]
+        self.observer = PitchObserver(lin, trim, dt, p.observer_washout_ratio * self.w) \
+            if p.observer == "model" else None
+        self.theta_trim = trim.theta
+        self.mode = "approach"
+        self.k_act = 0
+        self.eta_hat = self.zeta_hat = 0.0
+        self.phase = [0.0, 0.0]
+        self.grad = [0.0, 0.0]
+        self.s_a = self.s_K = 0.0
+        self._pitch = deque(maxlen=self.n_period)
+        self._pitch_sum = 0.0
+        self._hold = 0          # ticks a pitch condition has held
+        self._sync: list = []
+        self._track = deque(maxlen=self.n_period)
+        self._k = 0
+        self._engaged_once = False
+
+    # ------------------------------------------------------------------ helpers
+    def _mean_pitch(self, theta: float) -> float:
+        if len(self._pitch) == self._pitch.maxlen:
+            self._pitch_sum -= self._pitch[0]
+        self._pitch.append(theta)
+        self._pitch_sum += theta
+        return self._pitch_sum / len(self._pitch)
+
+    def _held(self, condition: bool) -> bool:
+        """True once ``condition`` has held for a full dither period (soft boundaries, L2341)."""
+        self._hold = self._hold + 1 if condition else 0
+        return self._hold >= self.n_period
+
+    def _set_mode(self, mode: str) -> None:
+        self.mode = mode
+        self._hold = 0
+        fine = self.p.fine_scale
+        self.s_a, self.s_K = {"coarse": (1.0, 1.0), "fine": (fine, fine), "phase_sync": (1.0, 0.0)}.get(mode, (0, 0))
+
+    def _learn_phases(self) -> None:
+        """Phase lags from the last period of the sync window (digest §6.4; Eq. 7.3 as an option)."""
+        rows = np.array(self._sync[-self.n_period:])   # columns: t', y_J, y_eta, y_zeta
+        arg = self.w * rows[:, 0]
+        refs = (np.sin(arg), np.cos(arg))
+        if self.p.phase_mode == "separation_based":
+            for i, y in enumerate((rows[:, 2], rows[:, 3])):
+                I, Q = float(y @ refs[i]), float(y @ (np.cos(arg) if i == 0 else -np.sin(arg)))
+                self.phase[i] = math.atan2(-Q, I)
+        else:
+            y = rows[:, 1]
+            for i in range(2):
+                d = refs[i]
+                c = float(d @ y) / max(float(np.linalg.norm(d) * np.linalg.norm(y)), 1e-300)
+                self.phase[i] = math.acos(max(-1.0, min(1.0, c)))
+
+    # ------------------------------------------------------------------ the tick
+    def step(self, sep, theta: float, command_e: float, command_T: float, schedule):
+        """Separation command (xi, eta, zeta) [b] and EsStatus for this tick.
+
+        sep : the true separation (xi, eta, zeta) [b]; theta : measured pitch [rad];
+        command_e, command_T : the follower's last actuator commands (observer);
+        schedule : the scenario's separation command (used until ES engages, and for xi).
+        """
+        p, z = self.p, self.p.zones
+        self._k += 1
+        theta_z = self.observer.step(command_e, command_T) if self.observer else self.theta_trim
+        J = math.degrees(theta - theta_z)
+        mean = math.degrees(self._mean_pitch(theta))
+        green = z.no_fly_eta_b < sep.eta < z.green_eta_max_b and abs(sep.zeta) < z.green_zeta_max_b
+        self._track.append((sep.eta, sep.zeta))
+        if self.mode == "approach":
+            # engage in the green zone once the approach has settled (moved < 0.01 b over a period),
+            # so the phase synchronisation sees the dither and not the approach transient
+            settled = len(self._track) == self._track.maxlen and all(
+                max(v) - min(v) < SETTLED_B for v in zip(*self._track))
+            if green and settled:
+                self.eta_hat = min(max(sep.eta, z.no_fly_eta_b), z.green_eta_max_b)
+                self.zeta_hat = min(max(sep.zeta, -z.green_zeta_max_b), z.green_zeta_max_b)
+                self.k_act = self._k
+                for f, u in ((self.bpf_J, J), (self.bpf_eta, sep.eta), (self.bpf_zeta, sep.zeta)):
+                    f.settle(u)
+                self._set_mode("phase_sync")
+        tp = (self._k - self.k_act) * self.dt
+        y_J = self.bpf_J.step(J)
+        y_eta, y_zeta = self.bpf_eta.step(sep.eta), self.bpf_zeta.step(sep.zeta)
+        if self.mode == "phase_sync":
+            self._sync.append((tp, y_J, y_eta, y_zeta))
+            if len(self._sync) >= p.sync_periods * self.n_period:
+                self._learn_phases()
+                self._set_mode("coarse")
+                self._engaged_once = True
+        elif self.mode in ("coarse", "fine"):
+            if self.mode == "coarse" and self._held(mean < z.gain_pitch_deg):
+                self._set_mode("fine")
+            elif self.mode == "fine":
+                if mean > z.gain_pitch_deg:
+                    if self._held(True):
+                        self._set_mode("coarse")
+                elif self._held(mean < z.optimum_pitch_deg):
+                    self._set_mode("optimum_hold")
+        elif self.mode == "optimum_hold":
+            if self._held(mean > z.optimum_pitch_deg):
+                self._set_mode("fine" if mean < z.gain_pitch_deg else "coarse")
+        if self.mode in ("coarse", "fine", "phase_sync"):
+            m = (math.sin(self.w * tp - self.phase[0]), math.cos(self.w * tp - self.phase[1]))
+            self.grad = [self.lpf[i].step(y_J * m[i]) for i in range(2)]
+            if self.s_K > 0.0:
+                self.eta_hat -= self.s_K * p.gain_eta_b_per_deg_s * self.grad[0] * self.dt
+                self.zeta_hat -= self.s_K * p.gain_zeta_b_per_deg_s * self.grad[1] * self.dt
+                # never into the inner wake; stay in the green box (digest §8.4)
+                self.eta_hat = min(max(self.eta_hat, z.no_fly_eta_b), z.green_eta_max_b)
+                self.zeta_hat = min(max(self.zeta_hat, -z.green_zeta_max_b), z.green_zeta_max_b)
+        if self.mode == "approach":
+            cmd = (schedule.xi_b, schedule.eta_b, schedule.zeta_b)
+        else:
+            d_eta = self.s_a * p.amplitude_eta_b * math.sin(self.w * tp)
+            d_zeta = self.s_a * p.amplitude_zeta_b * math.cos(self.w * tp)
+            cmd = (schedule.xi_b, max(self.eta_hat + d_eta, z.no_fly_eta_b), self.zeta_hat + d_zeta)
+        status = EsStatus(self.mode, self.phase[0], self.phase[1], self.grad[0], self.grad[1],
+                          self.eta_hat, self.zeta_hat, J, mean, self.s_a, self.s_K)
+        return cmd, status

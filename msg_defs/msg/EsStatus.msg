@@ -1,0 +1,15 @@
+# Extremum-seeking supervisor status for a tick (thesis §7.3): zone/mode, learned phases,
+# gradient estimates, the estimated optimum and the objective.
+std_msgs/Header header
+uint64 tick
+string mode                 # disengaged | approach | phase_sync | coarse | fine | optimum_hold | no_fly
+float64 phase_eta_rad       # learned plant lag of each axis at the dither frequency
+float64 phase_zeta_rad
+float64 gradient_eta        # demodulated, low-passed objective gradient [deg] (proportional to d(dtheta)/d(eta))
+float64 gradient_zeta
+float64 eta_hat_b           # estimated optimum [b]
+float64 zeta_hat_b
+float64 objective_deg       # delta theta_w = Theta - Theta_z
+float64 pitch_mean_deg      # one-period moving mean of the measured pitch
+float64 dither_scale        # s_a: 1 coarse, 0.5 fine, 0 off
+float64 gain_scale          # s_K
