@@ -6,11 +6,15 @@ amplitude_eta_b: 0.04             # command amplitudes; realised about 0.02 b (L
 amplitude_zeta_b: 0.04
 gain_eta_b_per_deg_s: 0.3         # integrator gains K_eta, K_zeta (digest G1: tuned on es_nominal)
 gain_zeta_b_per_deg_s: 0.3
-sync_periods: 2                   # phase synchronisation window (L2311)
+sync_periods: 3                   # phase synchronisation: "two or more periods" (L2311); the phase is
+                                  # taken over the last, after the dither-onset transient has decayed
 phase_mode: separation_based      # separation_based | thesis_literal (Eq. 7.3 as printed)
+demodulation: decoupled           # decoupled (solves the two lags' cross-talk) | per_axis (the thesis, L2274)
 observer: model                   # model (isolated linear model on the actuator commands) | none
 observer_washout_ratio: 0.1       # observer input wash-out at this fraction of the dither frequency (digest §7.3)
 fine_scale: 0.5                   # yellow zone: gains and amplitudes halved (L2358)
+estimate_rate_max_b_s: 0.003      # the optimum estimate moves at most this fast (0.18 m/s): ES stays slow
+reengage_margin_deg: 0.05         # after stopping, re-engage once the mean pitch rose this much (and above 3.9 deg)
 zones:                            # Table 7.1 (L2362-L2369)
   no_fly_eta_b: 1.0               # gray: eta < 1
   green_eta_max_b: 1.5            # green: 1 < eta < 1.5, |zeta| < 0.5

@@ -50,11 +50,12 @@ def _print(result: dict, as_json: bool, fmt: str = "{:>16s}  {:.4f}") -> None:
     if as_json:
         print(json.dumps(result, indent=2))
         return
+    width = fmt.split(":>")[1].split("s")[0] if ":>" in fmt else "16"
     for key, value in result.items():
         if isinstance(value, float):
             print(fmt.format(key, value))
         else:
-            print(f"{key:>16s}  {value}")
+            print(f"{key:>{width}s}  {value}")
 
 
 def cmd_trim(args) -> int:

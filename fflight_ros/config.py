@@ -12,6 +12,7 @@ from __future__ import annotations
 import dataclasses
 import math
 import os
+import types
 import typing
 from pathlib import Path
 
@@ -99,6 +100,11 @@ def _check_number(value, name: str, meta: dict, where: str) -> float:
 
 def _convert(value, tp, name: str, meta: dict, where: str):
     origin = typing.get_origin(tp)
+    if origin in (typing.Union, types.UnionType):
+        args = [a for a in typing.get_args(tp) if a is not type(None)]
+        if value is None and len(args) < len(typing.get_args(tp)):
+            return None
+        return _convert(value, args[0], name, meta, where)
     if dataclasses.is_dataclass(tp):
         return build(tp, value, f"{where}: {name}")
     if tp is float:

@@ -57,9 +57,12 @@ class ESParams:
     gain_zeta_b_per_deg_s: float = field(metadata=field_range(0.0, 10.0))
     sync_periods: int = field(metadata=field_range(2, 20))
     phase_mode: str = field(metadata={"choices": ("separation_based", "thesis_literal")})
+    demodulation: str = field(metadata={"choices": ("decoupled", "per_axis")})
     observer: str = field(metadata={"choices": ("model", "none")})
     observer_washout_ratio: float = field(metadata=field_range(0.0, 1.0))
     fine_scale: float = field(metadata=field_range(0.0, 1.0, lo_open=True))
+    estimate_rate_max_b_s: float = field(metadata=field_range(0.0, 1.0, lo_open=True))
+    reengage_margin_deg: float = field(metadata=field_range(0.0, 5.0))
     zones: Zones
 
 
@@ -154,6 +157,8 @@ class ExtremumSeeker:
         self._hold = 0          # ticks a pitch condition has held
         self._sync: list = []
         self._track = deque(maxlen=self.n_period)
+        self._pinned = 0
+        self._pitch_hold = 0.0
         self._k = 0
         self._engaged_once = False
 
@@ -192,6 +197,28 @@ class ExtremumSeeker:
                 c = float(d @ y) / max(float(np.linalg.norm(d) * np.linalg.norm(y)), 1e-300)
                 self.phase[i] = math.acos(max(-1.0, min(1.0, c)))
 
+    def _demodulate(self, y: float, tp: float) -> list:
+        """Gradient estimates (A_eta g_eta / 2, A_zeta g_zeta / 2) [deg] from the band-passed objective.
+
+        per_axis (the thesis, L2274): each axis multiplies by its own dither delayed by its lag; the
+        other axis leaks in as sin(phi_zeta - phi_eta), which does not vanish when the lateral and
+        vertical loops lag differently at the one dither frequency (digest §5.3). decoupled: take the
+        quadrature components a, b of y (y ~ a sin wt + b cos wt) and solve the 2x2 system the two
+        lags define, so each estimate carries only its own axis.
+        """
+        wt = self.w * tp
+        if self.p.demodulation == "per_axis":
+            m = (math.sin(wt - self.phase[0]), math.cos(wt - self.phase[1]))
+            return [self.lpf[i].step(y * m[i]) for i in range(2)]
+        a = self.lpf[0].step(y * math.sin(wt))
+        b = self.lpf[1].step(y * math.cos(wt))
+        pe, pz = self.phase
+        # a = G_eta cos(pe) + G_zeta sin(pz);  b = -G_eta sin(pe) + G_zeta cos(pz)   (times 1/2)
+        det = math.cos(pe - pz)
+        # lags near 90 deg apart leave the axes indistinguishable: bound the inversion's gain
+        det = math.copysign(max(abs(det), 0.2), det)
+        return [(a * math.cos(pz) - b * math.sin(pz)) / det, (a * math.sin(pe) + b * math.cos(pe)) / det]
+
     # ------------------------------------------------------------------ the tick
     def step(self, sep, theta: float, command_e: float, command_T: float, schedule):
         """Separation command (xi, eta, zeta) [b] and EsStatus for this tick.
@@ -229,7 +256,14 @@ class ExtremumSeeker:
                 self._set_mode("coarse")
                 self._engaged_once = True
         elif self.mode in ("coarse", "fine"):
-            if self.mode == "coarse" and self._held(mean < z.gain_pitch_deg):
+            # the optimum inside eta >= 1 sits on the no-fly boundary (digest §4): an estimate
+            # pinned there for a full period is converged as surely as the 3.9 deg margin
+            pinned = self.eta_hat <= z.no_fly_eta_b + 1e-9 and self.grad[0] > 0.0
+            self._pinned = self._pinned + 1 if pinned else 0
+            if self._pinned >= self.n_period:
+                self._set_mode("optimum_hold")
+                self._pitch_hold = mean
+            elif self.mode == "coarse" and self._held(mean < z.gain_pitch_deg):
                 self._set_mode("fine")
             elif self.mode == "fine":
                 if mean > z.gain_pitch_deg:
@@ -237,15 +271,19 @@ class ExtremumSeeker:
                         self._set_mode("coarse")
                 elif self._held(mean < z.optimum_pitch_deg):
                     self._set_mode("optimum_hold")
+                    self._pitch_hold = mean
         elif self.mode == "optimum_hold":
-            if self._held(mean > z.optimum_pitch_deg):
+            # re-engage if the mean pitch rises past the margin and past where it settled (a moved wake)
+            if self._held(mean > max(z.optimum_pitch_deg, self._pitch_hold + p.reengage_margin_deg)):
                 self._set_mode("fine" if mean < z.gain_pitch_deg else "coarse")
         if self.mode in ("coarse", "fine", "phase_sync"):
-            m = (math.sin(self.w * tp - self.phase[0]), math.cos(self.w * tp - self.phase[1]))
-            self.grad = [self.lpf[i].step(y_J * m[i]) for i in range(2)]
+            self.grad = self._demodulate(y_J, tp)
             if self.s_K > 0.0:
-                self.eta_hat -= self.s_K * p.gain_eta_b_per_deg_s * self.grad[0] * self.dt
-                self.zeta_hat -= self.s_K * p.gain_zeta_b_per_deg_s * self.grad[1] * self.dt
+                # the estimate moves slowly (ES is the slowest of the three time scales, L2213); the
+                # bound keeps a gust-driven spike of the objective from throwing the follower about
+                r = p.estimate_rate_max_b_s * self.dt
+                self.eta_hat -= min(max(self.s_K * p.gain_eta_b_per_deg_s * self.grad[0] * self.dt, -r), r)
+                self.zeta_hat -= min(max(self.s_K * p.gain_zeta_b_per_deg_s * self.grad[1] * self.dt, -r), r)
                 # never into the inner wake; stay in the green box (digest §8.4)
                 self.eta_hat = min(max(self.eta_hat, z.no_fly_eta_b), z.green_eta_max_b)
                 self.zeta_hat = min(max(self.zeta_hat, -z.green_zeta_max_b), z.green_zeta_max_b)

@@ -12,6 +12,7 @@ from .messages import PACKAGE, message_type
 __all__ = ["read_topics", "summarize", "plot_run"]
 
 _NEEDED = ("/leader/state", "/follower/state", "/follower/separation", "/follower/command")
+_ES = "/follower/es_status"
 
 
 def read_topics(path, topics=None, t_from: float = 0.0, t_to: float = math.inf) -> dict:
@@ -43,13 +44,17 @@ def read_topics(path, topics=None, t_from: float = 0.0, t_to: float = math.inf) 
         times = np.array([t for t, _ in items])
         numeric = [i for i, (ftype, _) in enumerate(mt.fields) if ftype != "string"]
         table = np.array([[v[i] for i in numeric] for _, v in items], dtype=float).reshape(len(items), len(numeric))
-        out[topic] = (times, {mt.fields[i][1]: table[:, j] for j, i in enumerate(numeric)})
+        fields = {mt.fields[i][1]: table[:, j] for j, i in enumerate(numeric)}
+        for i, (ftype, name) in enumerate(mt.fields):
+            if ftype == "string":
+                fields[name] = np.array([v[i] for _, v in items], dtype=object)
+        out[topic] = (times, fields)
     return out
 
 
 def summarize(path, t_from: float = 0.0, t_to: float = math.inf) -> dict:
     """The report of a run between t_from and t_to [s] (JSON keys: a contract)."""
-    data = read_topics(path, list(_NEEDED), t_from, t_to)
+    data = read_topics(path, [*_NEEDED, _ES], t_from, t_to)
     missing = [t for t in _NEEDED if t not in data or len(data[t][0]) == 0]
     if missing:
         raise FflightError(f"{path}: no messages on {missing[0]} in the window")
@@ -98,7 +103,29 @@ def summarize(path, t_from: float = 0.0, t_to: float = math.inf) -> dict:
         "leader_elevator_std_deg": float(deg(L["elevator_rad"]).std()),
         "leader_thrust_std_kN": float(L["thrust_n"].std() / 1e3),
     }
+    rep.update(_es_summary(data, tf, F, lt))
     return rep
+
+
+def _es_summary(data, tf, F, leader_thrust_kN) -> dict:
+    """ES keys: converged (reached optimum_hold), when, where, and the saving from then on."""
+    if _ES not in data:
+        return {"es_converged": False, "es_converged_at_s": None, "final_eta_b": None, "final_zeta_b": None,
+                "es_thrust_saving_pct": None}
+    te, E = data[_ES]
+    ts, S = data["/follower/separation"]
+    held = np.flatnonzero(E["mode"] == "optimum_hold")
+    converged = bool(len(held))
+    at = float(te[held[0]]) if converged else None
+    tail = ts >= ts[-1] - 60.0
+    after = tf >= at if converged else np.zeros(len(tf), dtype=bool)
+    saving = float(100.0 * (1.0 - F["thrust_n"][after].mean() / 1e3 / leader_thrust_kN)) if after.any() else None
+    return {"es_converged": converged, "es_converged_at_s": at,
+            "final_eta_b": float(S["eta_b"][tail].mean()), "final_zeta_b": float(S["zeta_b"][tail].mean()),
+            "es_thrust_saving_pct": saving,
+            "es_final_mode": str(E["mode"][-1]),
+            "es_phase_eta_deg": float(np.degrees(E["phase_eta_rad"][-1])),
+            "es_phase_zeta_deg": float(np.degrees(E["phase_zeta_rad"][-1]))}
 
 
 def _span(data) -> float:

@@ -1,0 +1,66 @@
+"""The extremum-seeking loop on a plant whose answer is known (thesis §7.3; ES digest §§5-8).
+
+The separations follow their commands through first-order lags of different speed (so the two
+axes lag differently at the dither frequency, as the lateral and vertical formation-hold do), and
+the pitch is a quadratic bowl around a known optimum. The loop must find it from each side, learn
+the lags, and stop there.
+"""
+import dataclasses
+import math
+from types import SimpleNamespace
+
+import pytest
+
+from fflight_ros.control.extremum_seeking import ExtremumSeeker, load_es
+from fflight_ros.models.separation import Separation
+
+DT = 0.02
+THETA_TRIM = math.radians(4.43)
+
+
+def _run(optimum, start, seconds=2400.0, **overrides):
+    p = dataclasses.replace(load_es(), observer="none", **overrides)
+    p = dataclasses.replace(p, zones=dataclasses.replace(p.zones, optimum_pitch_deg=0.0, gain_pitch_deg=0.0))
+    trim = SimpleNamespace(theta=THETA_TRIM, delta_e=0.0, T_h=0.0)
+    es = ExtremumSeeker(p, None, trim, DT)
+    eta, zeta = start
+    tau = (12.0, 5.0)     # lateral slower than vertical
+    schedule = SimpleNamespace(xi_b=10.0, eta_b=start[0], zeta_b=start[1])
+    status = None
+    for _ in range(int(seconds / DT)):
+        # pitch decrease grows toward the optimum: 0.6 deg per b^2 of distance
+        d2 = (eta - optimum[0]) ** 2 + (zeta - optimum[1]) ** 2
+        theta = THETA_TRIM + math.radians(-0.5 + 0.6 * d2 * 10.0)
+        cmd, status = es.step(Separation(10.0, eta, zeta), theta, 0.0, 0.0, schedule)
+        eta += DT / tau[0] * (cmd[1] - eta)
+        zeta += DT / tau[1] * (cmd[2] - zeta)
+    return es, status, (eta, zeta), tau
+
+
+@pytest.mark.parametrize("start", [(1.45, -0.4), (1.45, 0.4), (1.05, 0.3), (1.4, 0.0)])
+def test_finds_an_interior_optimum_from_every_side(start):
+    es, status, (eta, zeta), _ = _run((1.2, 0.1), start)
+    assert status.mode in ("coarse", "fine")
+    assert abs(status.eta_hat_b - 1.2) < 0.02 and abs(status.zeta_hat_b - 0.1) < 0.02
+
+
+def test_learns_each_axis_lag():
+    es, status, _, tau = _run((1.2, 0.1), (1.4, -0.3), seconds=300.0)
+    w = 2 * math.pi / 30.0
+    for got, t in zip((status.phase_eta_rad, status.phase_zeta_rad), tau):
+        assert abs(got - math.atan(w * t)) < math.radians(5.0)   # first-order lag at the dither
+
+
+def test_never_commands_the_inner_wake():
+    """An optimum inside eta < 1 (the wake's real one is at 0.78): the estimate stops at the boundary."""
+    es, status, (eta, _), _ = _run((0.78, 0.0), (1.3, 0.2))
+    assert status.eta_hat_b == pytest.approx(1.0) and eta > 0.97
+    assert status.mode == "optimum_hold"          # pinned on the boundary = converged
+
+
+def test_per_axis_demodulation_leaks_between_axes():
+    """On the boundary optimum the eta gradient stays large; with unequal lags the thesis' per-axis
+    demodulation leaks it into zeta (digest §5.3) and the zeta estimate drifts, decoupling does not."""
+    _, dec, _, _ = _run((0.78, 0.0), (1.3, 0.2), seconds=1800.0, demodulation="decoupled")
+    _, per, _, _ = _run((0.78, 0.0), (1.3, 0.2), seconds=1800.0, demodulation="per_axis")
+    assert abs(dec.zeta_hat_b) < 0.02 and abs(dec.zeta_hat_b) < abs(per.zeta_hat_b)
