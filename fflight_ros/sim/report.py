@@ -171,21 +171,17 @@ def plot_run(path, out_dir, t_from: float = 0.0, t_to: float = math.inf) -> list
     ax[-1].set_xlabel("time [s]")
     save(fig, "separations.png")
 
-    fig, ax = plt.subplots(3, 1, figsize=(10, 8), sharex=True, constrained_layout=True)
-    for a, key, label in zip(ax, ("theta_rad", "phi_rad", "beta_rad"), ("pitch", "roll", "sideslip")):
-        a.plot(tf, deg(F[key]))
-        a.set_ylabel(label + " [deg]")
-        a.grid(True, lw=0.3)
-    ax[-1].set_xlabel("time [s]")
-    save(fig, "attitude.png")
+    def degrees_panel(keys, labels, name):
+        fig, ax = plt.subplots(len(keys), 1, figsize=(10, 8), sharex=True, constrained_layout=True)
+        for a, key, label in zip(ax, keys, labels):
+            a.plot(tf, deg(F[key]))
+            a.set_ylabel(label + " [deg]")
+            a.grid(True, lw=0.3)
+        ax[-1].set_xlabel("time [s]")
+        save(fig, name)
 
-    fig, ax = plt.subplots(3, 1, figsize=(10, 8), sharex=True, constrained_layout=True)
-    for a, key, label in zip(ax, ("aileron_rad", "rudder_rad", "elevator_rad"), ("aileron", "rudder", "elevator")):
-        a.plot(tf, deg(F[key]))
-        a.set_ylabel(label + " [deg]")
-        a.grid(True, lw=0.3)
-    ax[-1].set_xlabel("time [s]")
-    save(fig, "surfaces.png")
+    degrees_panel(("theta_rad", "phi_rad", "beta_rad"), ("pitch", "roll", "sideslip"), "attitude.png")
+    degrees_panel(("aileron_rad", "rudder_rad", "elevator_rad"), ("aileron", "rudder", "elevator"), "surfaces.png")
 
     fig, ax = plt.subplots(2, 1, figsize=(10, 6), sharex=True, constrained_layout=True)
     ax[0].plot(tl, L["thrust_n"] / 1e3, label="leader")
