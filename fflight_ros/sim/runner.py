@@ -20,11 +20,13 @@ import yaml
 from ..config import FflightError, config_dir
 from ..control.autopilot import ConventionalAutopilot, load_autopilot
 from ..control.complementary_filter import ComplementaryFilter, rudder_gearing, thrust_gearing
+from ..control.extremum_seeking import EsStatus, ExtremumSeeker
 from ..control.formation_hold import FormationHold
 from ..models.aircraft import Aircraft
+from ..models.linearize import linearize
 from ..models.separation import effective, separation, time_separation
 from ..models.turbulence import FrozenField, Turbulence
-from ..control.extremum_seeking import EsStatus
+from ..models.wake import increments
 from .messages import message_type
 from .scenario import SeparationPoint
 
@@ -123,8 +125,6 @@ class Formation:
                                       abs(self.gains["G0_dpdr"][1][1]), dt)
         self.es = None
         if scenario.es is not None:
-            from ..control.extremum_seeking import ExtremumSeeker
-            from ..models.linearize import linearize
             self.es = ExtremumSeeker(scenario.es, linearize(m.plant, lead_trim, span=b), lead_trim, dt)
             if self.es.observer is not None:
                 self.es.observer.settle(fol_trim.delta_e, fol_trim.T_h)
@@ -190,7 +190,6 @@ def _messages(out: TickOutput, dt_ns: int, CL_follower: float):
     sec, nsec = divmod(ns, 1_000_000_000)
     k = out.tick
     gust, state, cmd = message_type("Gust"), message_type("AircraftState"), message_type("ActuatorCommand")
-    from ..models.wake import increments
     inc = increments(out.wake, CL_follower)
     return ns, [
         ("/leader/gust", gust.pack(sec, nsec, "leader/base_link", [k, "leader", *out.gust_leader.tolist()])),
