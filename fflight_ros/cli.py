@@ -46,14 +46,13 @@ def _warn_validity(eta: float) -> None:
               "(thesis L897)", file=sys.stderr)
 
 
-def _print(result: dict, as_json: bool, fmt: str = "{:>16s}  {:.4f}") -> None:
+def _print(result: dict, as_json: bool, width: int = 16, decimals: int = 4) -> None:
     if as_json:
         print(json.dumps(result, indent=2))
         return
-    width = fmt.split(":>")[1].split("s")[0] if ":>" in fmt else "16"
     for key, value in result.items():
         if isinstance(value, float):
-            print(fmt.format(key, value))
+            print(f"{key:>{width}s}  {value:.{decimals}f}")
         else:
             print(f"{key:>{width}s}  {value}")
 
@@ -91,7 +90,7 @@ def cmd_wake(args) -> int:
     _warn_validity(args.eta)
     CL = m.leader_trim.CL
     inc = increments(m.wake_at(args.eta, args.zeta, CL), CL)
-    _print(inc._asdict(), args.json, "{:>16s}  {:.6f}")
+    _print(inc._asdict(), args.json, decimals=6)
     return 0
 
 
@@ -212,7 +211,7 @@ def cmd_run(args) -> int:
     if stats["stopped"]:
         print(f"fflight: run stopped: {stats['stopped']}", file=sys.stderr)
     if stats["ticks"]:
-        _print(summarize(path), args.json, "{:>28s}  {:.4f}")
+        _print(summarize(path), args.json, width=28)
     return 1 if stats["stopped"] else 0
 
 
@@ -223,7 +222,7 @@ def cmd_report(args) -> int:
     if args.from_ < 0 or t_to <= args.from_:
         raise FflightError(f"--from {args.from_:g} --to {t_to:g}: empty window")
     rep = summarize(args.run, args.from_, t_to)
-    _print(rep, args.json, "{:>28s}  {:.4f}")
+    _print(rep, args.json, width=28)
     if args.plots is not None:
         for f in plot_run(args.run, args.plots, args.from_, t_to):
             print(f"wrote {f}", file=sys.stderr)
@@ -239,7 +238,7 @@ def cmd_bench(args) -> int:
         result = bench_scenario(m, load_scenario(args.scenario, m.dir), args.duration)
     else:
         result = bench_physics(m, args.duration, args.turbulence, seed=args.seed)
-    _print(result, args.json, "{:>24s}  {:.2f}")
+    _print(result, args.json, width=24, decimals=2)
     return 0
 
 

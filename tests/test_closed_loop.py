@@ -25,41 +25,33 @@ def _run(models, tmp_path_factory, name, **changes):
 
 
 @pytest.fixture(scope="module")
-def no_cf(models, tmp_path_factory):
-    return _run(models, tmp_path_factory, "maneuver_no_cf")
+def recorded(models, tmp_path_factory):
+    """recorded(name) -> (path, stats): each scenario run and recorded once per module."""
+    runs = {}
+
+    def get(name):
+        if name not in runs:
+            runs[name] = _run(models, tmp_path_factory, name)
+        return runs[name]
+    return get
 
 
-@pytest.fixture(scope="module")
-def rudder_cf(models, tmp_path_factory):
-    return _run(models, tmp_path_factory, "maneuver_rudder_cf")
-
-
-@pytest.fixture(scope="module")
-def rudder_dt_cf(models, tmp_path_factory):
-    return _run(models, tmp_path_factory, "maneuver_rudder_dt_cf")
-
-
-@pytest.fixture(scope="module")
-def hold_light(models, tmp_path_factory):
-    return _run(models, tmp_path_factory, "hold_light")
-
-
-def test_recording_has_every_topic_every_tick(rudder_dt_cf):
-    path, stats = rudder_dt_cf
+def test_recording_has_every_topic_every_tick(recorded):
+    path, stats = recorded("maneuver_rudder_dt_cf")
     data = read_topics(path)
     for topic in TOPICS:
         assert len(data[topic][0]) == stats["ticks"], topic
         assert data[topic][1]["tick"][-1] == stats["ticks"] - 1
 
 
-def test_no_filter_sits_on_the_aileron_limit(models, no_cf):
+def test_no_filter_sits_on_the_aileron_limit(models, recorded):
     """L1951-L1962: the follower reaches (1, 0) with the aileron at ~20 deg and phi, beta ~0.5 deg.
 
     The saving is that of the aileron-limited equilibrium (`fflight trim --eta 1 --fix
     delta_a_deg=-20 --fix delta_T_kN=0`: 129.5 kN), not the beta = 0 trim's 51 kN, which needs
     31.5 deg of aileron (docs/model-choices.md). On the limit the follower has no roll margin.
     """
-    path, stats = no_cf
+    path, stats = recorded("maneuver_no_cf")
     rep = summarize(path, 450.0, 650.0)
     limited = models.follower_trim(1.0, 0.0, fixed={"delta_a_deg": -20.0, "delta_T_kN": 0.0})
     assert abs(rep["eta_mean_b"] - 1.0) < 0.01 and abs(rep["zeta_mean_b"]) < 0.01
@@ -69,9 +61,9 @@ def test_no_filter_sits_on_the_aileron_limit(models, no_cf):
     assert abs(rep["rudder_mean_deg"]) < 3.0                      # "rudder application is minimal"
 
 
-def test_rudder_filter(rudder_cf):
+def test_rudder_filter(recorded):
     """L2020-L2029: aileron trims near 0, sideslip capped at 1.5 deg, saving about 42 kN (23 %)."""
-    path, stats = rudder_cf
+    path, stats = recorded("maneuver_rudder_cf")
     assert not stats["stopped"]
     rep = summarize(path, 700.0, 900.0)
     assert abs(rep["aileron_mean_deg"]) < 1.0
@@ -80,24 +72,25 @@ def test_rudder_filter(rudder_cf):
     assert abs(rep["eta_mean_b"] - 1.0) < 0.02
 
 
-def test_rudder_and_differential_thrust_filter(rudder_dt_cf):
+def test_rudder_and_differential_thrust_filter(recorded):
     """L2068-L2079: saving about 26 %, delta_T at its 25 % limit, sideslip below 1.5 deg, aileron ~0."""
-    path, stats = rudder_dt_cf
+    path, stats = recorded("maneuver_rudder_dt_cf")
     rep = summarize(path, 700.0, 900.0)
     assert abs(rep["thrust_saving_pct"] - 26.0) <= 3.0
     assert rep["diff_thrust_mean_kN"] == pytest.approx(0.25 * rep["follower_thrust_mean_kN"], rel=0.01)
     assert rep["beta_max_deg"] < 1.5 and abs(rep["aileron_mean_deg"]) < 1.0
 
 
-def test_filters_relieve_the_aileron(no_cf, rudder_cf, rudder_dt_cf):
+def test_filters_relieve_the_aileron(recorded):
     """The complementary filter moves the wake's roll trim off the aileron (rudder gearing sign -1)."""
-    a = [summarize(p, 600.0, 700.0)["aileron_mean_deg"] for p, _ in (no_cf, rudder_cf, rudder_dt_cf)]
+    names = ("maneuver_no_cf", "maneuver_rudder_cf", "maneuver_rudder_dt_cf")
+    a = [summarize(recorded(n)[0], 600.0, 700.0)["aileron_mean_deg"] for n in names]
     assert a[0] < -19.0 and abs(a[1]) < 1.5 and abs(a[2]) < 1.5
 
 
-def test_hold_light_headline(hold_light):
+def test_hold_light_headline(recorded):
     """L2158-L2162: follower ~130 kN against the leader's 175.8 kN (26 % +/- 3), fuel 2.21 vs 2.91 (24 % +/- 3)."""
-    path, stats = hold_light
+    path, stats = recorded("hold_light")
     assert not stats["stopped"] and stats["ticks"] == 45000
     rep = summarize(path)
     assert rep["leader_thrust_mean_kN"] == pytest.approx(LEADER_TRIM_KN, abs=0.2)

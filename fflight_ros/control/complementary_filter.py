@@ -56,8 +56,6 @@ class ComplementaryFilter:
         self.r1_max = math.radians(settings.sideslip_limit_deg) / sideslip_per_rudder
         self.lp1 = LowPass(settings.aileron_to_rudder_time_constant_s, dt)
         self.lp2 = LowPass(settings.rudder_to_thrust_time_constant_s, dt)
-        self.rudder_share = 0.0      # r1, for the status
-        self.saturated = False
 
     def step(self, d: Commands) -> Commands:
         """One tick: redistribute the aileron demand of ``d`` (its delta_T is ignored)."""
@@ -66,16 +64,13 @@ class ComplementaryFilter:
         x1 = self.lp1.step(d.delta_a)
         a_hp = d.delta_a - x1
         r1_raw = self.s_ar * x1 / self.K_ar
-        r1, sat1 = clamp(r1_raw, -self.r1_max, self.r1_max)
+        r1, _ = clamp(r1_raw, -self.r1_max, self.r1_max)
         delta_a = a_hp + self.s_ar * self.K_ar * (r1_raw - r1)
-        self.rudder_share = r1
         if self.mode == "rudder":
-            self.saturated = sat1
             return Commands(d.delta_e, delta_a, d.delta_r + r1, d.T_h, 0.0)
         x2 = self.lp2.step(r1)
         r_hp = r1 - x2
         t_raw = self.K_rt * x2
         lim = self.k_T * d.T_h
-        dT, sat2 = clamp(t_raw, -lim, lim)
-        self.saturated = sat1 or sat2
+        dT, _ = clamp(t_raw, -lim, lim)
         return Commands(d.delta_e, delta_a, d.delta_r + r_hp + (t_raw - dT) / self.K_rt, d.T_h, dT)

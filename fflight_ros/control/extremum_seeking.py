@@ -160,7 +160,6 @@ class ExtremumSeeker:
         self._pinned = 0
         self._pitch_hold = 0.0
         self._k = 0
-        self._engaged_once = False
 
     # ------------------------------------------------------------------ helpers
     def _mean_pitch(self, theta: float) -> float:
@@ -254,7 +253,6 @@ class ExtremumSeeker:
             if len(self._sync) >= p.sync_periods * self.n_period:
                 self._learn_phases()
                 self._set_mode("coarse")
-                self._engaged_once = True
         elif self.mode in ("coarse", "fine"):
             # the optimum inside eta >= 1 sits on the no-fly boundary (digest §4): an estimate
             # pinned there for a full period is converged as surely as the 3.9 deg margin

@@ -36,10 +36,6 @@ class Actuator:
         self.position = min(max(self.position + move, self.lo), self.hi)
         return self.position
 
-    def saturated(self, command: float) -> bool:
-        """True if ``command`` lies at or beyond a deflection limit."""
-        return command <= self.lo or command >= self.hi
-
 
 class SurfaceActuators:
     """Elevator, aileron and rudder actuators of one aircraft."""

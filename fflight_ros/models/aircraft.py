@@ -156,15 +156,6 @@ class Aircraft:
         x = self.x
         return air_data(x[0] - gust[0], x[1] - gust[1], x[2] - gust[2])
 
-    def lift_coefficient(self, gust=NO_GUST) -> float:
-        """Isolated stability-axis C_L (Eq. 3.10) in the current state, alpha-dot included."""
-        x = self.x
-        _, alpha_dot = derivatives(self.plant.c, x, self.u, gust, NO_WAKE_VECTOR)
-        Vt, alpha, beta = self.air(gust)
-        de, da, dr = self.u[0], self.u[1], self.u[2]
-        return stability_coefficients(self.plant.c, Vt, alpha, beta, x[3] - gust[3], x[4] - gust[4],
-                                      x[5] - gust[5], alpha_dot, de, da, dr)[0]
-
     @property
     def fuel_flow(self) -> float:
         """Total fuel flow [kg/s]."""

@@ -103,9 +103,8 @@ class Engine:
         # steady state of the observable form: x1 = u, x2 = (2 zeta w - w^2/Z) u
         self.x2 = (-A[0, 0] - B[0, 0]) * T
 
-    def step(self, thrust_command_N: float, dt: float | None = None) -> float:
-        if dt is not None and abs(dt - self.dt) > 1e-12:
-            raise ValueError(f"engine discretised for dt = {self.dt}, stepped with {dt}")
+    def step(self, thrust_command_N: float) -> float:
+        """Advance one tick (of the dt the engine was discretised for); returns the thrust [N]."""
         p = self.p
         Tc = min(max(thrust_command_N, self._tmin), self._tmax)
         # set-point controller and fuel-flow actuator
