@@ -5,7 +5,8 @@ set -euo pipefail
 root="$(cd "$(dirname "$0")/.." && pwd)"
 venv="$root/.venv"
 stamp="$venv/.fflight-stamp"
-want="$(cat "$root/requirements.txt" "$root/setup.py" | sha256sum | cut -d' ' -f1)"
+want="$(cat "$root/requirements.txt" "$root/requirements-ros.txt" "$root/setup.py" "$0" \
+        "$root"/msg_defs/CMakeLists.txt "$root"/msg_defs/package.xml "$root"/msg_defs/msg/*.msg | sha256sum | cut -d' ' -f1)"
 if [ -f "$stamp" ] && [ "$(cat "$stamp")" = "$want" ] && [ -x "$venv/bin/fflight" ]; then
   exit 0
 fi
@@ -18,7 +19,7 @@ pip_install() {
   printf '%s\n' "$log" | grep -v "^WARNING: Location" >&2 || true
   return $status
 }
-pip_install -r "$root/requirements.txt"
+pip_install -r "$root/requirements.txt" -r "$root/requirements-ros.txt"
 pip_install --no-deps --no-build-isolation -e "$root"
 # setup.cfg puts the executables in lib/fflight_ros, where `ros2 run` looks on a ROS install;
 # in the venv they are also linked into bin/ so they are on the venv's PATH.
@@ -26,5 +27,21 @@ for exe in "$venv"/lib/fflight_ros/*; do
   [ -x "$exe" ] && ln -sf "$exe" "$venv/bin/$(basename "$exe")"
 done
 test -x "$venv/bin/fflight"
-"$venv/bin/python" -c "import numpy, scipy, control, yaml, matplotlib, tqdm, mcap, fflight_ros" 
+# the message package fflight_msgs: a rosidl build of msg_defs/ against the pip-installed ROS,
+# installed into the venv prefix (its libraries land in .venv/lib, which the ROS wheels'
+# bootstrapper puts on LD_LIBRARY_PATH; its Python package in the venv's site-packages)
+echo "building fflight_msgs (about a minute) ..." >&2
+build="$venv/build/fflight_msgs"
+rm -rf "$build"
+log="$venv/build/fflight_msgs.log"
+mkdir -p "$build"
+if ! (export AMENT_PREFIX_PATH="$venv" CMAKE_PREFIX_PATH="$venv" PATH="$venv/bin:$PATH"
+      cmake -S "$root/msg_defs" -B "$build" -DCMAKE_INSTALL_PREFIX="$venv" -DBUILD_TESTING=OFF \
+            -DPython3_EXECUTABLE="$venv/bin/python" \
+      && cmake --build "$build" -j "$(nproc)" && cmake --install "$build") > "$log" 2>&1; then
+  tail -n 30 "$log" >&2
+  echo "setup: building msg_defs failed (full log: $log)" >&2
+  exit 1
+fi
+"$venv/bin/python" -c "import numpy, scipy, control, yaml, matplotlib, tqdm, mcap, rosbags, rclpy, fflight_msgs.msg, fflight_ros" 
 echo "$want" > "$stamp"

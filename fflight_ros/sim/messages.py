@@ -18,7 +18,7 @@ from pathlib import Path
 
 from ..config import FflightError
 
-__all__ = ["PACKAGE", "msg_dir", "definition", "schema_text", "MessageType", "message_type"]
+__all__ = ["PACKAGE", "msg_dir", "definition", "schema_text", "schema", "MessageType", "message_type"]
 
 PACKAGE = "fflight_msgs"
 _SEP = "=" * 80
@@ -63,6 +63,19 @@ def schema_text(name: str) -> str:
     """rosbag2 ros2msg schema: the type's .msg, then std_msgs/Header and builtin_interfaces/Time."""
     return (f"{definition(name)}\n{_SEP}\nMSG: std_msgs/Header\n{HEADER_DEF}"
             f"{_SEP}\nMSG: builtin_interfaces/Time\n{TIME_DEF}")
+
+
+#: ROS types recorded beside fflight_msgs: full name -> ros2msg schema text
+_EXTERNAL = {
+    "rosgraph_msgs/msg/Clock": f"builtin_interfaces/Time clock\n{_SEP}\nMSG: builtin_interfaces/Time\n{TIME_DEF}",
+}
+
+
+def schema(type_name: str) -> tuple[str, str]:
+    """(full type name, ros2msg schema text) of an fflight_msgs type name or a full ROS type name."""
+    if type_name in _EXTERNAL:
+        return type_name, _EXTERNAL[type_name]
+    return message_type(type_name).full_name, schema_text(type_name)
 
 
 class MessageType:

@@ -14,7 +14,7 @@ import yaml
 from mcap.writer import CompressionType, Writer
 
 from ..config import FflightError
-from .messages import message_type, schema_text
+from .messages import schema
 
 __all__ = ["QOS_RELIABLE_KEEP_LAST", "McapRecorder"]
 
@@ -54,10 +54,10 @@ class McapRecorder:
         self._seq = 0
 
     def add_topic(self, topic: str, type_name: str, qos: str = QOS_RELIABLE_KEEP_LAST) -> None:
-        """Register ``topic`` carrying ``fflight_msgs/msg/<type_name>``."""
-        full = message_type(type_name).full_name
+        """Register ``topic`` carrying ``fflight_msgs/msg/<type_name>`` (or a full type name, e.g. the clock's)."""
+        full, text = schema(type_name)
         if full not in self._schemas:
-            self._schemas[full] = self._writer.register_schema(full, "ros2msg", schema_text(type_name).encode())
+            self._schemas[full] = self._writer.register_schema(full, "ros2msg", text.encode())
         self._channels[topic] = self._writer.register_channel(
             topic, "cdr", self._schemas[full], {"offered_qos_profiles": qos})
         self._types[topic] = full

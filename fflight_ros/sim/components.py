@@ -1,0 +1,262 @@
+"""The components of one formation run, each the science of one node (DESIGN.md).
+
+Every class here is what one ROS 2 node wraps and what the in-process runner calls
+in its tick order; they hold no rclpy. Each takes only what travels on the topics
+(decoded messages) plus its own configuration, so the distributed system and the
+in-process runner compute the same numbers with the same code.
+
+Tick k: :class:`TurbulenceSource` gives the leader's gusts; :class:`LeaderSide`
+reports state(k) and its autopilot's command, then integrates to k+1;
+:class:`Link` passes the leader's state on; :class:`FollowerSide` reports its
+state(k), separation and wake loads (it applies the frozen-field delay itself, since
+t* depends on its own position and airspeed) and integrates with command(k) when
+that arrives; :class:`EsSide` answers with the separation command; formation-hold
+and the complementary filter (control/) turn it into command(k).
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from functools import cached_property
+
+import numpy as np
+
+from ..config import FflightError
+from ..control.autopilot import ConventionalAutopilot, load_autopilot
+from ..control.complementary_filter import ComplementaryFilter, rudder_gearing, thrust_gearing
+from ..control.extremum_seeking import EsStatus, ExtremumSeeker
+from ..control.formation_hold import FormationHold
+from ..models.aircraft import Aircraft, Commands, State
+from ..models.separation import Separation, effective, separation, time_separation
+from ..models.turbulence import FrozenField, Turbulence
+from .scenario import SeparationPoint
+
+__all__ = ["IDLE_STATUS", "LOSS_OF_CONTROL_BANK_DEG", "RunStopped", "Setup", "TurbulenceSource", "LeaderSide",
+           "Link", "FollowerReport", "FollowerSide", "EsSide", "formation_hold", "complementary_filter",
+           "load_gains"]
+
+#: bank angle [deg] beyond which a run counts as out of control and stops
+LOSS_OF_CONTROL_BANK_DEG = 60.0
+
+#: the status reported when the scenario runs no extremum seeking
+IDLE_STATUS = EsStatus("disengaged", 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
+
+
+class RunStopped(FflightError):
+    """The simulated formation was lost (not bad input): the run stops, the recording is kept."""
+
+
+def load_gains(directory=None) -> dict:
+    """Controller gains from config/gains.yaml (written by `fflight design`)."""
+    import yaml
+
+    from ..config import config_dir
+    path = (directory or config_dir()) / "gains.yaml"
+    if not path.is_file():
+        raise FflightError(f"{path}: no gains; run `fflight design` first")
+    gains = yaml.safe_load(path.read_text())
+    if not isinstance(gains, dict):
+        raise FflightError(f"{path}: expected a mapping of gains")
+    return gains
+
+
+class Setup:
+    """What every component of one run starts from: models, scenario, gains, trims, initial reports.
+
+    Each node builds its own Setup from the same files; the trims are deterministic,
+    so every node starts from the same numbers.
+    """
+
+    def __init__(self, models, scenario, gains: dict | None = None):
+        self.m = models
+        self.scenario = scenario
+        self.gains = gains if gains is not None else load_gains(models.dir)
+        self.dt = models.integration.dt
+        self.dt_ns = int(round(self.dt * 1e9))
+        init = scenario.initial
+        models.check_separation(init.eta_b, init.zeta_b)
+        for c in scenario.commands:
+            models.check_separation(c.eta_b, c.zeta_b)
+        self.max_xi = max([init.xi_b] + [c.xi_b for c in scenario.commands])
+        self.warmup_ticks = int(round(scenario.warmup_s / self.dt))
+        self.run_ticks = int(round(scenario.duration_s / self.dt))
+
+    @cached_property
+    def autopilot_config(self):
+        return load_autopilot(self.m.dir)
+
+    @property
+    def leader_trim(self):
+        return self.m.leader_trim
+
+    @cached_property
+    def follower_trim(self):
+        init = self.scenario.initial
+        return self.m.follower_trim(init.eta_b, init.zeta_b)
+
+    def leader_aircraft(self) -> Aircraft:
+        m = self.m
+        return Aircraft(m.plant, m.airframe, m.engine, self.leader_trim, self.dt, m.integration.rk4_substeps)
+
+    def follower_aircraft(self) -> Aircraft:
+        m, init, b = self.m, self.scenario.initial, self.m.span
+        return Aircraft(m.plant, m.airframe, m.engine, self.follower_trim, self.dt, m.integration.rk4_substeps,
+                        position=(-init.xi_b * b, init.eta_b * b, init.zeta_b * b))
+
+    @cached_property
+    def initial_reports(self) -> tuple[State, State]:
+        """(leader, follower) state reports of tick 0 without gusts (for bumpless start)."""
+        init = self.scenario.initial
+        return (self.leader_aircraft().measure(),
+                self.follower_aircraft().measure(wake=self.m.wake_at(init.eta_b, init.zeta_b).vector()))
+
+
+class TurbulenceSource:
+    """Von Karman gusts at the leader, one draw per tick (seeded by the scenario)."""
+
+    def __init__(self, s: Setup):
+        rng = np.random.default_rng(s.scenario.seed)
+        self.turbulence = Turbulence(s.m.turbulence, s.scenario.turbulence, s.m.airspeed, s.m.span, s.dt, rng)
+
+    def step(self) -> np.ndarray:
+        """Gust of this tick, ndarray (6,): u, v, w [m/s], p, q, r [rad/s]."""
+        return self.turbulence.step()
+
+
+def _check_bank(name: str, x, t: float) -> None:
+    if abs(math.degrees(x[6])) > LOSS_OF_CONTROL_BANK_DEG:
+        raise RunStopped(f"{name} lost control at t = {t:.1f} s (bank {math.degrees(x[6]):.0f} deg)")
+
+
+class LeaderSide:
+    """The leader and its own conventional autopilot: report, command, integrate."""
+
+    def __init__(self, s: Setup):
+        self.dt = s.dt
+        self.aircraft = s.leader_aircraft()
+        self.autopilot = ConventionalAutopilot(s.gains, s.autopilot_config, s.leader_trim, s.m.airframe,
+                                               s.m.engine, s.dt, self.aircraft.x)
+
+    def step(self, k: int, gust) -> tuple[State, Commands]:
+        """State report and command of tick k in ``gust``; the leader then integrates to k+1."""
+        _check_bank("leader", self.aircraft.x, k * self.dt)
+        report = self.aircraft.measure(gust)
+        cmd = self.autopilot.step(report)
+        self.aircraft.step(cmd, gust)
+        return report, cmd
+
+
+class Link:
+    """The air-to-air link: the leader's state as the follower receives it (ideal)."""
+
+    def step(self, leader: State) -> State:
+        return leader
+
+
+@dataclass(frozen=True)
+class FollowerReport:
+    """What the follower reports at one tick."""
+
+    state: State
+    sep: Separation          # exact (xi, eta, zeta) [b]
+    eff: Separation          # effective, gusts' transport included [b]
+    t_star: float            # time separation [s]
+    gust: np.ndarray         # the frozen field at the follower (6,)
+    wake: object             # WakeLoads
+
+
+class FollowerSide:
+    """The follower in the leader's wake; the frozen field t* behind the leader's gusts.
+
+    ``report(k, leader_gust, leader_state)`` then ``integrate(command)`` once per tick.
+    """
+
+    def __init__(self, s: Setup):
+        self.m, self.dt = s.m, s.dt
+        self.aircraft = s.follower_aircraft()
+        b, V = s.m.span, s.m.airspeed
+        self.field = FrozenField(s.dt, 2.0 * s.max_xi * b / V + 5.0)
+        self.max_xi = s.max_xi
+        self.shift = s.scenario.wake_shift
+        self._pending = None
+
+    def report(self, k: int, leader_gust, leader: State) -> FollowerReport:
+        """The follower's report of tick k; raises RunStopped when control or the formation is lost."""
+        m, b, t = self.m, self.m.span, k * self.dt
+        self.field.push(leader_gust)
+        x = self.aircraft.x
+        sep = separation((leader.north_m, leader.east_m, leader.down_m), leader.psi_rad + leader.beta_rad,
+                         x[9:12], b)
+        _check_bank("follower", x, t)
+        if sep.xi <= 1.0 or sep.xi > 2.0 * self.max_xi or abs(sep.eta) > 50.0 or abs(sep.zeta) > 50.0:
+            raise RunStopped(f"follower lost the formation at t = {t:.1f} s "
+                             f"(xi {sep.xi:.2f}, eta {sep.eta:.2f}, zeta {sep.zeta:.2f} b)")
+        t_star = time_separation(sep.xi, b, self.aircraft.air()[0])
+        g_f = self.field.delayed(t_star)
+        eff = effective(sep, g_f[1], g_f[2], self.aircraft.air(g_f)[0])
+        if self.shift is not None and t >= self.shift.time_s:
+            # the wake moved: the follower sees it as if displaced the other way
+            wake = m.wake_at(eff.eta - self.shift.eta_b, eff.zeta - self.shift.zeta_b, leader.lift_coefficient)
+        else:
+            wake = m.wake_at(eff.eta, eff.zeta, leader.lift_coefficient)
+        wv = wake.vector()
+        state = self.aircraft.measure(g_f, wv)
+        self._pending = (g_f, wv)
+        return FollowerReport(state, sep, eff, t_star, g_f, wake)
+
+    def integrate(self, cmd: Commands) -> None:
+        """Integrate to the next tick with this tick's command (after :meth:`report`)."""
+        if self._pending is None:
+            raise FflightError("follower: integrate() before report()")
+        g_f, wv = self._pending
+        self._pending = None
+        self.aircraft.step(cmd, g_f, wv)
+
+
+class EsSide:
+    """The scenario's separation schedule, and the extremum-seeking supervisor when the scenario runs it.
+
+    ``step(k, sep, theta)`` answers tick k; ``observe(cmd)`` feeds the follower's actuator
+    command of the tick to the pitch observer for the next one.
+    """
+
+    def __init__(self, s: Setup):
+        self.dt = s.dt
+        self.scenario = s.scenario
+        self.es = None
+        fol_trim = s.follower_trim
+        if s.scenario.es is not None:
+            from ..models.linearize import linearize
+            self.es = ExtremumSeeker(s.scenario.es, linearize(s.m.plant, s.leader_trim, span=s.m.span),
+                                     s.leader_trim, s.dt)
+            if self.es.observer is not None:
+                self.es.observer.settle(fol_trim.delta_e, fol_trim.T_h)
+        self.last_cmd = (fol_trim.delta_e, fol_trim.T_h)
+
+    def step(self, k: int, sep: Separation, theta: float) -> tuple[SeparationPoint, EsStatus]:
+        cmd = self.scenario.command_at(k * self.dt)
+        if self.es is None:
+            return cmd, IDLE_STATUS
+        c, status = self.es.step(sep, theta, *self.last_cmd, cmd)
+        return SeparationPoint(*c), status
+
+    def observe(self, cmd: Commands) -> None:
+        self.last_cmd = (cmd.delta_e, cmd.T_h)
+
+
+def formation_hold(s: Setup) -> FormationHold:
+    """The follower's formation-hold autopilot, started bumpless at its trim."""
+    hold = FormationHold(s.gains, s.autopilot_config, s.leader_trim, s.m.airframe, s.m.engine, s.m.span, s.dt,
+                         s.scenario.initial)
+    s_l, s_f = s.initial_reports
+    hold.initialize(s_f, s_l, s.follower_trim)
+    return hold
+
+
+def complementary_filter(s: Setup) -> ComplementaryFilter:
+    """The follower's complementary filter with the scenario's stages and differential-thrust limit."""
+    m, cf = s.m, s.scenario.complementary_filter
+    return ComplementaryFilter(s.autopilot_config.complementary_filter, cf.mode, cf.diff_thrust_limit_fraction,
+                               rudder_gearing(m.airframe.aerodynamics),
+                               thrust_gearing(m.isolated_trim("3"), m.isolated_trim("4")),
+                               abs(s.gains["G0_dpdr"][1][1]), s.dt)

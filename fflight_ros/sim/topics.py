@@ -1,0 +1,139 @@
+"""Every recorded topic: its fflight_msgs type, its frame, and how a tick's values become bytes and back.
+
+The in-process runner and the nodes encode with the same functions, so a recording
+made either way holds the same bytes. Stamps are the tick's sim time (tick * dt),
+never a node's clock reading: that keeps runs reproducible to the bit.
+"""
+from __future__ import annotations
+
+import struct
+
+import numpy as np
+
+from ..control.extremum_seeking import EsStatus
+from ..models.aircraft import Commands, State
+from ..models.separation import Separation
+from ..models.wake import increments
+from .messages import message_type
+from .scenario import SeparationPoint
+
+__all__ = ["TOPICS", "FRAMES", "CLOCK_TOPIC", "EVENTS_TOPIC", "CLOCK_TYPE", "EVENT_TYPE", "stamp", "stamp_ns",
+           "encode", "decode", "encode_clock", "tick_messages"]
+
+#: every data topic and its fflight_msgs type, in the order a tick produces them
+TOPICS = {
+    "/leader/gust": "Gust",
+    "/follower/gust": "Gust",
+    "/leader/state": "AircraftState",
+    "/leader/command": "ActuatorCommand",
+    "/link/leader_state": "AircraftState",
+    "/follower/state": "AircraftState",
+    "/follower/separation": "Separation",
+    "/follower/wake_loads": "WakeLoads",
+    "/follower/separation_command": "SeparationCommand",
+    "/follower/demand": "ActuatorCommand",
+    "/follower/command": "ActuatorCommand",
+    "/follower/es_status": "EsStatus",
+}
+
+#: header.frame_id of each topic
+FRAMES = {
+    "/leader/gust": "leader/base_link", "/follower/gust": "follower/base_link",
+    "/leader/state": "ned", "/leader/command": "leader/base_link", "/link/leader_state": "ned",
+    "/follower/state": "ned", "/follower/separation": "leader/track", "/follower/wake_loads": "follower/stability",
+    "/follower/separation_command": "leader/track", "/follower/demand": "follower/base_link",
+    "/follower/command": "follower/base_link", "/follower/es_status": "leader/track",
+}
+
+_AIRCRAFT = {"/leader/gust": "leader", "/follower/gust": "follower", "/leader/state": "leader",
+             "/leader/command": "leader", "/link/leader_state": "leader", "/follower/state": "follower",
+             "/follower/demand": "follower", "/follower/command": "follower"}
+
+CLOCK_TOPIC = "/clock"
+CLOCK_TYPE = "rosgraph_msgs/msg/Clock"
+EVENTS_TOPIC = "/fflight/events"
+EVENT_TYPE = "RunEvent"
+_CLOCK = struct.Struct("<2s2xiI")
+
+
+def stamp_ns(k: int, dt_ns: int) -> int:
+    """Sim time of tick k [ns]."""
+    return k * dt_ns
+
+
+def stamp(k: int, dt_ns: int) -> tuple[int, int]:
+    """(sec, nanosec) of tick k."""
+    return divmod(k * dt_ns, 1_000_000_000)
+
+
+def encode_clock(k: int, dt_ns: int) -> bytes:
+    """rosgraph_msgs/Clock of tick k, CDR."""
+    sec, nsec = stamp(k, dt_ns)
+    return _CLOCK.pack(b"\x00\x01", sec, nsec)
+
+
+def clock_ns(data: bytes) -> int:
+    """Sim time [ns] in a rosgraph_msgs/Clock (or any message starting with a header stamp)."""
+    _, sec, nsec = _CLOCK.unpack_from(data)
+    return sec * 1_000_000_000 + nsec
+
+
+def _values(topic: str, k: int, obj) -> list:
+    kind = TOPICS[topic]
+    if kind == "Gust":
+        return [k, _AIRCRAFT[topic], *np.asarray(obj, dtype=float).tolist()]
+    if kind in ("AircraftState", "ActuatorCommand"):
+        return [k, _AIRCRAFT[topic], *obj]
+    if kind == "Separation":
+        sep, eff, t_star = obj
+        return [k, *sep, *eff, t_star]
+    if kind == "WakeLoads":
+        loads, CL_follower = obj
+        return [k, *increments(loads, CL_follower)]
+    if kind == "SeparationCommand":
+        return [k, obj.xi_b, obj.eta_b, obj.zeta_b]
+    return [k, *obj]                                    # EsStatus
+
+
+def encode(topic: str, k: int, dt_ns: int, obj) -> bytes:
+    """CDR bytes of ``topic`` at tick k from the component output ``obj``.
+
+    obj: Gust - ndarray (6,); AircraftState - State; ActuatorCommand - Commands;
+    Separation - (exact, effective, t_star); WakeLoads - (WakeLoads, follower's isolated C_L);
+    SeparationCommand - SeparationPoint; EsStatus - EsStatus.
+    """
+    sec, nsec = stamp(k, dt_ns)
+    return message_type(TOPICS[topic]).pack(sec, nsec, FRAMES[topic], _values(topic, k, obj))
+
+
+def decode(topic: str, data: bytes):
+    """(tick, object) from CDR bytes of ``topic``: the inverse of :func:`encode` (WakeLoads: its values)."""
+    kind = TOPICS[topic]
+    _, _, _, v = message_type(kind).unpack(data)
+    k = v[0]
+    if kind == "Gust":
+        return k, np.array(v[2:])
+    if kind == "AircraftState":
+        return k, State(*v[2:])
+    if kind == "ActuatorCommand":
+        return k, Commands(*v[2:])
+    if kind == "Separation":
+        return k, (Separation(*v[1:4]), Separation(*v[4:7]), v[7])
+    if kind == "SeparationCommand":
+        return k, SeparationPoint(*v[1:4])
+    if kind == "EsStatus":
+        return k, EsStatus(*v[1:])
+    return k, tuple(v[1:])
+
+
+def tick_messages(k: int, dt_ns: int, out) -> list[tuple[str, bytes]]:
+    """(topic, bytes) of every data topic of one in-process tick (a runner.TickOutput)."""
+    f = out.follower
+    objs = {
+        "/leader/gust": out.gust_leader, "/follower/gust": f.gust, "/leader/state": out.leader,
+        "/leader/command": out.leader_cmd, "/link/leader_state": out.link, "/follower/state": f.state,
+        "/follower/separation": (f.sep, f.eff, f.t_star), "/follower/wake_loads": (f.wake, f.state.lift_coefficient),
+        "/follower/separation_command": out.sep_cmd, "/follower/demand": out.demand, "/follower/command": out.cmd,
+        "/follower/es_status": out.es,
+    }
+    return [(t, encode(t, k, dt_ns, objs[t])) for t in TOPICS]
