@@ -25,6 +25,18 @@ setup(
     entry_points={
         "console_scripts": [
             "fflight = fflight_ros.cli:main",
+            # one executable per node, for `ros2 run fflight_ros <node>`
+            "clock = fflight_ros.nodes.clock:clock_main",
+            "turbulence = fflight_ros.nodes.environment:turbulence_main",
+            "state_link = fflight_ros.nodes.environment:state_link_main",
+            "leader = fflight_ros.nodes.aircraft:leader_main",
+            "follower = fflight_ros.nodes.aircraft:follower_main",
+            "formation_hold = fflight_ros.nodes.control:formation_hold_main",
+            "complementary_filter = fflight_ros.nodes.control:complementary_filter_main",
+            "es_supervisor = fflight_ros.nodes.control:es_supervisor_main",
+            "recorder = fflight_ros.nodes.recorder:recorder_main",
+            "composed = fflight_ros.nodes.composed:composed_main",
+            "player = fflight_ros.nodes.player:player_main",
         ],
     },
 )

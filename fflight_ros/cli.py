@@ -182,17 +182,11 @@ def _bag_path(args, scenario_name: str) -> Path:
     return bags / f"{scenario_name}-{_time.strftime('%Y%m%d-%H%M%S')}.mcap"
 
 
-def cmd_run(args) -> int:
-    """`fflight run SCENARIO --in-process`: run a scenario, record every topic to MCAP, print the report."""
+def _scenario(args, m):
+    """The scenario named on the command line, with --seed and --duration applied."""
     import dataclasses
 
-    from .sim.recorder import McapRecorder
-    from .sim.report import summarize
-    from .sim.runner import run
     from .sim.scenario import load_scenario
-    if not args.in_process:
-        raise FflightError("only --in-process runs exist so far (the distributed launch is `fflight launch`)")
-    m = _models(args)
     scen = load_scenario(args.scenario, m.dir)
     if args.seed is not None:
         if args.seed < 0:
@@ -200,19 +194,86 @@ def cmd_run(args) -> int:
         scen = dataclasses.replace(scen, seed=args.seed)
     if args.duration is not None:
         scen = dataclasses.replace(scen, duration_s=args.duration)
+    return scen
+
+
+def _finish_run(path, stats, args) -> int:
+    """Print where the run went and its report; exit status 1 if it stopped."""
+    from .sim.report import summarize
+    print(f"recorded {path} ({stats['ticks']} ticks, real-time factor {stats['real_time_factor']:.1f}x)",
+          file=sys.stderr if args.json else sys.stdout)
+    if stats.get("error"):
+        print(f"fflight: run failed: {stats['error']}", file=sys.stderr)
+        return 1
+    if stats["stopped"]:
+        print(f"fflight: run stopped: {stats['stopped']}", file=sys.stderr)
+    if stats["ticks"] and path.is_file():
+        _print(summarize(path), args.json, width=28)
+    return 1 if stats["stopped"] else 0
+
+
+def cmd_run(args) -> int:
+    """`fflight run SCENARIO --in-process`: run a scenario, record every topic to MCAP, print the report."""
+    from .sim.recorder import McapRecorder
+    from .sim.runner import run
+    if not args.in_process:
+        raise FflightError("`fflight run` runs in-process only (say --in-process); the distributed run is "
+                           "`fflight launch`")
+    m = _models(args)
+    scen = _scenario(args, m)
     path = _bag_path(args, scen.name)
     rec = McapRecorder(path)
     try:
         stats = run(m, scen, rec, progress=not args.quiet)
     finally:
         rec.close()
-    print(f"recorded {path} ({stats['ticks']} ticks, {stats['sim_s']:.0f} s simulated, "
-          f"real-time factor {stats['real_time_factor']:.0f}x)", file=sys.stderr if args.json else sys.stdout)
-    if stats["stopped"]:
-        print(f"fflight: run stopped: {stats['stopped']}", file=sys.stderr)
-    if stats["ticks"]:
-        _print(summarize(path), args.json, width=28)
-    return 1 if stats["stopped"] else 0
+    return _finish_run(path, stats, args)
+
+
+def cmd_launch(args) -> int:
+    """`fflight launch SCENARIO`: every node its own process (or --composed), recorded, then the report."""
+    from .nodes.launch import Launch
+    from .sim.components import Setup
+    m = _models(args)
+    scen = _scenario(args, m)
+    s = Setup(m, scen)              # bad separations, missing gains: refused before anything starts
+    path = _bag_path(args, scen.name).resolve()
+    if not path.parent.is_dir():
+        raise FflightError(f"{path.parent}: no such folder for the recording")
+    ref = args.scenario if not args.scenario.endswith((".yaml", ".yml")) else str(Path(args.scenario).resolve())
+    launch = Launch(ref, path, mode=args.mode, seed=args.seed, duration_s=args.duration, composed=args.composed,
+                    config_dir=m.dir.resolve(), progress=not args.quiet, total_ticks=s.warmup_ticks + s.run_ticks,
+                    dt=s.dt, warmup_ticks=s.warmup_ticks, label=scen.name)
+    return _finish_run(path, launch.run(), args)
+
+
+def cmd_replay(args) -> int:
+    """`fflight replay BAG`: republish a recording on its topics and clock."""
+    import os
+
+    from .sim.report import open_recording
+    channels, _ = open_recording(args.bag)
+    rate = 1.0 if args.rate is None else args.rate
+    os.environ.setdefault("ROS_AUTOMATIC_DISCOVERY_RANGE", "LOCALHOST")
+    from .nodes.base import main_for
+    from .nodes.player import PlayerNode
+    print(f"replaying {args.bag} ({len(channels)} topics) on ROS domain {os.environ.get('ROS_DOMAIN_ID', '0')}"
+          f"{', as fast as possible' if args.fast else f', rate {rate:g}x'}", file=sys.stderr)
+    ros = ["fflight", "--ros-args", "-p", f"bag:={Path(args.bag).resolve()}", "-p", f"rate:={float(rate)!r}",
+           "-p", f"fast:={'true' if args.fast else 'false'}", "-p", f"wait_subscribers:={args.wait_subscribers}"]
+    return main_for(PlayerNode, args=ros)
+
+
+def cmd_topic(args) -> int:
+    """`fflight topic list|echo|hz`: inspect a live graph on this ROS_DOMAIN_ID."""
+    from .nodes import tools
+    if args.action == "list":
+        return tools.topic_list(args.wait)
+    if not args.topic:
+        raise FflightError(f"topic {args.action}: name the topic")
+    if args.action == "echo":
+        return tools.topic_echo(args.topic, args.count, args.wait)
+    return tools.topic_hz(args.topic, args.duration, args.wait)
 
 
 def cmd_report(args) -> int:
@@ -317,6 +378,34 @@ def build_parser() -> argparse.ArgumentParser:
     r.add_argument("--json", action="store_true")
     r.add_argument("--quiet", action="store_true", help="no progress bar")
     r.set_defaults(func=cmd_run)
+
+    la = sub.add_parser("launch", help="run a scenario distributed: every node its own process, recorded")
+    la.add_argument("scenario", nargs="?", default="es_nominal", help="default: es_nominal")
+    la.add_argument("--mode", choices=("lockstep", "realtime"), default="lockstep")
+    la.add_argument("--duration", type=_positive, help="simulated seconds (default: the scenario's)")
+    la.add_argument("--seed", type=int, help="turbulence seed (default: the scenario's)")
+    la.add_argument("--bag", type=Path, help="MCAP file to write (default: bags/<scenario>-<time>.mcap)")
+    la.add_argument("--composed", action="store_true", help="all nodes in one process (one executor)")
+    la.add_argument("--json", action="store_true")
+    la.add_argument("--quiet", action="store_true", help="no progress bar")
+    la.set_defaults(func=cmd_launch)
+
+    rl = sub.add_parser("replay", help="republish a recording on its topics and /clock")
+    rl.add_argument("bag", type=Path)
+    pace = rl.add_mutually_exclusive_group()
+    pace.add_argument("--rate", type=_positive, help="sim seconds per wall second (default 1)")
+    pace.add_argument("--fast", action="store_true", help="as fast as the subscribers take it")
+    rl.add_argument("--wait-subscribers", type=int, default=0, metavar="N",
+                    help="wait (up to 10 s) until every topic has N subscribers")
+    rl.set_defaults(func=cmd_replay)
+
+    tp = sub.add_parser("topic", help="inspect a live graph: list, echo TOPIC, hz TOPIC")
+    tp.add_argument("action", choices=("list", "echo", "hz"))
+    tp.add_argument("topic", nargs="?")
+    tp.add_argument("--wait", type=_positive, default=2.0, help="discovery time [s]")
+    tp.add_argument("--count", type=int, default=0, help="echo: stop after N messages")
+    tp.add_argument("--duration", type=_positive, default=None, help="hz: stop after S seconds")
+    tp.set_defaults(func=cmd_topic)
 
     rp = sub.add_parser("report", help="summarise a recorded run")
     rp.add_argument("run", type=Path)

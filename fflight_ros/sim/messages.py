@@ -159,7 +159,8 @@ class MessageType:
             else:
                 size = _SCALARS[ftype][1]
                 off += (-off) % size + size
-        items = self._layout(tuple(lengths)).unpack(data)
+        # unpack_from: DDS may pad a payload to a multiple of 4 bytes
+        items = self._layout(tuple(lengths)).unpack_from(data)
         values, k = [], 5
         for ftype, _ in self.fields:
             if ftype == "string":

@@ -9,10 +9,38 @@ import numpy as np
 from ..config import FflightError
 from .messages import PACKAGE, message_type
 
-__all__ = ["read_topics", "summarize", "plot_run"]
+__all__ = ["open_recording", "read_topics", "summarize", "plot_run"]
 
 _NEEDED = ("/leader/state", "/follower/state", "/follower/separation", "/follower/command")
 _ES = "/follower/es_status"
+
+
+def open_recording(path):
+    """({topic: schema name}, messages) of an MCAP file; ``messages()`` yields (topic, log_time_ns, data)
+    in log-time order. Unreadable or truncated files give an FflightError naming the file."""
+    from mcap.exceptions import McapError
+    from mcap.reader import make_reader
+
+    path = Path(path)
+    if not path.is_file():
+        raise FflightError(f"{path}: no such recording")
+    try:
+        with open(path, "rb") as fh:
+            summary = make_reader(fh).get_summary()
+    except (McapError, ValueError, EOFError, OSError) as exc:
+        raise FflightError(f"{path}: not a readable MCAP recording ({exc.__class__.__name__}: {exc})") from None
+    if summary is None:
+        raise FflightError(f"{path}: not a finished MCAP recording (no summary)")
+    channels = {c.topic: summary.schemas[c.schema_id].name for c in summary.channels.values()}
+
+    def messages():
+        try:
+            with open(path, "rb") as fh:
+                for _, channel, message in make_reader(fh).iter_messages(log_time_order=True):
+                    yield channel.topic, message.log_time, message.data
+        except (McapError, ValueError, EOFError, OSError) as exc:
+            raise FflightError(f"{path}: not a readable MCAP recording ({exc.__class__.__name__}: {exc})") from None
+    return channels, messages
 
 
 def read_topics(path, topics=None, t_from: float = 0.0, t_to: float = math.inf) -> dict:

@@ -1,0 +1,9 @@
+"""``python -m fflight_ros.nodes NODE [--ros-args ...]``: run one node (what `ros2 run fflight_ros NODE` runs)."""
+from __future__ import annotations
+
+import sys
+
+from .launch import node_main
+
+if __name__ == "__main__":
+    sys.exit(node_main(sys.argv[1:]))

@@ -1,0 +1,257 @@
+"""What every fflight node shares: parameters, QoS, raw topics paired by tick, the ready handshake, run events.
+
+QoS (docs/distributed.md): data topics and the clock are reliable, volatile, keep last
+200; with the clock never more than ``RECORDER_WINDOW_TICKS`` ahead of the recorder, no
+writer ever replaces a sample a reader has not acknowledged, so nothing is dropped in
+lockstep. /fflight/events is reliable and transient-local, so a late joiner still
+sees who is ready.
+"""
+from __future__ import annotations
+
+import dataclasses
+import importlib
+import os
+import sys
+import time
+
+import rclpy
+from rclpy.clock import Clock, ClockType
+from rclpy.executors import ExternalShutdownException
+from rclpy.node import Node
+from rclpy.parameter import Parameter
+from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
+from rclpy.task import Future
+
+from ..config import FflightError
+from ..sim.components import RunStopped, Setup
+from ..sim.messages import message_type
+from ..sim.topics import CLOCK_TOPIC, CLOCK_TYPE, EVENT_TYPE, EVENTS_TOPIC, TOPICS, clock_ns, decode, encode, stamp
+from .graph import GRAPH, expected_subscribers
+
+__all__ = ["DATA_QOS", "EVENT_QOS", "RECORDER_WINDOW_TICKS", "RECORDED_PROGRESS_TOPIC", "msg_class", "FlightNode",
+           "TickNode", "spin_nodes", "main_for"]
+
+DATA_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=200, reliability=ReliabilityPolicy.RELIABLE,
+                      durability=DurabilityPolicy.VOLATILE)
+EVENT_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=200, reliability=ReliabilityPolicy.RELIABLE,
+                       durability=DurabilityPolicy.TRANSIENT_LOCAL)
+
+#: the clock never runs more ticks than this ahead of what the recorder has (< DATA_QOS depth)
+RECORDER_WINDOW_TICKS = 50
+
+#: how long [s] a finished process keeps spinning so its last messages are delivered
+LINGER_S = 0.3
+
+#: the recorder's "every tick up to N is recorded" (RunEvent "progress"), read by the clock
+RECORDED_PROGRESS_TOPIC = "/fflight/recorded"
+
+
+def msg_class(type_name: str):
+    """rclpy message class of an fflight_msgs type name or a full name such as rosgraph_msgs/msg/Clock."""
+    pkg, name = ("fflight_msgs", type_name) if "/" not in type_name else (type_name.split("/")[0],
+                                                                          type_name.split("/")[-1])
+    try:
+        return getattr(importlib.import_module(f"{pkg}.msg"), name)
+    except (ImportError, AttributeError):
+        raise FflightError(f"message type {pkg}/msg/{name} is not built (run scripts/setup.sh)") from None
+
+
+def _type_of(topic: str) -> str:
+    if topic == CLOCK_TOPIC:
+        return CLOCK_TYPE
+    if topic in (EVENTS_TOPIC, RECORDED_PROGRESS_TOPIC):
+        return EVENT_TYPE
+    return TOPICS[topic]
+
+
+class FlightNode(Node):
+    """An fflight node: run parameters, raw publishers, run events and the ready handshake.
+
+    ROS parameters (every node): ``scenario`` (name under config/scenarios/ or a YAML path),
+    ``config_dir`` (empty: the package's config/), ``seed`` and ``duration_s`` (negative: the
+    scenario's), ``graph_nodes`` (the nodes of this run, for the handshake).
+    """
+
+    def __init__(self, name: str, *, context=None, cli_args=None, sim_time: bool = True):
+        super().__init__(name, context=context, cli_args=cli_args,
+                         parameter_overrides=[Parameter("use_sim_time", value=sim_time)])
+        self.role = name
+        self.scenario_ref = self.declare_parameter("scenario", "es_nominal").value
+        self.config_dir = self.declare_parameter("config_dir", "").value or None
+        self.seed = self.declare_parameter("seed", -1).value
+        self.duration = self.declare_parameter("duration_s", -1.0).value
+        self.graph_nodes = tuple(self.declare_parameter("graph_nodes", list(GRAPH)).value)
+        self.finished = Future()
+        self._pubs: dict = {}
+        self._subs: list = []
+        self._ready = False
+        self._events = self.create_publisher(msg_class(EVENT_TYPE), EVENTS_TOPIC, EVENT_QOS)
+        self._steady = Clock(clock_type=ClockType.STEADY_TIME)
+        self._ready_timer = None
+
+    # -- run configuration -------------------------------------------------------------
+    def load_run(self):
+        """(Models, Scenario) of this run, with the seed and duration parameters applied."""
+        from pathlib import Path
+
+        from ..sim.scenario import load_scenario
+        from ..sim.setup import Models
+        models = Models(Path(self.config_dir) if self.config_dir else None)
+        scenario = load_scenario(self.scenario_ref, models.dir)
+        changes = {}
+        if self.seed >= 0:
+            changes["seed"] = int(self.seed)
+        if self.duration > 0:
+            changes["duration_s"] = float(self.duration)
+        return models, dataclasses.replace(scenario, **changes)
+
+    def load_setup(self):
+        """(Models, Scenario, Setup) of this run."""
+        models, scenario = self.load_run()
+        return models, scenario, Setup(models, scenario)
+
+    # -- topics --------------------------------------------------------------------------
+    def publisher(self, topic: str, qos=DATA_QOS):
+        pub = self.create_publisher(msg_class(_type_of(topic)), topic, qos)
+        self._pubs[topic] = pub
+        return pub
+
+    def raw_subscription(self, topic: str, callback, qos=DATA_QOS):
+        sub = self.create_subscription(msg_class(_type_of(topic)), topic, callback, qos, raw=True)
+        self._subs.append(sub)
+        return sub
+
+    def event(self, event: str, tick: int = 0, detail: str = "", dt_ns: int = 0) -> None:
+        sec, nsec = stamp(tick, dt_ns)
+        self._events.publish(message_type(EVENT_TYPE).pack(sec, nsec, "", [tick, self.role, event, detail]))
+
+    def listen_for_done(self) -> None:
+        """Finish when the clock says the run is done."""
+        def on_event(data):
+            _, _, _, (tick, node, event, detail) = message_type(EVENT_TYPE).unpack(data)
+            self.on_event(node, event, tick, detail)
+        self.raw_subscription(EVENTS_TOPIC, on_event, EVENT_QOS)
+
+    def on_event(self, node: str, event: str, tick: int, detail: str) -> None:
+        if event == "done" and not self.finished.done():
+            self.finished.set_result(tick)
+
+    # -- ready handshake -----------------------------------------------------------------
+    def start_handshake(self) -> None:
+        """Say "ready" once every publisher sees its subscribers and every subscription its publisher."""
+        self._ready_timer = self.create_timer(0.05, self._check_ready, clock=self._steady)
+
+    def _check_ready(self) -> None:
+        if self._ready:
+            return
+        for topic, pub in self._pubs.items():
+            if pub.get_subscription_count() < expected_subscribers(topic, self.graph_nodes):
+                return
+        if any(sub.get_publisher_count() < 1 for sub in self._subs):
+            return
+        self._ready = True
+        self._ready_timer.cancel()
+        self.event("ready")
+
+
+class TickNode(FlightNode):
+    """A node that answers tick k once it holds every input of tick k (inputs paired by their tick).
+
+    ``add_input(topic, shift)``: the message of tick j feeds tick j + shift (shift 1: "the
+    previous tick's", absent at tick 0, passed as None). ``on_tick(k, *inputs)`` returns
+    [(topic, object)] to encode and publish in that order.
+    """
+
+    def __init__(self, name: str, **kw):
+        super().__init__(name, **kw)
+        self.models, self.scenario, self.setup = self.load_setup()
+        self.dt_ns = self.setup.dt_ns
+        self.total_ticks = self.setup.warmup_ticks + self.setup.run_ticks
+        self._inputs: list = []
+        self._buffers: list = []
+        self._next = 0
+        self._stopped = False
+
+    def add_input(self, topic: str, shift: int = 0) -> None:
+        buf: dict = {}
+        self._inputs.append(shift)
+        self._buffers.append(buf)
+        if topic == CLOCK_TOPIC:
+            dt_ns = self.dt_ns
+
+            def on_message(data):
+                buf[clock_ns(data) // dt_ns + shift] = None
+                self._advance()
+        else:
+            def on_message(data):
+                k, obj = decode(topic, data)
+                buf[k + shift] = obj
+                self._advance()
+        self.raw_subscription(topic, on_message)
+
+    def _advance(self) -> None:
+        while not self._stopped and self._next < self.total_ticks:
+            k = self._next
+            for shift, buf in zip(self._inputs, self._buffers):
+                if k >= shift and k not in buf:
+                    return
+            args = [buf.pop(k) if k >= shift else None for shift, buf in zip(self._inputs, self._buffers)]
+            try:
+                outputs = self.on_tick(k, *args)
+            except (RunStopped, FloatingPointError) as exc:
+                self._stopped = True
+                why = str(exc) if isinstance(exc, RunStopped) else f"state diverged at t = {k * self.dt_ns / 1e9:.1f} s"
+                self.event("stopped", k, why, self.dt_ns)
+                return
+            for topic, obj in outputs:
+                self._pubs[topic].publish(encode(topic, k, self.dt_ns, obj))
+            self._next = k + 1
+
+    def on_tick(self, k: int, *inputs):  # pragma: no cover - every node defines it
+        raise NotImplementedError
+
+
+def spin_nodes(nodes, executor) -> None:
+    """Spin until every node is finished (or shutdown: Ctrl-C)."""
+    for n in nodes:
+        executor.add_node(n)
+    try:
+        for n in nodes:
+            while not n.finished.done():
+                executor.spin_until_future_complete(n.finished, timeout_sec=1.0)
+                if not n.context.ok():
+                    return
+        # a moment more for the last reliable messages (the clock's "done") to be delivered
+        deadline = time.monotonic() + LINGER_S
+        while time.monotonic() < deadline and nodes[0].context.ok():
+            executor.spin_once(timeout_sec=0.05)
+    except (KeyboardInterrupt, ExternalShutdownException):
+        pass
+
+
+def main_for(*factories, args=None) -> int:
+    """Process entry point: build the nodes, spin them on one events executor, exit cleanly.
+
+    Bad configuration gives a one-line error and exit status 2.
+    """
+    from rclpy.experimental import EventsExecutor
+    rclpy.init(args=sys.argv if args is None else args)
+    nodes = []
+    status = 0
+    try:
+        for make in factories:
+            nodes.append(make())
+        spin_nodes(nodes, EventsExecutor())
+    except FflightError as exc:
+        print(f"fflight {os.path.basename(sys.argv[0])}: {exc}", file=sys.stderr)
+        status = 2
+    except (KeyboardInterrupt, ExternalShutdownException):
+        pass
+    finally:
+        for n in nodes:
+            close = getattr(n, "close", None)
+            if close is not None:
+                close()
+            n.destroy_node()
+        rclpy.try_shutdown()
+    return status

@@ -1,0 +1,42 @@
+"""The graph of a distributed run: which node subscribes and publishes which topic (no rclpy).
+
+The launcher, the ready handshake (how many subscribers a publisher must see before
+the clock starts) and the docs all read this one table.
+"""
+from __future__ import annotations
+
+from ..sim.topics import CLOCK_TOPIC, TOPICS
+
+__all__ = ["GRAPH", "NODES", "RECORDED_TOPICS", "SIM_TIME_NODES", "expected_subscribers"]
+
+#: node -> (subscribed topics, published topics); the recorder takes every data topic and /clock
+GRAPH = {
+    "clock": (("/follower/command",), (CLOCK_TOPIC,)),
+    "turbulence": ((CLOCK_TOPIC,), ("/leader/gust",)),
+    "leader": (("/leader/gust",), ("/leader/state", "/leader/command")),
+    "state_link": (("/leader/state",), ("/link/leader_state",)),
+    "follower": (("/leader/gust", "/leader/state", "/follower/command"),
+                 ("/follower/state", "/follower/separation", "/follower/wake_loads", "/follower/gust")),
+    "es_supervisor": (("/follower/separation", "/follower/state", "/follower/command"),
+                      ("/follower/separation_command", "/follower/es_status")),
+    "formation_hold": (("/follower/state", "/link/leader_state", "/follower/separation_command"),
+                       ("/follower/demand",)),
+    "complementary_filter": (("/follower/demand",), ("/follower/command",)),
+    "recorder": ((CLOCK_TOPIC, *TOPICS), ()),
+}
+
+#: node names in start order (the clock last: it waits for everybody's "ready")
+NODES = tuple(n for n in GRAPH if n != "clock") + ("clock",)
+
+#: every node but the clock runs on sim time (rclpy's TimeSource subscribes to /clock)
+SIM_TIME_NODES = tuple(n for n in GRAPH if n != "clock")
+
+RECORDED_TOPICS = (CLOCK_TOPIC, *TOPICS)
+
+
+def expected_subscribers(topic: str, nodes=tuple(GRAPH)) -> int:
+    """Subscriptions a publisher of ``topic`` must have matched before the run starts."""
+    n = sum(topic in GRAPH[name][0] for name in nodes)
+    if topic == CLOCK_TOPIC:
+        n += sum(name in SIM_TIME_NODES for name in nodes)
+    return n

@@ -1,0 +1,267 @@
+"""Start every node of a run as its own process (or all in one), watch them, stop them all cleanly.
+
+The launcher is a small ROS node itself: it listens on /fflight/events for the clock's
+progress and the run's end. It owns the children: each runs in its own session (a
+terminal's Ctrl-C reaches only the launcher, which stops them in order) and dies with
+the launcher (PR_SET_PDEATHSIG). A child that exits before the end stops the run
+within a second, naming the node; stuck children get SIGKILL after a grace period.
+"""
+from __future__ import annotations
+
+import ctypes
+import fcntl
+import os
+import signal
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+from ..config import FflightError
+from .graph import NODES
+
+__all__ = ["node_main", "choose_domain", "Launch", "MAINS"]
+
+#: node name -> "module:function" of its main (also the console scripts of setup.py)
+MAINS = {
+    "clock": "clock:clock_main", "turbulence": "environment:turbulence_main",
+    "state_link": "environment:state_link_main", "leader": "aircraft:leader_main",
+    "follower": "aircraft:follower_main", "formation_hold": "control:formation_hold_main",
+    "complementary_filter": "control:complementary_filter_main", "es_supervisor": "control:es_supervisor_main",
+    "recorder": "recorder:recorder_main", "composed": "composed:composed_main", "player": "player:player_main",
+}
+
+#: after SIGINT, a child has this long [s] before SIGKILL
+GRACE_S = 3.0
+
+#: ROS domain IDs a run may pick for itself (localhost-only, so any free one will do)
+DOMAIN_RANGE = range(1, 101)
+
+
+def node_main(argv) -> int:
+    """Run the node named argv[0] with the remaining arguments (``--ros-args ...``)."""
+    import importlib
+    if not argv or argv[0] not in MAINS:
+        print(f"fflight node: name one of {', '.join(MAINS)}", file=sys.stderr)
+        return 2
+    module, func = MAINS[argv[0]].split(":")
+    main = getattr(importlib.import_module(f"fflight_ros.nodes.{module}"), func)
+    return main([argv[0], *argv[1:]])
+
+
+def choose_domain():
+    """(domain id, lock) of a ROS domain no other fflight run on this machine holds; ROS_DOMAIN_ID wins if set."""
+    if os.environ.get("ROS_DOMAIN_ID"):
+        return int(os.environ["ROS_DOMAIN_ID"]), None
+    lock_dir = Path(tempfile.gettempdir())
+    start = os.getpid() % len(DOMAIN_RANGE)
+    for i in range(len(DOMAIN_RANGE)):
+        domain = DOMAIN_RANGE[(start + i) % len(DOMAIN_RANGE)]
+        fh = open(lock_dir / f"fflight-domain-{domain}.lock", "w")
+        try:
+            fcntl.flock(fh, fcntl.LOCK_EX | fcntl.LOCK_NB)
+        except OSError:
+            fh.close()
+            continue
+        return domain, fh
+    raise FflightError("no free ROS domain id (every one from 1 to 100 is in use)")
+
+
+def _die_with_parent() -> None:
+    """In the child: get SIGINT when the launcher dies, so no node outlives it."""
+    libc = ctypes.CDLL("libc.so.6", use_errno=True)
+    libc.prctl(1, signal.SIGINT)  # PR_SET_PDEATHSIG
+
+
+class Launch:
+    """One distributed run: children, the launcher's own listener node, and the outcome."""
+
+    def __init__(self, scenario_ref: str, bag: Path, *, mode: str = "lockstep", seed: int | None = None,
+                 duration_s: float | None = None, composed: bool = False, config_dir: Path | None = None,
+                 progress: bool = True, total_ticks: int = 0, dt: float = 0.02, warmup_ticks: int = 0,
+                 label: str = "run"):
+        self.params = {"scenario": str(scenario_ref), "bag": str(bag), "mode": mode,
+                       "seed": -1 if seed is None else int(seed),
+                       "duration_s": -1.0 if duration_s is None else float(duration_s),
+                       "config_dir": str(config_dir or "")}
+        self.composed = composed
+        self.progress = progress
+        self.total, self.dt, self.warmup = total_ticks, dt, warmup_ticks
+        self.label = label
+        self.children: dict[str, subprocess.Popen] = {}
+        self.logs: dict[str, Path] = {}
+        self.tick = 0
+        self.done = None
+        self.stopped = ""
+        self.error = ""
+        self.wall = 0.0
+        self.t_started = self.t_done = None
+
+    def _ros_args(self, name: str) -> list[str]:
+        out = ["--ros-args"]
+        for key, value in self.params.items():
+            if key in ("bag",) and name not in ("recorder", "composed"):
+                continue
+            text = repr(value) if isinstance(value, float) else str(value)
+            out += ["-p", f"{key}:={text}" if text else f"{key}:=''"]
+        return out
+
+    def _spawn(self, names, env, log_dir: Path) -> None:
+        for name in names:
+            log = log_dir / f"{name}.log"
+            self.logs[name] = log
+            with open(log, "wb") as fh:
+                self.children[name] = subprocess.Popen(
+                    [sys.executable, "-m", "fflight_ros.nodes", name, *self._ros_args(name)],
+                    stdin=subprocess.DEVNULL, stdout=fh, stderr=subprocess.STDOUT, env=env,
+                    start_new_session=True, preexec_fn=_die_with_parent)
+
+    def run(self) -> dict:
+        """Start, watch and stop the run; returns {'ticks', 'wall_s', 'real_time_factor', 'stopped', 'domain'}."""
+        domain, lock = choose_domain()
+        env = dict(os.environ)
+        env["ROS_DOMAIN_ID"] = str(domain)
+        env.setdefault("ROS_AUTOMATIC_DISCOVERY_RANGE", "LOCALHOST")
+        os.environ.update({k: env[k] for k in ("ROS_DOMAIN_ID", "ROS_AUTOMATIC_DISCOVERY_RANGE")})
+        interrupted = False
+        with tempfile.TemporaryDirectory(prefix="fflight-launch-") as tmp:
+            names = ["composed"] if self.composed else list(NODES)
+            import rclpy
+            from rclpy.experimental import EventsExecutor
+            context = rclpy.Context()
+            rclpy.init(context=context, signal_handler_options=rclpy.signals.SignalHandlerOptions.NO)
+            listener = _listener(context, self)
+            executor = EventsExecutor(context=context)
+            executor.add_node(listener)
+            bar = _bar(self) if self.progress else None
+            t0 = time.monotonic()
+            previous = signal.signal(signal.SIGINT, _raise_interrupt)
+            try:
+                self._spawn(names, env, Path(tmp))
+                while True:
+                    executor.spin_once(timeout_sec=0.1)
+                    if bar is not None:
+                        bar.show(self.tick, time.monotonic() - (self.t_started or t0))
+                    dead = self._dead_child()
+                    if dead:
+                        name, code = dead
+                        if self.done is not None and name in ("clock", "composed"):
+                            if code == 0:
+                                break
+                        self.error = f"node '{name}' exited with status {code} at tick {self.tick}"
+                        tail = _tail(self.logs[name])
+                        if tail:
+                            self.error += f": {tail}"
+                        break
+            except KeyboardInterrupt:
+                interrupted = True
+                self.error = f"interrupted at tick {self.tick}"
+            finally:
+                signal.signal(signal.SIGINT, previous)
+                self.wall = time.monotonic() - t0
+                self._stop_all()
+                if bar is not None:
+                    bar.close()
+                executor.shutdown()
+                listener.destroy_node()
+                rclpy.try_shutdown(context=context)
+                if lock is not None:
+                    lock.close()
+        if interrupted:
+            raise KeyboardInterrupt
+        ticks = max(0, self.tick - self.warmup)
+        # speed counts from the first tick to the last: start-up (imports, trims, discovery) is not in it
+        ran = (self.t_done or time.monotonic()) - (self.t_started or t0)
+        return {"ticks": ticks, "wall_s": self.wall, "run_wall_s": ran,
+                "real_time_factor": self.tick * self.dt / max(ran, 1e-9),
+                "stopped": self.stopped, "error": self.error, "domain": domain}
+
+    def _dead_child(self):
+        for name, p in self.children.items():
+            code = p.poll()
+            if code is not None and (code != 0 or name in ("clock", "composed")):
+                return name, code
+        return None
+
+    def _stop_all(self) -> None:
+        """After a normal end let the children exit by themselves; then SIGINT (the recorder last, it
+        finalizes its file on it) and SIGKILL whatever is still there after the grace period."""
+        order = [n for n in self.children if n != "recorder"] + (["recorder"] if "recorder" in self.children else [])
+        if self.done is not None and not self.error:
+            _wait_all([self.children[n] for n in order], GRACE_S)
+        for name in order:
+            if self.children[name].poll() is None:
+                self.children[name].send_signal(signal.SIGINT)
+        _wait_all([self.children[n] for n in order], GRACE_S)
+        for p in self.children.values():
+            if p.poll() is None:
+                p.kill()
+                p.wait()
+
+
+def _wait_all(procs, timeout: float) -> None:
+    deadline = time.monotonic() + timeout
+    for p in procs:
+        try:
+            p.wait(timeout=max(0.01, deadline - time.monotonic()))
+        except subprocess.TimeoutExpired:
+            pass
+
+
+def _raise_interrupt(signum, frame):
+    raise KeyboardInterrupt
+
+
+def _tail(path: Path) -> str:
+    try:
+        lines = [ln for ln in path.read_text(errors="replace").splitlines() if ln.strip()]
+    except OSError:
+        return ""
+    return lines[-1].strip() if lines else ""
+
+
+def _listener(context, launch: Launch):
+    """The launcher's node: the clock's progress, stops and the end of the run from /fflight/events."""
+    from rclpy.node import Node
+
+    from ..sim.messages import message_type
+    from ..sim.topics import EVENT_TYPE, EVENTS_TOPIC
+    from .base import EVENT_QOS, msg_class
+
+    node = Node("launcher", context=context)
+    event_type = message_type(EVENT_TYPE)
+
+    def on_event(data):
+        _, _, _, (tick, name, event, detail) = event_type.unpack(data)
+        if event == "progress":
+            launch.tick = max(launch.tick, tick)
+        elif event == "stopped" and not launch.stopped:
+            launch.stopped = detail
+        elif event == "error" and not launch.error:
+            launch.error = f"{name}: {detail}"
+        elif event == "started":
+            launch.t_started = time.monotonic()
+        elif event == "done":
+            launch.t_done = time.monotonic()
+            launch.tick = max(launch.tick, tick)
+            launch.done = tick
+    node.create_subscription(msg_class(EVENT_TYPE), EVENTS_TOPIC, on_event, EVENT_QOS, raw=True)
+    return node
+
+
+class _bar:
+    """Progress on stderr: sim time and real-time factor (tqdm)."""
+
+    def __init__(self, launch: Launch):
+        from tqdm import tqdm
+        self.launch = launch
+        self.bar = tqdm(total=launch.total, unit="tick", mininterval=0.5, desc=launch.label, file=sys.stderr)
+
+    def show(self, tick: int, wall: float) -> None:
+        if tick > self.bar.n:
+            self.bar.update(tick - self.bar.n)
+            self.bar.set_postfix_str(f"sim {tick * self.launch.dt:.0f} s, RTF {tick * self.launch.dt / max(wall, 1e-9):.1f}x")
+
+    def close(self) -> None:
+        self.bar.close()

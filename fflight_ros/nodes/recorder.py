@@ -1,0 +1,103 @@
+"""The recorder node: every topic, raw (never deserialized), into a rosbag2-layout MCAP file.
+
+Messages are written with their header stamp (the tick's sim time) as log and publish
+time, like ``ros2 bag record --use-sim-time``; ticks of the scenario's warm-up are
+received (they count for the clock's window) but not written, as in-process. Every
+ten ticks it tells the clock how far the recording is complete.
+"""
+from __future__ import annotations
+
+import struct
+from pathlib import Path
+
+from ..sim.messages import message_type
+from ..sim.recorder import McapRecorder
+from ..sim.runner import run_metadata
+from ..sim.topics import CLOCK_TYPE, EVENT_TYPE, EVENTS_TOPIC, TOPICS
+from .base import EVENT_QOS, RECORDED_PROGRESS_TOPIC, FlightNode, main_for
+from .graph import RECORDED_TOPICS
+
+__all__ = ["RecorderNode", "recorder_main"]
+
+_STAMP = struct.Struct("<4xiI")
+
+#: how often [ticks] the recorder reports its progress to the clock
+PROGRESS_EVERY_TICKS = 10
+
+#: after "done", keep receiving this long [s] for messages still in flight (a stopped run)
+DRAIN_S = 0.5
+
+
+class RecorderNode(FlightNode):
+    """Extra parameters: ``bag`` (the MCAP path, its folder must exist) and ``mode`` (written to metadata)."""
+
+    def __init__(self, **kw):
+        super().__init__("recorder", **kw)
+        self.models, self.scenario, self.setup = self.load_setup()
+        self.dt_ns = self.setup.dt_ns
+        self.total_ticks = self.setup.warmup_ticks + self.setup.run_ticks
+        bag = self.declare_parameter("bag", "").value
+        if not bag:
+            from ..config import FflightError
+            raise FflightError("parameter 'bag' (the MCAP file to write) is not set")
+        mode = self.declare_parameter("mode", "lockstep").value
+        self.path = Path(bag)
+        self.rec = McapRecorder(self.path)
+        self.warmup_ns = self.setup.warmup_ticks * self.dt_ns
+        self.counts = {t: 0 for t in RECORDED_TOPICS}
+        self.complete = -1
+        self.stopped = ""
+        for topic in RECORDED_TOPICS:
+            self.rec.add_topic(topic, CLOCK_TYPE if topic not in TOPICS else TOPICS[topic])
+            self.raw_subscription(topic, self._writer(topic))
+        self.rec.add_topic(EVENTS_TOPIC, EVENT_TYPE)
+        self.raw_subscription(EVENTS_TOPIC, self._on_event, EVENT_QOS)
+        self.rec.add_metadata("fflight", run_metadata(self.models, self.scenario, f"distributed-{mode}"))
+        self.progress = self.publisher(RECORDED_PROGRESS_TOPIC)
+        self._closing = None
+        self.start_handshake()
+
+    def _writer(self, topic: str):
+        write, counts, warmup_ns = self.rec.write, self.counts, self.warmup_ns
+
+        def on_message(data):
+            sec, nsec = _STAMP.unpack_from(data)
+            t = sec * 1_000_000_000 + nsec
+            if t >= warmup_ns:
+                write(topic, t, data)
+            counts[topic] += 1
+            self._progress()
+        return on_message
+
+    def _progress(self) -> None:
+        complete = min(self.counts.values()) - 1
+        if complete >= self.complete + PROGRESS_EVERY_TICKS or complete >= self.total_ticks - 1 > self.complete:
+            self.complete = complete
+            self.progress.publish(message_type(EVENT_TYPE).pack(0, 0, "", [complete, "recorder", "progress", ""]))
+
+    def _on_event(self, data) -> None:
+        sec, nsec, _, (tick, node, event, detail) = message_type(EVENT_TYPE).unpack(data)
+        self.rec.write(EVENTS_TOPIC, sec * 1_000_000_000 + nsec, data)
+        if event == "stopped" and not self.stopped:
+            self.stopped = f"{node}: {detail}"
+        if event == "done" and self._closing is None:
+            self._closing = self.create_timer(DRAIN_S, self._close_after_drain, clock=self._steady)
+
+    def _close_after_drain(self) -> None:
+        self._closing.cancel()
+        self.close()
+        if not self.finished.done():
+            self.finished.set_result(self.complete)
+
+    def close(self) -> None:
+        """Finalize the file (also on Ctrl-C): outcome metadata, rosbag2 record, summary."""
+        if self.rec is None:
+            return
+        ticks = max(0, min(self.counts[t] for t in TOPICS) - self.setup.warmup_ticks)
+        self.rec.add_metadata("fflight_outcome", {"stopped": self.stopped, "ticks": ticks})
+        self.rec.close()
+        self.rec = None
+
+
+def recorder_main(args=None) -> int:
+    return main_for(RecorderNode, args=args)
