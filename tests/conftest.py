@@ -12,3 +12,15 @@ def models():
 @pytest.fixture(scope="session")
 def leader(models):
     return models.leader_trim
+
+
+def pytest_configure(config):
+    """ROS isolation for the whole session: a ROS domain no other run on this machine holds
+    (kept locked until the session ends), discovery on localhost only, taken by every child."""
+    import os
+
+    from fflight_ros.nodes.launch import choose_domain
+    os.environ.setdefault("ROS_AUTOMATIC_DISCOVERY_RANGE", "LOCALHOST")
+    domain, lock = choose_domain()
+    os.environ["ROS_DOMAIN_ID"] = str(domain)
+    config._fflight_domain_lock = lock

@@ -20,6 +20,9 @@ MODES = ("lockstep", "realtime")
 #: a run that makes no progress for this long [s of wall time] is declared stalled
 STALL_S = 30.0
 
+#: the nodes must all be ready within this long [s of wall time] of the clock's start
+START_TIMEOUT_S = 120.0
+
 
 class ClockNode(FlightNode):
     """Publishes /clock tick by tick once every node of ``graph_nodes`` is ready; "done" at the end.
@@ -102,7 +105,14 @@ class ClockNode(FlightNode):
 
     def _report(self) -> None:
         """Progress for the launcher (and anybody watching /fflight/events); stall detection."""
-        if not self.started or self.finished.done():
+        if self.finished.done():
+            return
+        if not self.started:
+            if time.monotonic() - self.last_change > START_TIMEOUT_S:
+                missing = ", ".join(sorted(self.waiting_for)) or "its own subscribers"
+                self.stopped = f"clock: not started after {START_TIMEOUT_S:.0f} s, waiting for {missing}"
+                self.event("error", 0, self.stopped, self.dt_ns)
+                self._finish()
             return
         self.event("progress", self.next, f"overruns={self.overruns}", self.dt_ns)
         if time.monotonic() - self.last_change > STALL_S:

@@ -261,7 +261,8 @@ class _bar:
     def show(self, tick: int, wall: float) -> None:
         if tick > self.bar.n:
             self.bar.update(tick - self.bar.n)
-            self.bar.set_postfix_str(f"sim {tick * self.launch.dt:.0f} s, RTF {tick * self.launch.dt / max(wall, 1e-9):.1f}x")
+            sim = tick * self.launch.dt
+            self.bar.set_postfix_str(f"sim {sim:.0f} s, RTF {sim / max(wall, 1e-9):.1f}x")
 
     def close(self) -> None:
         self.bar.close()

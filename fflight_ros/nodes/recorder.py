@@ -58,20 +58,21 @@ class RecorderNode(FlightNode):
         self.start_handshake()
 
     def _writer(self, topic: str):
-        write, counts, warmup_ns = self.rec.write, self.counts, self.warmup_ns
+        write, counts, warmup_ns, total = self.rec.write, self.counts, self.warmup_ns, self.total_ticks
 
         def on_message(data):
             sec, nsec = _STAMP.unpack_from(data)
             t = sec * 1_000_000_000 + nsec
             if t >= warmup_ns:
                 write(topic, t, data)
-            counts[topic] += 1
-            self._progress()
+            n = counts[topic] = counts[topic] + 1
+            if n % PROGRESS_EVERY_TICKS == 0 or n >= total:
+                self._progress()
         return on_message
 
     def _progress(self) -> None:
         complete = min(self.counts.values()) - 1
-        if complete >= self.complete + PROGRESS_EVERY_TICKS or complete >= self.total_ticks - 1 > self.complete:
+        if complete > self.complete:
             self.complete = complete
             self.progress.publish(message_type(EVENT_TYPE).pack(0, 0, "", [complete, "recorder", "progress", ""]))
 

@@ -1,0 +1,218 @@
+"""System tests: the node processes on this session's private ROS domain (localhost only), checked
+through their MCAP recordings against the in-process runner.
+
+One scenario (es_nominal, 20 s: formation-hold and the ES supervisor in its approach)
+runs in-process, distributed with one process per node, and composed; every recorded
+topic must hold the same bytes tick for tick.
+"""
+import os
+import re
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import pytest
+from mcap.reader import make_reader
+
+from fflight_ros.nodes.graph import GRAPH, RECORDED_TOPICS
+from fflight_ros.sim.recorder import McapRecorder
+from fflight_ros.sim.runner import run
+from fflight_ros.sim.scenario import load_scenario
+
+FFLIGHT = str(Path(sys.executable).parent / "fflight")
+DURATION_S = 20.0
+TICKS = 1000
+
+
+def _messages(path):
+    out = {}
+    with open(path, "rb") as fh:
+        for _, channel, message in make_reader(fh).iter_messages(log_time_order=False):
+            out.setdefault(channel.topic, []).append((message.log_time, message.data))
+    for topic in out:
+        out[topic].sort(key=lambda m: m[0])
+    return out
+
+
+def _launch(tmp_path, name, *extra, timeout=600):
+    bag = tmp_path / f"{name}.mcap"
+    p = subprocess.run([FFLIGHT, "launch", "es_nominal", "--duration", str(DURATION_S), "--bag", str(bag),
+                        "--quiet", *extra], capture_output=True, text=True, timeout=timeout)
+    return p, bag
+
+
+@pytest.fixture(scope="module")
+def in_process(models, tmp_path_factory):
+    path = tmp_path_factory.mktemp("inproc") / "es_nominal.mcap"
+    import dataclasses
+    scen = dataclasses.replace(load_scenario("es_nominal"), duration_s=DURATION_S)
+    with McapRecorder(path) as rec:
+        run(models, scen, rec, progress=False)
+    return _messages(path)
+
+
+@pytest.fixture(scope="module")
+def distributed(tmp_path_factory):
+    p, bag = _launch(tmp_path_factory.mktemp("dist"), "processes")
+    assert p.returncode == 0, p.stderr[-2000:]
+    return p, bag
+
+
+def test_distributed_lockstep_equals_in_process(in_process, distributed):
+    _, bag = distributed
+    got = _messages(bag)
+    for topic in RECORDED_TOPICS:
+        assert len(got[topic]) == TICKS, topic              # no message lost: one per tick
+        assert got[topic] == in_process[topic], topic       # same bytes, same stamps
+
+
+def test_composed_equals_in_process(in_process, tmp_path):
+    p, bag = _launch(tmp_path, "composed", "--composed")
+    assert p.returncode == 0, p.stderr[-2000:]
+    got = _messages(bag)
+    for topic in RECORDED_TOPICS:
+        assert got[topic] == in_process[topic], topic
+
+
+def test_recording_opens_in_independent_readers(distributed):
+    """rosbags and mcap + mcap_ros2 read every message; rosbag2 metadata, QoS, every node said ready."""
+    from mcap_ros2.decoder import DecoderFactory
+    from rosbags.rosbag2 import Reader
+    from rosbags.typesys import Stores, get_typestore, get_types_from_msg
+    _, bag = distributed
+    with open(bag, "rb") as fh:
+        reader = make_reader(fh, decoder_factories=[DecoderFactory()])
+        summary = reader.get_summary()
+        assert {c.topic for c in summary.channels.values()} >= set(RECORDED_TOPICS)
+        assert all("offered_qos_profiles" in c.metadata for c in summary.channels.values())
+        assert all(s.encoding == "ros2msg" for s in summary.schemas.values())
+        assert "rosbag2" in {m.name for m in reader.iter_metadata()}
+        ready = set()
+        n = 0
+        for _, channel, _, decoded in reader.iter_decoded_messages():
+            n += 1
+            if channel.topic == "/fflight/events" and decoded.event == "ready":
+                ready.add(decoded.node)
+    assert ready == set(GRAPH)
+    store = get_typestore(Stores.LATEST)
+    with Reader(bag) as r:
+        types = {}
+        for c in r.connections:
+            types.update(get_types_from_msg(c.msgdef.data, c.msgtype))
+        store.register(types)
+        count = sum(1 for c, _, raw in r.messages() if store.deserialize_cdr(raw, c.msgtype) is not None)
+        assert count == n == r.message_count
+
+
+def test_launch_prints_the_report(distributed):
+    p, _ = distributed
+    assert re.search(r"recorded .* \(1000 ticks, real-time factor [0-9.]+x\)", p.stdout)
+    assert "follower_thrust_mean_kN" in p.stdout
+
+
+def test_realtime_mode_is_paced_by_the_wall_clock(tmp_path):
+    bag = tmp_path / "rt.mcap"
+    p = subprocess.run([FFLIGHT, "launch", "es_nominal", "--duration", "3", "--mode", "realtime", "--bag", str(bag),
+                        "--quiet"], capture_output=True, text=True, timeout=300)
+    assert p.returncode == 0, p.stderr[-2000:]
+    rtf = float(re.search(r"real-time factor ([0-9.]+)x", p.stdout).group(1))
+    assert 0.9 <= rtf <= 1.02
+    assert len(_messages(bag)["/follower/command"]) == 150
+
+
+def test_replay_republishes_every_message(distributed):
+    """`fflight replay` into a raw subscriber on every topic: the same bytes in the same order."""
+    import rclpy
+    from rclpy.experimental import EventsExecutor
+    from rclpy.node import Node
+
+    from fflight_ros.nodes.base import msg_class
+    from fflight_ros.nodes.player import REPLAY_QOS
+    from fflight_ros.sim.topics import CLOCK_TYPE, TOPICS
+    _, bag = distributed
+    recorded = _messages(bag)
+    context = rclpy.Context()
+    rclpy.init(context=context)
+    node = Node("replay_probe", context=context)
+    ex = EventsExecutor(context=context)
+    ex.add_node(node)
+    got = {t: [] for t in RECORDED_TOPICS}
+    for t in RECORDED_TOPICS:
+        node.create_subscription(msg_class(TOPICS.get(t, CLOCK_TYPE)), t, got[t].append, REPLAY_QOS, raw=True)
+    player = subprocess.Popen([FFLIGHT, "replay", str(bag), "--rate", "10", "--wait-subscribers", "1"],
+                              stderr=subprocess.PIPE, text=True)
+    try:
+        deadline = time.monotonic() + 120
+        while time.monotonic() < deadline and sum(map(len, got.values())) < len(RECORDED_TOPICS) * TICKS:
+            ex.spin_once(timeout_sec=0.1)
+        assert player.wait(timeout=60) == 0, player.stderr.read()
+    finally:
+        if player.poll() is None:
+            player.kill()
+        ex.shutdown()
+        node.destroy_node()
+        rclpy.try_shutdown(context=context)
+    for t in RECORDED_TOPICS:
+        assert got[t] == [data for _, data in recorded[t]], t
+
+
+def test_killed_node_stops_the_run_naming_it(tmp_path):
+    """kill -9 of the follower mid-run: the launcher stops everything within 5 s, exits 1 naming it,
+    leaves no process behind, and the recording is finalized and readable."""
+    bag = tmp_path / "killed.mcap"
+    launcher = subprocess.Popen([FFLIGHT, "launch", "es_nominal", "--bag", str(bag), "--quiet"],
+                                stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    try:
+        follower = None
+        deadline = time.monotonic() + 120
+        while follower is None and time.monotonic() < deadline:
+            time.sleep(0.5)
+            follower = _child(launcher.pid, "follower")
+        assert follower is not None
+        _wait_for_ticks(bag, deadline)
+        os.kill(follower, signal.SIGKILL)
+        t_kill = time.monotonic()
+        _, err = launcher.communicate(timeout=30)
+        assert time.monotonic() - t_kill < 5.0 + 3.0   # the stop within 5 s; the rest is the recorder's close
+        assert launcher.returncode == 1
+        assert "node 'follower'" in err
+        assert _children(launcher.pid) == []
+    finally:
+        if launcher.poll() is None:
+            launcher.kill()
+    got = _messages(bag)
+    assert 0 < len(got["/follower/command"]) < 75000
+
+
+def _children(pid):
+    out = subprocess.run(["pgrep", "-f", "fflight_ros.nodes"], capture_output=True, text=True).stdout.split()
+    kids = []
+    for p in map(int, out):
+        try:
+            ppid = int(Path(f"/proc/{p}/stat").read_text().split()[3])
+        except OSError:
+            continue
+        if ppid == pid:
+            kids.append(p)
+    return kids
+
+
+def _child(pid, name):
+    for p in _children(pid):
+        try:
+            cmd = Path(f"/proc/{p}/cmdline").read_bytes().split(b"\0")
+        except OSError:
+            continue
+        if name.encode() in cmd:
+            return p
+    return None
+
+
+def _wait_for_ticks(bag, deadline):
+    while time.monotonic() < deadline:
+        if bag.exists() and bag.stat().st_size > 2_000_000:      # a couple of chunks written
+            return
+        time.sleep(0.5)
+    raise AssertionError("the run did not get going")
