@@ -3,13 +3,12 @@
 setup:
 	@bash scripts/setup.sh
 run: setup
-	.venv/bin/fflight trim
-	.venv/bin/fflight trim --eta 1 --zeta 0
-	.venv/bin/fflight run hold_light --in-process
+	.venv/bin/fflight launch es_nominal
 test: setup
 	.venv/bin/python -m pytest -q tests
 bench: setup
 	.venv/bin/fflight bench --duration 120
 	.venv/bin/fflight bench --scenario hold_light --duration 300
+	.venv/bin/fflight bench --distributed --scenario es_nominal --duration 300
 lint: setup
 	.venv/bin/ruff check fflight_ros tests

@@ -294,7 +294,12 @@ def cmd_bench(args) -> int:
     """`fflight bench`: real-time factor of the two aircraft models, or of a whole scenario."""
     from .sim.bench import bench_physics, bench_scenario
     m = _models(args)
-    if args.scenario:
+    if args.distributed:
+        from .nodes.bench import bench_distributed
+        from .sim.scenario import load_scenario
+        result = bench_distributed(m, load_scenario(args.scenario or "es_nominal", m.dir), args.duration,
+                                   progress=not args.json)
+    elif args.scenario:
         from .sim.scenario import load_scenario
         result = bench_scenario(m, load_scenario(args.scenario, m.dir), args.duration)
     else:
@@ -419,6 +424,8 @@ def build_parser() -> argparse.ArgumentParser:
     b.add_argument("--duration", type=_positive, default=120.0, help="simulated seconds")
     b.add_argument("--turbulence", default="light", help="aircraft-only bench: turbulence level")
     b.add_argument("--scenario", help="bench a whole scenario in-process (all controllers), e.g. hold_light")
+    b.add_argument("--distributed", action="store_true",
+                   help="the scenario (default es_nominal) in-process, one process per node, and composed")
     b.add_argument("--seed", type=int, default=1)
     b.add_argument("--json", action="store_true")
     b.set_defaults(func=cmd_bench)

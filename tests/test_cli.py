@@ -49,6 +49,14 @@ def test_wake_and_linearize_json(capsys):
     (["wake-map", "--points", "2"], "--points must be between"),
     (["wake-map", "--out", "/nonexistent/dir/x.png"], "no such folder"),
     (["frobnicate"], "invalid choice"),
+    (["launch", "no_such_scenario"], "scenario 'no_such_scenario' not found"),
+    (["launch", "es_nominal", "--mode", "fastest"], "invalid choice"),
+    (["launch", "es_nominal", "--seed", "-3"], "--seed must be >= 0"),
+    (["launch", "es_nominal", "--bag", "/nonexistent/dir/run.mcap"], "no such folder"),
+    (["replay", "/nonexistent/run.mcap"], "no such recording"),
+    (["replay", str(ROOT / "README.md"), "--rate", "0"], "must be positive"),
+    (["replay", str(ROOT / "README.md")], "not a readable MCAP recording"),
+    (["topic", "echo"], "name the topic"),
 ])
 def test_bad_input_one_line_exit_2(capsys, argv, needle):
     rc, out, err = _run(capsys, *argv)
