@@ -26,10 +26,10 @@ from ..config import FflightError
 from ..sim.components import RunStopped, Setup
 from ..sim.messages import message_type
 from ..sim.topics import CLOCK_TOPIC, CLOCK_TYPE, EVENT_TYPE, EVENTS_TOPIC, TOPICS, clock_ns, decode, encode, stamp
-from .graph import GRAPH, expected_subscribers
+from .graph import GRAPH, PREVIOUS_TICK, RECORDED_PROGRESS_TOPIC, expected_subscribers
 
 __all__ = ["DATA_QOS", "EVENT_QOS", "RECORDER_WINDOW_TICKS", "RECORDED_PROGRESS_TOPIC", "msg_class", "FlightNode",
-           "TickNode", "spin_nodes", "main_for"]
+           "TickNode", "spin_nodes", "main_for", "entry_point"]
 
 DATA_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=200, reliability=ReliabilityPolicy.RELIABLE,
                       durability=DurabilityPolicy.VOLATILE)
@@ -42,8 +42,6 @@ RECORDER_WINDOW_TICKS = 50
 #: how long [s] a finished process keeps spinning so its last messages are delivered
 LINGER_S = 0.3
 
-#: the recorder's "every tick up to N is recorded" (RunEvent "progress"), read by the clock
-RECORDED_PROGRESS_TOPIC = "/fflight/recorded"
 
 
 def msg_class(type_name: str):
@@ -157,13 +155,16 @@ class FlightNode(Node):
 class TickNode(FlightNode):
     """A node that answers tick k once it holds every input of tick k (inputs paired by their tick).
 
-    ``add_input(topic, shift)``: the message of tick j feeds tick j + shift (shift 1: "the
-    previous tick's", absent at tick 0, passed as None). ``on_tick(k, *inputs)`` returns
-    [(topic, object)] to encode and publish in that order.
+    Its topics are its row of GRAPH: ``on_tick(k, *inputs)`` gets the decoded inputs in that
+    row's order (one of the previous tick, PREVIOUS_TICK, is None at tick 0) and returns
+    [(topic, object)] to encode and publish in that order. A subclass sets ``NAME`` and builds
+    its component in ``build(setup)``.
     """
 
-    def __init__(self, name: str, **kw):
-        super().__init__(name, **kw)
+    NAME = ""
+
+    def __init__(self, **kw):
+        super().__init__(self.NAME, **kw)
         self.models, self.scenario, self.setup = self.load_setup()
         self.dt_ns = self.setup.dt_ns
         self.total_ticks = self.setup.warmup_ticks + self.setup.run_ticks
@@ -171,8 +172,21 @@ class TickNode(FlightNode):
         self._buffers: list = []
         self._next = 0
         self._stopped = False
+        self.build(self.setup)
+        subscribed, published = GRAPH[self.NAME]
+        for topic in subscribed:
+            self.add_input(topic, shift=1 if topic in PREVIOUS_TICK.get(self.NAME, ()) else 0)
+        for topic in published:
+            self.publisher(topic)
+        self.listen_for_done()
+        self.start_handshake()
+
+    def build(self, setup) -> None:  # pragma: no cover - every node defines it
+        """Make the node's component from the run's Setup."""
+        raise NotImplementedError
 
     def add_input(self, topic: str, shift: int = 0) -> None:
+        """Subscribe to ``topic``; its message of tick j feeds tick j + shift."""
         buf: dict = {}
         self._inputs.append(shift)
         self._buffers.append(buf)
@@ -208,6 +222,7 @@ class TickNode(FlightNode):
             self._next = k + 1
 
     def on_tick(self, k: int, *inputs):  # pragma: no cover - every node defines it
+        """[(topic, object)] of tick k from its inputs."""
         raise NotImplementedError
 
 
@@ -227,6 +242,14 @@ def spin_nodes(nodes, executor) -> None:
             executor.spin_once(timeout_sec=0.05)
     except (KeyboardInterrupt, ExternalShutdownException):
         pass
+
+
+def entry_point(*factories):
+    """The console-script main of a process running ``factories`` (node classes)."""
+    def main(args=None) -> int:
+        return main_for(*factories, args=args)
+    main.__doc__ = f"Run {', '.join(f.__name__ for f in factories)} in this process."
+    return main
 
 
 def main_for(*factories, args=None) -> int:

@@ -11,7 +11,7 @@ import time
 
 from ..sim.messages import message_type
 from ..sim.topics import CLOCK_TOPIC, EVENT_TYPE, EVENTS_TOPIC, encode_clock
-from .base import EVENT_QOS, RECORDED_PROGRESS_TOPIC, RECORDER_WINDOW_TICKS, FlightNode, main_for
+from .base import EVENT_QOS, RECORDED_PROGRESS_TOPIC, RECORDER_WINDOW_TICKS, FlightNode, entry_point
 
 __all__ = ["ClockNode", "clock_main", "MODES"]
 
@@ -122,5 +122,4 @@ class ClockNode(FlightNode):
             self._finish()
 
 
-def clock_main(args=None) -> int:
-    return main_for(ClockNode, args=args)
+clock_main = entry_point(ClockNode)

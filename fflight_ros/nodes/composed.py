@@ -5,7 +5,7 @@ Like ROS 2 composition: the same node classes, the same topics and QoS, one proc
 from __future__ import annotations
 
 from .aircraft import FollowerNode, LeaderNode
-from .base import main_for
+from .base import entry_point
 from .clock import ClockNode
 from .control import ComplementaryFilterNode, EsSupervisorNode, FormationHoldNode
 from .environment import StateLinkNode, TurbulenceNode
@@ -21,5 +21,4 @@ NODE_CLASSES = {
 }
 
 
-def composed_main(args=None) -> int:
-    return main_for(*NODE_CLASSES.values(), args=args)
+composed_main = entry_point(*NODE_CLASSES.values())

@@ -7,11 +7,15 @@ from __future__ import annotations
 
 from ..sim.topics import CLOCK_TOPIC, TOPICS
 
-__all__ = ["GRAPH", "NODES", "RECORDED_TOPICS", "SIM_TIME_NODES", "expected_subscribers"]
+__all__ = ["RECORDED_PROGRESS_TOPIC", "GRAPH", "PREVIOUS_TICK", "NODES", "RECORDED_TOPICS", "SIM_TIME_NODES",
+           "expected_subscribers"]
+
+#: the recorder's "every tick up to N is recorded" (RunEvent "progress"), read by the clock
+RECORDED_PROGRESS_TOPIC = "/fflight/recorded"
 
 #: node -> (subscribed topics, published topics); the recorder takes every data topic and /clock
 GRAPH = {
-    "clock": (("/follower/command",), (CLOCK_TOPIC,)),
+    "clock": (("/follower/command", RECORDED_PROGRESS_TOPIC), (CLOCK_TOPIC,)),
     "turbulence": ((CLOCK_TOPIC,), ("/leader/gust",)),
     "leader": (("/leader/gust",), ("/leader/state", "/leader/command")),
     "state_link": (("/leader/state",), ("/link/leader_state",)),
@@ -22,8 +26,11 @@ GRAPH = {
     "formation_hold": (("/follower/state", "/link/leader_state", "/follower/separation_command"),
                        ("/follower/demand",)),
     "complementary_filter": (("/follower/demand",), ("/follower/command",)),
-    "recorder": ((CLOCK_TOPIC, *TOPICS), ()),
+    "recorder": ((CLOCK_TOPIC, *TOPICS), (RECORDED_PROGRESS_TOPIC,)),
 }
+
+#: inputs a node takes from the previous tick (the follower's command of k-1 feeds tick k)
+PREVIOUS_TICK = {"follower": ("/follower/command",), "es_supervisor": ("/follower/command",)}
 
 #: node names in start order (the clock last: it waits for everybody's "ready")
 NODES = tuple(n for n in GRAPH if n != "clock") + ("clock",)

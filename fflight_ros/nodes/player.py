@@ -12,7 +12,7 @@ from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPo
 
 from ..config import FflightError
 from ..sim.report import open_recording
-from .base import FlightNode, main_for, msg_class
+from .base import FlightNode, entry_point, msg_class
 
 __all__ = ["PlayerNode", "player_main", "REPLAY_QOS"]
 
@@ -74,5 +74,4 @@ class PlayerNode(FlightNode):
         self.finished.set_result(self.sent)
 
 
-def player_main(args=None) -> int:
-    return main_for(PlayerNode, args=args)
+player_main = entry_point(PlayerNode)

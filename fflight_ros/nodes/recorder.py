@@ -14,7 +14,7 @@ from ..sim.messages import message_type
 from ..sim.recorder import McapRecorder
 from ..sim.runner import run_metadata
 from ..sim.topics import CLOCK_TYPE, EVENT_TYPE, EVENTS_TOPIC, TOPICS
-from .base import EVENT_QOS, RECORDED_PROGRESS_TOPIC, FlightNode, main_for
+from .base import EVENT_QOS, RECORDED_PROGRESS_TOPIC, FlightNode, entry_point
 from .graph import RECORDED_TOPICS
 
 __all__ = ["RecorderNode", "recorder_main"]
@@ -100,5 +100,4 @@ class RecorderNode(FlightNode):
         self.rec = None
 
 
-def recorder_main(args=None) -> int:
-    return main_for(RecorderNode, args=args)
+recorder_main = entry_point(RecorderNode)
