@@ -212,7 +212,60 @@ def _child(pid, name):
 
 def _wait_for_ticks(bag, deadline):
     while time.monotonic() < deadline:
-        if bag.exists() and bag.stat().st_size > 2_000_000:      # a couple of chunks written
+        if bag.exists() and bag.stat().st_size > 500_000:        # two chunks (about 500 ticks each) written
             return
         time.sleep(0.5)
     raise AssertionError("the run did not get going")
+
+
+def test_topic_tools_on_a_live_graph(distributed):
+    """`fflight topic list|echo|hz` against a replay of the recording (a live graph of every topic)."""
+    _, bag = distributed
+    player = subprocess.Popen([FFLIGHT, "replay", str(bag), "--rate", "1"], stderr=subprocess.DEVNULL)
+    try:
+        listed = subprocess.run([FFLIGHT, "topic", "list", "--wait", "3"], capture_output=True, text=True,
+                                timeout=60)
+        assert listed.returncode == 0
+        assert "/follower/state [fflight_msgs/msg/AircraftState]" in listed.stdout
+        assert "/clock [rosgraph_msgs/msg/Clock]" in listed.stdout
+        echo = subprocess.run([FFLIGHT, "topic", "echo", "/follower/separation", "--count", "2"],
+                              capture_output=True, text=True, timeout=60)
+        assert echo.returncode == 0 and echo.stdout.count("---") == 2
+        assert "frame_id: 'leader/track'" in echo.stdout and "eta_b: " in echo.stdout
+        hz = subprocess.run([FFLIGHT, "topic", "hz", "/follower/command", "--duration", "3.5"],
+                            capture_output=True, text=True, timeout=60)
+        rates = [int(m) for m in re.findall(r": (\d+) msg/s", hz.stdout)]
+        assert hz.returncode == 0 and rates and 40 <= max(rates) <= 60      # replayed at 1x: 50 Hz
+    finally:
+        player.send_signal(signal.SIGINT)
+        player.wait(timeout=10)
+
+
+def test_recording_survives_a_hard_kill_of_the_recorder(tmp_path):
+    """kill -9 of the recorder: the launcher names it, and the file reads up to its last chunk."""
+    from mcap.stream_reader import StreamReader
+    from mcap.records import Message
+    bag = tmp_path / "recorder_killed.mcap"
+    launcher = subprocess.Popen([FFLIGHT, "launch", "es_nominal", "--bag", str(bag), "--quiet"],
+                                stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    try:
+        deadline = time.monotonic() + 120
+        recorder = None
+        while recorder is None and time.monotonic() < deadline:
+            time.sleep(0.5)
+            recorder = _child(launcher.pid, "recorder")
+        _wait_for_ticks(bag, deadline)
+        os.kill(recorder, signal.SIGKILL)
+        _, err = launcher.communicate(timeout=30)
+        assert launcher.returncode == 1 and "node 'recorder'" in err
+    finally:
+        if launcher.poll() is None:
+            launcher.kill()
+    n = 0
+    with open(bag, "rb") as fh:
+        try:
+            for record in StreamReader(fh, skip_magic=False).records:
+                n += isinstance(record, Message)
+        except Exception:           # the unfinished last chunk ends the stream
+            pass
+    assert n > 13 * 800              # at least the two chunks written before the kill

@@ -22,7 +22,6 @@ from dataclasses import dataclass, field
 from typing import NamedTuple
 
 import numpy as np
-from scipy.signal import butter
 
 from ..config import field_range, load
 from .blocks import DiscreteFilter, LowPass
@@ -119,6 +118,7 @@ class EsStatus(NamedTuple):
 
 def _butter_ss(order: int, band, btype: str):
     from scipy.signal import tf2ss
+    from scipy.signal import butter  # here, not at the top: nodes without ES start faster
     b, a = butter(order, band, btype=btype, analog=True)
     return tf2ss(b, a)
 

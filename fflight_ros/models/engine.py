@@ -18,7 +18,6 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 
 import numpy as np
-from scipy.signal import cont2discrete
 
 from ..config import ConfigError, field_range, load
 from .thrust import combine, distribute
@@ -72,6 +71,7 @@ def _zoh(d: ThrustDynamics, dt: float):
     w, z, zn = d.natural_frequency_rad_s, d.damping, d.zero_rad_s
     A = np.array([[-2.0 * z * w, 1.0], [-w * w, 0.0]])
     B = np.array([[w * w / zn], [w * w]])
+    from scipy.signal import cont2discrete  # here, not at the top: nodes without engines start faster
     Ad, Bd, *_ = cont2discrete((A, B, np.eye(2), np.zeros((2, 1))), dt, method="zoh")
     return tuple(float(v) for v in Ad.ravel()), (float(Bd[0, 0]), float(Bd[1, 0])), (A, B)
 

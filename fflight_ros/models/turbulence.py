@@ -16,7 +16,6 @@ import math
 from collections import deque
 from dataclasses import dataclass, field
 
-import control
 import numpy as np
 
 from ..config import ConfigError, field_range, load
@@ -51,6 +50,7 @@ def forming_filters(sigma: float, L: float, V: float, b: float):
     Returns dict channel -> (tf, noise source); q is driven by w's noise, r by v's.
     sigma [m/s], L scale length [m], V airspeed [m/s], b span [m].
     """
+    import control  # here, not at the top: nodes without turbulence start faster
     s = control.tf("s")
     T = L / V
     Hu = (sigma * math.sqrt(2.0 * L / (math.pi * V)) * (1 + 0.25 * T * s)
@@ -85,6 +85,7 @@ class Turbulence:
         self.sigma = params.sigma(level)
         self.rng = rng
         self.noise_std = math.sqrt(params.noise_power / dt)
+        import control
         blocks = []
         for ch in CHANNELS:
             tf, src = forming_filters(1.0, params.scale_length_m, airspeed, span)[ch]
