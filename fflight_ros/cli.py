@@ -407,7 +407,8 @@ def build_parser() -> argparse.ArgumentParser:
     tp = sub.add_parser("topic", help="inspect a live graph: list, echo TOPIC, hz TOPIC")
     tp.add_argument("action", choices=("list", "echo", "hz"))
     tp.add_argument("topic", nargs="?")
-    tp.add_argument("--wait", type=_positive, default=2.0, help="discovery time [s]")
+    tp.add_argument("--wait", type=_positive, default=5.0,
+                    help="discovery: list waits this long [s]; echo and hz wait at most this long for the topic")
     tp.add_argument("--count", type=int, default=0, help="echo: stop after N messages")
     tp.add_argument("--duration", type=_positive, default=None, help="hz: stop after S seconds")
     tp.set_defaults(func=cmd_topic)

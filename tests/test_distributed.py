@@ -221,21 +221,22 @@ def _wait_for_ticks(bag, deadline):
 def test_topic_tools_on_a_live_graph(distributed):
     """`fflight topic list|echo|hz` against a replay of the recording (a live graph of every topic)."""
     _, bag = distributed
-    player = subprocess.Popen([FFLIGHT, "replay", str(bag), "--rate", "1"], stderr=subprocess.DEVNULL)
+    # at half speed the replay lasts 40 s: longer than the three commands take, even on a slow day
+    player = subprocess.Popen([FFLIGHT, "replay", str(bag), "--rate", "0.5"], stderr=subprocess.DEVNULL)
     try:
         listed = subprocess.run([FFLIGHT, "topic", "list", "--wait", "3"], capture_output=True, text=True,
                                 timeout=60)
         assert listed.returncode == 0
         assert "/follower/state [fflight_msgs/msg/AircraftState]" in listed.stdout
         assert "/clock [rosgraph_msgs/msg/Clock]" in listed.stdout
-        echo = subprocess.run([FFLIGHT, "topic", "echo", "/follower/separation", "--count", "2"],
+        echo = subprocess.run([FFLIGHT, "topic", "echo", "/follower/separation", "--count", "2", "--wait", "15"],
                               capture_output=True, text=True, timeout=60)
         assert echo.returncode == 0 and echo.stdout.count("---") == 2
         assert "frame_id: 'leader/track'" in echo.stdout and "eta_b: " in echo.stdout
-        hz = subprocess.run([FFLIGHT, "topic", "hz", "/follower/command", "--duration", "3.5"],
+        hz = subprocess.run([FFLIGHT, "topic", "hz", "/follower/command", "--duration", "3.5", "--wait", "15"],
                             capture_output=True, text=True, timeout=60)
         rates = [int(m) for m in re.findall(r": (\d+) msg/s", hz.stdout)]
-        assert hz.returncode == 0 and rates and 40 <= max(rates) <= 60      # replayed at 1x: 50 Hz
+        assert hz.returncode == 0 and rates and 20 <= max(rates) <= 30      # replayed at 0.5x: 25 Hz
     finally:
         player.send_signal(signal.SIGINT)
         player.wait(timeout=10)
