@@ -130,7 +130,7 @@ def test_replay_republishes_every_message(distributed):
 
     from fflight_ros.nodes.base import msg_class
     from fflight_ros.nodes.player import REPLAY_QOS
-    from fflight_ros.sim.topics import CLOCK_TYPE, TOPICS
+    from fflight_ros.sim.topics import topic_type
     _, bag = distributed
     recorded = _messages(bag)
     context = rclpy.Context()
@@ -140,7 +140,7 @@ def test_replay_republishes_every_message(distributed):
     ex.add_node(node)
     got = {t: [] for t in RECORDED_TOPICS}
     for t in RECORDED_TOPICS:
-        node.create_subscription(msg_class(TOPICS.get(t, CLOCK_TYPE)), t, got[t].append, REPLAY_QOS, raw=True)
+        node.create_subscription(msg_class(topic_type(t)), t, got[t].append, REPLAY_QOS, raw=True)
     player = subprocess.Popen([FFLIGHT, "replay", str(bag), "--rate", "10", "--wait-subscribers", "1"],
                               stderr=subprocess.PIPE, text=True)
     try:

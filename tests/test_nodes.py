@@ -14,13 +14,13 @@ from rclpy.node import Node
 
 from fflight_ros.models.aircraft import Commands
 from fflight_ros.nodes.aircraft import LeaderNode
-from fflight_ros.nodes.base import DATA_QOS, EVENT_QOS, RECORDED_PROGRESS_TOPIC, msg_class
+from fflight_ros.nodes.base import DATA_QOS, EVENT_QOS, msg_class
 from fflight_ros.nodes.clock import ClockNode
 from fflight_ros.nodes.control import ComplementaryFilterNode, FormationHoldNode
 from fflight_ros.sim.components import LeaderSide, Setup, complementary_filter, formation_hold
 from fflight_ros.sim.scenario import SeparationPoint
-from fflight_ros.sim.messages import message_type
-from fflight_ros.sim.topics import CLOCK_TOPIC, EVENTS_TOPIC, TOPICS, clock_ns, decode, encode
+from fflight_ros.sim.topics import (CLOCK_TOPIC, EVENTS_TOPIC, RECORDED_PROGRESS_TOPIC, decode, encode, encode_event,
+                                   header_ns, topic_type)
 
 
 @pytest.fixture
@@ -48,8 +48,7 @@ def _add(ros, node):
 
 def _collect(probe, topic):
     got = []
-    type_name = "rosgraph_msgs/msg/Clock" if topic == CLOCK_TOPIC else TOPICS[topic]
-    probe.create_subscription(msg_class(type_name), topic, got.append, DATA_QOS, raw=True)
+    probe.create_subscription(msg_class(topic_type(topic)), topic, got.append, DATA_QOS, raw=True)
     return got
 
 
@@ -96,7 +95,7 @@ def test_formation_hold_pairs_inputs_by_tick(models, ros):
     s = Setup(models, load_scenario("es_nominal"))
     lead, fol = s.initial_reports
     cmd = SeparationPoint(10.0, 1.45, -0.45)
-    pubs = {t: probe.create_publisher(msg_class(TOPICS[t]), t, DATA_QOS)
+    pubs = {t: probe.create_publisher(msg_class(topic_type(t)), t, DATA_QOS)
             for t in ("/follower/separation_command", "/link/leader_state", "/follower/state")}
     _wait_matched(executor, pubs.values())
     for k in range(3):
@@ -145,13 +144,13 @@ def test_clock_waits_for_ready_then_for_the_command_of_each_tick(models, ros):
     _wait_matched(executor, [pub, events, recorded])
     _spin_until(executor, lambda: False, timeout=0.5)
     assert ticks == []                                  # nobody said ready: no tick
-    events.publish(message_type("RunEvent").pack(0, 0, "", [0, "complementary_filter", "ready", ""]))
+    events.publish(encode_event(0, "complementary_filter", "ready"))
     assert _spin_until(executor, lambda: len(ticks) == 1)
     dt_ns = clock.dt_ns
     trim_cmd = Commands(0.0, 0.0, 0.0, 1.0e5, 0.0)
     for k in range(5):
         _spin_until(executor, lambda: False, timeout=0.2)
         assert len(ticks) == k + 1                      # tick k+1 is held back ...
-        assert clock_ns(ticks[k]) == k * dt_ns
+        assert header_ns(ticks[k]) == k * dt_ns
         pub.publish(encode("/follower/command", k, dt_ns, trim_cmd))
         assert _spin_until(executor, lambda k=k: len(ticks) == k + 2)   # ... until command(k) is in

@@ -23,13 +23,13 @@ from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPo
 from rclpy.task import Future
 
 from ..config import FflightError
-from ..sim.components import RunStopped, Setup
-from ..sim.messages import message_type
-from ..sim.topics import CLOCK_TOPIC, CLOCK_TYPE, EVENT_TYPE, EVENTS_TOPIC, TOPICS, clock_ns, decode, encode, stamp
-from .graph import GRAPH, PREVIOUS_TICK, RECORDED_PROGRESS_TOPIC, expected_subscribers
+from ..sim.components import RunStopped, Setup, stop_reason
+from ..sim.topics import (CLOCK_TOPIC, EVENT_TYPE, EVENTS_TOPIC, decode, decode_event, encode, encode_event,
+                          header_ns, topic_type)
+from .graph import GRAPH, PREVIOUS_TICK, expected_subscribers
 
-__all__ = ["DATA_QOS", "EVENT_QOS", "RECORDER_WINDOW_TICKS", "RECORDED_PROGRESS_TOPIC", "msg_class", "FlightNode",
-           "TickNode", "spin_nodes", "main_for", "entry_point"]
+__all__ = ["DATA_QOS", "EVENT_QOS", "RECORDER_WINDOW_TICKS", "msg_class", "FlightNode", "TickNode", "spin_nodes",
+           "main_for", "entry_point"]
 
 DATA_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=200, reliability=ReliabilityPolicy.RELIABLE,
                       durability=DurabilityPolicy.VOLATILE)
@@ -52,14 +52,6 @@ def msg_class(type_name: str):
         return getattr(importlib.import_module(f"{pkg}.msg"), name)
     except (ImportError, AttributeError):
         raise FflightError(f"message type {pkg}/msg/{name} is not built (run scripts/setup.sh)") from None
-
-
-def _type_of(topic: str) -> str:
-    if topic == CLOCK_TOPIC:
-        return CLOCK_TYPE
-    if topic in (EVENTS_TOPIC, RECORDED_PROGRESS_TOPIC):
-        return EVENT_TYPE
-    return TOPICS[topic]
 
 
 class FlightNode(Node):
@@ -110,23 +102,22 @@ class FlightNode(Node):
 
     # -- topics --------------------------------------------------------------------------
     def publisher(self, topic: str, qos=DATA_QOS):
-        pub = self.create_publisher(msg_class(_type_of(topic)), topic, qos)
+        pub = self.create_publisher(msg_class(topic_type(topic)), topic, qos)
         self._pubs[topic] = pub
         return pub
 
     def raw_subscription(self, topic: str, callback, qos=DATA_QOS):
-        sub = self.create_subscription(msg_class(_type_of(topic)), topic, callback, qos, raw=True)
+        sub = self.create_subscription(msg_class(topic_type(topic)), topic, callback, qos, raw=True)
         self._subs.append(sub)
         return sub
 
     def event(self, event: str, tick: int = 0, detail: str = "", dt_ns: int = 0) -> None:
-        sec, nsec = stamp(tick, dt_ns)
-        self._events.publish(message_type(EVENT_TYPE).pack(sec, nsec, "", [tick, self.role, event, detail]))
+        self._events.publish(encode_event(tick, self.role, event, detail, dt_ns))
 
     def listen_for_done(self) -> None:
         """Finish when the clock says the run is done."""
         def on_event(data):
-            _, _, _, (tick, node, event, detail) = message_type(EVENT_TYPE).unpack(data)
+            _, tick, node, event, detail = decode_event(data)
             self.on_event(node, event, tick, detail)
         self.raw_subscription(EVENTS_TOPIC, on_event, EVENT_QOS)
 
@@ -194,7 +185,7 @@ class TickNode(FlightNode):
             dt_ns = self.dt_ns
 
             def on_message(data):
-                buf[clock_ns(data) // dt_ns + shift] = None
+                buf[header_ns(data) // dt_ns + shift] = None
                 self._advance()
         else:
             def on_message(data):
@@ -214,8 +205,7 @@ class TickNode(FlightNode):
                 outputs = self.on_tick(k, *args)
             except (RunStopped, FloatingPointError) as exc:
                 self._stopped = True
-                why = str(exc) if isinstance(exc, RunStopped) else f"state diverged at t = {k * self.dt_ns / 1e9:.1f} s"
-                self.event("stopped", k, why, self.dt_ns)
+                self.event("stopped", k, stop_reason(exc, k * self.dt_ns / 1e9), self.dt_ns)
                 return
             for topic, obj in outputs:
                 self._pubs[topic].publish(encode(topic, k, self.dt_ns, obj))

@@ -10,8 +10,8 @@ from __future__ import annotations
 import time
 
 from ..sim.messages import message_type
-from ..sim.topics import CLOCK_TOPIC, EVENT_TYPE, EVENTS_TOPIC, encode_clock
-from .base import EVENT_QOS, RECORDED_PROGRESS_TOPIC, RECORDER_WINDOW_TICKS, FlightNode, entry_point
+from ..sim.topics import CLOCK_TOPIC, EVENTS_TOPIC, RECORDED_PROGRESS_TOPIC, decode_event, encode_clock
+from .base import EVENT_QOS, RECORDER_WINDOW_TICKS, FlightNode, entry_point
 
 __all__ = ["ClockNode", "clock_main", "MODES"]
 
@@ -62,11 +62,11 @@ class ClockNode(FlightNode):
         self._advance()
 
     def _on_recorded(self, data) -> None:
-        self.recorded = message_type(EVENT_TYPE).unpack(data)[3][0]
+        self.recorded = decode_event(data)[1]
         self._advance()
 
     def _on_event(self, data) -> None:
-        _, _, _, (tick, node, event, detail) = message_type(EVENT_TYPE).unpack(data)
+        _, tick, node, event, detail = decode_event(data)
         if event == "ready":
             self.waiting_for.discard(node)
             self._advance()

@@ -5,13 +5,9 @@ the clock starts) and the docs all read this one table.
 """
 from __future__ import annotations
 
-from ..sim.topics import CLOCK_TOPIC, TOPICS
+from ..sim.topics import CLOCK_TOPIC, RECORDED_PROGRESS_TOPIC, TOPICS
 
-__all__ = ["RECORDED_PROGRESS_TOPIC", "GRAPH", "PREVIOUS_TICK", "NODES", "RECORDED_TOPICS", "SIM_TIME_NODES",
-           "expected_subscribers"]
-
-#: the recorder's "every tick up to N is recorded" (RunEvent "progress"), read by the clock
-RECORDED_PROGRESS_TOPIC = "/fflight/recorded"
+__all__ = ["GRAPH", "PREVIOUS_TICK", "NODES", "RECORDED_TOPICS", "SIM_TIME_NODES", "expected_subscribers"]
 
 #: node -> (subscribed topics, published topics); the recorder takes every data topic and /clock
 GRAPH = {

@@ -21,16 +21,7 @@ from pathlib import Path
 from ..config import FflightError
 from .graph import NODES
 
-__all__ = ["node_main", "choose_domain", "Launch", "MAINS"]
-
-#: node name -> "module:function" of its main (also the console scripts of setup.py)
-MAINS = {
-    "clock": "clock:clock_main", "turbulence": "environment:turbulence_main",
-    "state_link": "environment:state_link_main", "leader": "aircraft:leader_main",
-    "follower": "aircraft:follower_main", "formation_hold": "control:formation_hold_main",
-    "complementary_filter": "control:complementary_filter_main", "es_supervisor": "control:es_supervisor_main",
-    "recorder": "recorder:recorder_main", "composed": "composed:composed_main", "player": "player:player_main",
-}
+__all__ = ["node_main", "choose_domain", "Launch"]
 
 #: after SIGINT, a child has this long [s] before SIGKILL
 GRACE_S = 3.0
@@ -40,14 +31,16 @@ DOMAIN_RANGE = range(1, 101)
 
 
 def node_main(argv) -> int:
-    """Run the node named argv[0] with the remaining arguments (``--ros-args ...``)."""
-    import importlib
-    if not argv or argv[0] not in MAINS:
-        print(f"fflight node: name one of {', '.join(MAINS)}", file=sys.stderr)
+    """Run the node named argv[0] ("composed": all of them) with the remaining arguments (``--ros-args ...``)."""
+    from .base import main_for
+    from .composed import NODE_CLASSES
+    from .player import PlayerNode
+    classes = {**{name: (cls,) for name, cls in NODE_CLASSES.items()}, "player": (PlayerNode,),
+               "composed": tuple(NODE_CLASSES.values())}
+    if not argv or argv[0] not in classes:
+        print(f"fflight node: name one of {', '.join(classes)}", file=sys.stderr)
         return 2
-    module, func = MAINS[argv[0]].split(":")
-    main = getattr(importlib.import_module(f"fflight_ros.nodes.{module}"), func)
-    return main([argv[0], *argv[1:]])
+    return main_for(*classes[argv[0]], args=[argv[0], *argv[1:]])
 
 
 def choose_domain():
@@ -101,7 +94,7 @@ class Launch:
     def _ros_args(self, name: str) -> list[str]:
         out = ["--ros-args"]
         for key, value in self.params.items():
-            if key in ("bag",) and name not in ("recorder", "composed"):
+            if key == "bag" and name not in ("recorder", "composed"):
                 continue
             text = repr(value) if isinstance(value, float) else str(value)
             out += ["-p", f"{key}:={text}" if text else f"{key}:=''"]
@@ -225,15 +218,13 @@ def _listener(context, launch: Launch):
     """The launcher's node: the clock's progress, stops and the end of the run from /fflight/events."""
     from rclpy.node import Node
 
-    from ..sim.messages import message_type
-    from ..sim.topics import EVENT_TYPE, EVENTS_TOPIC
+    from ..sim.topics import EVENT_TYPE, EVENTS_TOPIC, decode_event
     from .base import EVENT_QOS, msg_class
 
     node = Node("launcher", context=context)
-    event_type = message_type(EVENT_TYPE)
 
     def on_event(data):
-        _, _, _, (tick, name, event, detail) = event_type.unpack(data)
+        _, tick, name, event, detail = decode_event(data)
         if event == "progress":
             launch.tick = max(launch.tick, tick)
         elif event == "stopped" and not launch.stopped:

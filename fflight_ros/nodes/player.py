@@ -43,13 +43,11 @@ class PlayerNode(FlightNode):
             if not topic.startswith("/fflight/"):
                 self.pubs[topic] = self.create_publisher(msg_class(type_name), topic, REPLAY_QOS)
         self.sent = 0
-        self.create_timer(0.0, self._play_once, clock=self._steady)
-        self._started = False
+        self._start = self.create_timer(0.0, self._play, clock=self._steady)
 
-    def _play_once(self) -> None:
-        if self._started:
-            return
-        self._started = True
+    def _play(self) -> None:
+        """Play the whole recording, once, from the executor's first turn."""
+        self._start.cancel()
         deadline = time.monotonic() + WAIT_FOR_SUBSCRIBERS_S
         while self.wait and time.monotonic() < deadline:
             if all(p.get_subscription_count() >= self.wait for p in self.pubs.values()):

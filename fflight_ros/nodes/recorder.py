@@ -7,19 +7,16 @@ ten ticks it tells the clock how far the recording is complete.
 """
 from __future__ import annotations
 
-import struct
 from pathlib import Path
 
-from ..sim.messages import message_type
 from ..sim.recorder import McapRecorder
 from ..sim.runner import run_metadata
-from ..sim.topics import CLOCK_TYPE, EVENT_TYPE, EVENTS_TOPIC, TOPICS
-from .base import EVENT_QOS, RECORDED_PROGRESS_TOPIC, FlightNode, entry_point
+from ..sim.topics import (EVENT_TYPE, EVENTS_TOPIC, RECORDED_PROGRESS_TOPIC, TOPICS, decode_event, encode_event,
+                          header_ns, topic_type)
+from .base import EVENT_QOS, FlightNode, entry_point
 from .graph import RECORDED_TOPICS
 
 __all__ = ["RecorderNode", "recorder_main"]
-
-_STAMP = struct.Struct("<4xiI")
 
 #: how often [ticks] the recorder reports its progress to the clock
 PROGRESS_EVERY_TICKS = 10
@@ -48,7 +45,7 @@ class RecorderNode(FlightNode):
         self.complete = -1
         self.stopped = ""
         for topic in RECORDED_TOPICS:
-            self.rec.add_topic(topic, CLOCK_TYPE if topic not in TOPICS else TOPICS[topic])
+            self.rec.add_topic(topic, topic_type(topic))
             self.raw_subscription(topic, self._writer(topic))
         self.rec.add_topic(EVENTS_TOPIC, EVENT_TYPE)
         self.raw_subscription(EVENTS_TOPIC, self._on_event, EVENT_QOS)
@@ -61,8 +58,7 @@ class RecorderNode(FlightNode):
         write, counts, warmup_ns, total = self.rec.write, self.counts, self.warmup_ns, self.total_ticks
 
         def on_message(data):
-            sec, nsec = _STAMP.unpack_from(data)
-            t = sec * 1_000_000_000 + nsec
+            t = header_ns(data)
             if t >= warmup_ns:
                 write(topic, t, data)
             n = counts[topic] = counts[topic] + 1
@@ -74,11 +70,11 @@ class RecorderNode(FlightNode):
         complete = min(self.counts.values()) - 1
         if complete > self.complete:
             self.complete = complete
-            self.progress.publish(message_type(EVENT_TYPE).pack(0, 0, "", [complete, "recorder", "progress", ""]))
+            self.progress.publish(encode_event(complete, "recorder", "progress"))
 
     def _on_event(self, data) -> None:
-        sec, nsec, _, (tick, node, event, detail) = message_type(EVENT_TYPE).unpack(data)
-        self.rec.write(EVENTS_TOPIC, sec * 1_000_000_000 + nsec, data)
+        t, _, node, event, detail = decode_event(data)
+        self.rec.write(EVENTS_TOPIC, t, data)
         if event == "stopped" and not self.stopped:
             self.stopped = f"{node}: {detail}"
         if event == "done" and self._closing is None:

@@ -65,8 +65,8 @@ def _formatter(type_name: str):
             return "\n".join(lines)
         return fmt
     if type_name == "rosgraph_msgs/msg/Clock":
-        from ..sim.topics import clock_ns
-        return lambda data: f"clock: {clock_ns(data) / 1e9:.9f}"
+        from ..sim.topics import header_ns
+        return lambda data: f"clock: {header_ns(data) / 1e9:.9f}"
     return lambda data: f"<{len(data)} bytes of {type_name}>"
 
 

@@ -33,7 +33,7 @@ from .scenario import SeparationPoint
 
 __all__ = ["IDLE_STATUS", "LOSS_OF_CONTROL_BANK_DEG", "RunStopped", "Setup", "TurbulenceSource", "LeaderSide",
            "Link", "FollowerReport", "FollowerSide", "EsSide", "formation_hold", "complementary_filter",
-           "load_gains"]
+           "load_gains", "stop_reason"]
 
 #: bank angle [deg] beyond which a run counts as out of control and stops
 LOSS_OF_CONTROL_BANK_DEG = 60.0
@@ -44,6 +44,11 @@ IDLE_STATUS = EsStatus("disengaged", 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0
 
 class RunStopped(FflightError):
     """The simulated formation was lost (not bad input): the run stops, the recording is kept."""
+
+
+def stop_reason(exc: Exception, t: float) -> str:
+    """Why a run stopped at t [s]: a RunStopped says it; a FloatingPointError is a divergence."""
+    return str(exc) if isinstance(exc, RunStopped) else f"state diverged at t = {t:.1f} s"
 
 
 def load_gains(directory=None) -> dict:

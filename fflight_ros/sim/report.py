@@ -2,6 +2,7 @@
 from __future__ import annotations
 
 import math
+from contextlib import contextmanager
 from pathlib import Path
 
 import numpy as np
@@ -15,59 +16,56 @@ _NEEDED = ("/leader/state", "/follower/state", "/follower/separation", "/followe
 _ES = "/follower/es_status"
 
 
-def open_recording(path):
-    """({topic: schema name}, messages) of an MCAP file; ``messages()`` yields (topic, log_time_ns, data)
-    in log-time order. Unreadable or truncated files give an FflightError naming the file."""
+@contextmanager
+def _reading(path: Path):
+    """Any failure to read ``path`` as MCAP becomes one FflightError naming the file."""
     from mcap.exceptions import McapError
-    from mcap.reader import make_reader
-
-    path = Path(path)
     if not path.is_file():
         raise FflightError(f"{path}: no such recording")
     try:
-        with open(path, "rb") as fh:
-            summary = make_reader(fh).get_summary()
+        yield
     except (McapError, ValueError, EOFError, OSError) as exc:
         raise FflightError(f"{path}: not a readable MCAP recording ({exc.__class__.__name__}: {exc})") from None
+
+
+def open_recording(path):
+    """({topic: schema name}, messages) of an MCAP file; ``messages()`` yields (topic, log_time_ns, data)
+    in log-time order. Unreadable or truncated files give an FflightError naming the file."""
+    from mcap.reader import make_reader
+
+    path = Path(path)
+    with _reading(path), open(path, "rb") as fh:
+        summary = make_reader(fh).get_summary()
     if summary is None:
         raise FflightError(f"{path}: not a finished MCAP recording (no summary)")
     channels = {c.topic: summary.schemas[c.schema_id].name for c in summary.channels.values()}
 
     def messages():
-        try:
-            with open(path, "rb") as fh:
-                for _, channel, message in make_reader(fh).iter_messages(log_time_order=True):
-                    yield channel.topic, message.log_time, message.data
-        except (McapError, ValueError, EOFError, OSError) as exc:
-            raise FflightError(f"{path}: not a readable MCAP recording ({exc.__class__.__name__}: {exc})") from None
+        with _reading(path), open(path, "rb") as fh:
+            for _, channel, message in make_reader(fh).iter_messages(log_time_order=True):
+                yield channel.topic, message.log_time, message.data
     return channels, messages
 
 
 def read_topics(path, topics=None, t_from: float = 0.0, t_to: float = math.inf) -> dict:
     """{topic: (times [s], {field: ndarray})} for the fflight_msgs topics of an MCAP file."""
-    from mcap.exceptions import McapError
     from mcap.reader import make_reader
 
     path = Path(path)
-    if not path.is_file():
-        raise FflightError(f"{path}: no such recording")
     out: dict = {}
-    try:
-        with open(path, "rb") as fh:
-            reader = make_reader(fh)
-            rows: dict = {}
-            out["__metadata__"] = {m.name: dict(m.metadata) for m in reader.iter_metadata()}
-            # file order is tick order (every writer here appends in time): no re-sorting
-            for schema, channel, message in reader.iter_messages(topics=topics, log_time_order=False):
-                if schema is None or not schema.name.startswith(PACKAGE + "/msg/"):
-                    continue
-                t = message.log_time * 1e-9
-                if t < t_from - 1e-9 or t > t_to + 1e-9:
-                    continue
-                mt = message_type(schema.name.rsplit("/", 1)[1])
-                rows.setdefault(channel.topic, (mt, []))[1].append((t, mt.unpack(message.data)[3]))
-    except (McapError, ValueError, EOFError, OSError) as exc:
-        raise FflightError(f"{path}: not a readable MCAP recording ({exc.__class__.__name__}: {exc})") from None
+    with _reading(path), open(path, "rb") as fh:
+        reader = make_reader(fh)
+        rows: dict = {}
+        out["__metadata__"] = {m.name: dict(m.metadata) for m in reader.iter_metadata()}
+        # each topic's messages are in tick order in the file (one writer per topic): no re-sorting
+        for schema, channel, message in reader.iter_messages(topics=topics, log_time_order=False):
+            if schema is None or not schema.name.startswith(PACKAGE + "/msg/"):
+                continue
+            t = message.log_time * 1e-9
+            if t < t_from - 1e-9 or t > t_to + 1e-9:
+                continue
+            mt = message_type(schema.name.rsplit("/", 1)[1])
+            rows.setdefault(channel.topic, (mt, []))[1].append((t, mt.unpack(message.data)[3]))
     for topic, (mt, items) in rows.items():
         times = np.array([t for t, _ in items])
         numeric = [i for i, (ftype, _) in enumerate(mt.fields) if ftype != "string"]

@@ -13,11 +13,11 @@ from __future__ import annotations
 import time
 from dataclasses import dataclass
 
-from .components import (LOSS_OF_CONTROL_BANK_DEG, EsSide, FollowerSide, LeaderSide, Link, RunStopped, Setup,
-                         TurbulenceSource, complementary_filter, formation_hold, load_gains)
-from .topics import CLOCK_TOPIC, CLOCK_TYPE, TOPICS, encode_clock, stamp_ns, tick_messages
+from .components import (EsSide, FollowerSide, LeaderSide, Link, RunStopped, Setup, TurbulenceSource,
+                         complementary_filter, formation_hold, stop_reason)
+from .topics import CLOCK_TOPIC, TOPICS, encode_clock, stamp_ns, tick_messages, topic_type
 
-__all__ = ["TOPICS", "RunStopped", "LOSS_OF_CONTROL_BANK_DEG", "load_gains", "Formation", "run", "run_metadata"]
+__all__ = ["Formation", "run", "run_metadata"]
 
 
 @dataclass
@@ -78,13 +78,11 @@ def run(models, scenario, recorder=None, duration_s: float | None = None, progre
     from tqdm import tqdm
 
     f = Formation(models, scenario)
-    duration = scenario.duration_s if duration_s is None else duration_s
-    n = int(round(duration / f.dt))
-    warmup = int(round(scenario.warmup_s / f.dt))
+    n = f.setup.run_ticks if duration_s is None else int(round(duration_s / f.dt))
+    warmup = f.setup.warmup_ticks
     if recorder is not None:
-        recorder.add_topic(CLOCK_TOPIC, CLOCK_TYPE)
-        for topic, type_name in TOPICS.items():
-            recorder.add_topic(topic, type_name)
+        for topic in (CLOCK_TOPIC, *TOPICS):
+            recorder.add_topic(topic, topic_type(topic))
         recorder.add_metadata("fflight", run_metadata(models, scenario, "in-process"))
     t0 = time.perf_counter()
     bar = tqdm(total=n + warmup, unit="tick", disable=not progress, mininterval=0.5, desc=scenario.name or "run")
@@ -94,7 +92,7 @@ def run(models, scenario, recorder=None, duration_s: float | None = None, progre
         try:
             out = f.tick()
         except (RunStopped, FloatingPointError) as exc:
-            stopped = str(exc) if isinstance(exc, RunStopped) else f"state diverged at t = {i * f.dt:.1f} s"
+            stopped = stop_reason(exc, i * f.dt)
             break
         if recorder is not None and i >= warmup:
             ns = stamp_ns(out.tick, f.dt_ns)

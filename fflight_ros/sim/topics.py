@@ -17,8 +17,9 @@ from ..models.wake import increments
 from .messages import message_type
 from .scenario import SeparationPoint
 
-__all__ = ["TOPICS", "FRAMES", "CLOCK_TOPIC", "EVENTS_TOPIC", "CLOCK_TYPE", "EVENT_TYPE", "stamp", "stamp_ns",
-           "encode", "decode", "encode_clock", "tick_messages"]
+__all__ = ["TOPICS", "FRAMES", "CLOCK_TOPIC", "EVENTS_TOPIC", "RECORDED_PROGRESS_TOPIC", "CLOCK_TYPE", "EVENT_TYPE",
+           "topic_type", "stamp", "stamp_ns", "header_ns", "encode", "decode", "encode_clock", "encode_event",
+           "decode_event", "tick_messages"]
 
 #: every data topic and its fflight_msgs type, in the order a tick produces them
 TOPICS = {
@@ -52,8 +53,19 @@ _AIRCRAFT = {"/leader/gust": "leader", "/follower/gust": "follower", "/leader/st
 CLOCK_TOPIC = "/clock"
 CLOCK_TYPE = "rosgraph_msgs/msg/Clock"
 EVENTS_TOPIC = "/fflight/events"
+#: the recorder's "every tick up to N is recorded" (RunEvent "progress"), read by the clock
+RECORDED_PROGRESS_TOPIC = "/fflight/recorded"
 EVENT_TYPE = "RunEvent"
 _CLOCK = struct.Struct("<2s2xiI")
+
+
+def topic_type(topic: str) -> str:
+    """Message type of ``topic``: an fflight_msgs name (e.g. "Gust") or the clock's full name."""
+    if topic == CLOCK_TOPIC:
+        return CLOCK_TYPE
+    if topic in (EVENTS_TOPIC, RECORDED_PROGRESS_TOPIC):
+        return EVENT_TYPE
+    return TOPICS[topic]
 
 
 def stamp_ns(k: int, dt_ns: int) -> int:
@@ -72,10 +84,22 @@ def encode_clock(k: int, dt_ns: int) -> bytes:
     return _CLOCK.pack(b"\x00\x01", sec, nsec)
 
 
-def clock_ns(data: bytes) -> int:
-    """Sim time [ns] in a rosgraph_msgs/Clock (or any message starting with a header stamp)."""
+def header_ns(data: bytes) -> int:
+    """Sim time [ns] in a rosgraph_msgs/Clock, or the header stamp of any message that starts with one."""
     _, sec, nsec = _CLOCK.unpack_from(data)
     return sec * 1_000_000_000 + nsec
+
+
+def encode_event(tick: int, node: str, event: str, detail: str = "", dt_ns: int = 0) -> bytes:
+    """RunEvent CDR, stamped with tick x dt_ns."""
+    sec, nsec = stamp(tick, dt_ns)
+    return message_type(EVENT_TYPE).pack(sec, nsec, "", [tick, node, event, detail])
+
+
+def decode_event(data: bytes) -> tuple[int, int, str, str, str]:
+    """(stamp [ns], tick, node, event, detail) of a RunEvent."""
+    sec, nsec, _, (tick, node, event, detail) = message_type(EVENT_TYPE).unpack(data)
+    return sec * 1_000_000_000 + nsec, tick, node, event, detail
 
 
 def _values(topic: str, k: int, obj) -> list:
