@@ -1,48 +1,73 @@
-"""The .msg files of msg_defs/ are valid ROS 2 definitions: they encode and decode with mcap_ros2."""
+"""The .msg files of msg_defs/ are valid ROS 2 definitions: they encode and decode with mcap_ros2,
+and our struct codec writes the same bytes (nested fflight_msgs types included)."""
 from pathlib import Path
 
 import pytest
 from mcap_ros2._dynamic import generate_dynamic, serialize_dynamic
 
+from fflight_ros.sim.messages import message_type, schema_text
+
 MSG_DIR = Path(__file__).resolve().parents[1] / "msg_defs" / "msg"
-HEADER = "builtin_interfaces/Time stamp\nstring frame_id\n"
-TIME = "int32 sec\nuint32 nanosec\n"
-SEP = "=" * 80
+MSGS = sorted(MSG_DIR.glob("*.msg"))
 
 
-def _schema(text: str) -> str:
-    return f"{text}\n{SEP}\nMSG: std_msgs/Header\n{HEADER}\n{SEP}\nMSG: builtin_interfaces/Time\n{TIME}"
+def _sample(ftype: str, i: int):
+    return {"string": "follower", "uint64": 123456789 + i, "bool": i % 2 == 1, "int32": -i,
+            "uint32": i}.get(ftype, -0.1 * i)
 
 
-@pytest.mark.parametrize("path", sorted(MSG_DIR.glob("*.msg")), ids=lambda p: p.stem)
+def _nested(names, values) -> dict:
+    """{'a.b': v} -> {'a': {'b': v}} (mcap_ros2 takes nested messages as nested dicts)."""
+    out: dict = {}
+    for name, value in zip(names, values):
+        *path, last = name.split(".")
+        d = out
+        for p in path:
+            d = d.setdefault(p, {})
+        d[last] = value
+    return out
+
+
+def _get(msg, dotted: str):
+    for part in dotted.split("."):
+        msg = getattr(msg, part)
+    return msg
+
+
+@pytest.mark.parametrize("path", MSGS, ids=lambda p: p.stem)
 def test_round_trip(path):
-    name = f"fflight_msgs/msg/{path.stem}"
-    text = path.read_text()
-    fields = [line.split("#")[0].split() for line in text.splitlines()]
-    fields = [f for f in fields if f]
-    assert fields[0] == ["std_msgs/Header", "header"] and fields[1] == ["uint64", "tick"]
-    msg = {"header": {"stamp": {"sec": 12, "nanosec": 340000000}, "frame_id": "ned"}, "tick": 617}
-    for ftype, fname in fields[2:]:
-        msg[fname] = "leader" if ftype == "string" else 1.5
-    data = serialize_dynamic(name, _schema(text))[name](msg)
-    decoded = generate_dynamic(name, _schema(text))[name](data)
-    for key, value in msg.items():
-        if key != "header":
-            assert getattr(decoded, key) == value
+    """mcap_ros2 reads what it writes from our schema text; every field comes back."""
+    mt = message_type(path.stem)
+    assert mt.fields[0] == ("uint64", "tick")
+    values = [_sample(t, i) for i, (t, _) in enumerate(mt.fields)]
+    msg = {"header": {"stamp": {"sec": 12, "nanosec": 340000000}, "frame_id": "ned"}}
+    msg.update(_nested(mt.field_names, values))
+    data = serialize_dynamic(mt.full_name, schema_text(path.stem))[mt.full_name](msg)
+    decoded = generate_dynamic(mt.full_name, schema_text(path.stem))[mt.full_name](data)
+    for name, value in zip(mt.field_names, values):
+        assert _get(decoded, name) == value
     assert decoded.header.stamp.nanosec == 340000000
 
 
-@pytest.mark.parametrize("path", sorted(MSG_DIR.glob("*.msg")), ids=lambda p: p.stem)
+@pytest.mark.parametrize("path", MSGS, ids=lambda p: p.stem)
 def test_fast_codec_matches_mcap_ros2(path):
-    from fflight_ros.sim.messages import message_type, schema_text
     mt = message_type(path.stem)
     name = mt.full_name
-    values = [("follower" if ftype == "string" else (123456789 if ftype == "uint64" else -0.1 * i))
-              for i, (ftype, _) in enumerate(mt.fields)]
+    values = [_sample(t, i) for i, (t, _) in enumerate(mt.fields)]
     for frame in ("ned", "follower/base_link", ""):
         ours = mt.pack(7, 20000000, frame, values)
         msg = {"header": {"stamp": {"sec": 7, "nanosec": 20000000}, "frame_id": frame}}
-        msg.update(dict(zip(mt.field_names, values)))
+        msg.update(_nested(mt.field_names, values))
         theirs = serialize_dynamic(name, schema_text(path.stem))[name](msg)
-        assert ours == theirs
-        assert mt.unpack(ours) == (7, 20000000, frame, values)
+        # ours is padded to a multiple of 4 bytes, as DDS sends a payload; mcap_ros2 does not pad
+        assert ours[:len(theirs)] == theirs and len(ours) % 4 == 0 and set(ours[len(theirs):]) <= {0}
+        assert mt.unpack(ours) == mt.unpack(theirs) == (7, 20000000, frame, values)
+
+
+def test_nested_type_is_expanded_in_place():
+    """LinkFrame carries a whole AircraftState (its own header and tick: when the leader measured it)."""
+    frame, state = message_type("LinkFrame"), message_type("AircraftState")
+    nested = [n for n in frame.field_names if n.startswith("leader.")]
+    assert nested[:3] == ["leader.header.stamp.sec", "leader.header.stamp.nanosec", "leader.header.frame_id"]
+    assert [n.removeprefix("leader.") for n in nested[3:]] == list(state.field_names)
+    assert "MSG: fflight_msgs/AircraftState" in schema_text("LinkFrame")

@@ -2,9 +2,11 @@
 
 The .msg files are the one definition of what travels. This module reads them,
 builds the rosbag2 ``ros2msg`` schema text (the type followed by every nested type),
-and packs and unpacks messages with a precompiled ``struct`` layout. The messages
-are flat (a std_msgs/Header, then integers, strings and float64s), so the layout
-is small enough to write by hand; it is checked byte for byte against mcap_ros2's
+and packs and unpacks messages with a precompiled ``struct`` layout. A message is a
+std_msgs/Header, then integers, booleans, strings, float64s and other fflight_msgs
+types; a nested type is laid out as its fields in order (CDR aligns each primitive on
+its own size and adds nothing for a nested struct), so the layout stays small enough
+to write by hand; it is checked byte for byte against mcap_ros2's
 dynamic encoder in tests/test_messages.py, and it is ~15x faster, which the
 recorder of a 50 Hz, eleven-topic run needs.
 """
@@ -25,7 +27,10 @@ _SEP = "=" * 80
 HEADER_DEF = "builtin_interfaces/Time stamp\nstring frame_id\n"
 TIME_DEF = "int32 sec\nuint32 nanosec\n"
 _CDR_LE = b"\x00\x01"
-_SCALARS = {"float64": ("d", 8), "uint64": ("Q", 8), "int64": ("q", 8), "uint32": ("I", 4), "int32": ("i", 4)}
+_SCALARS = {"float64": ("d", 8), "uint64": ("Q", 8), "int64": ("q", 8), "uint32": ("I", 4), "int32": ("i", 4),
+            "bool": ("?", 1), "uint8": ("B", 1)}
+#: std_msgs/Header as the primitives CDR lays out (when it is nested)
+_HEADER_FIELDS = (("int32", "stamp.sec"), ("uint32", "stamp.nanosec"), ("string", "frame_id"))
 
 
 def msg_dir() -> Path:
@@ -59,9 +64,49 @@ def _fields(text: str):
     return out
 
 
+def _nested_name(ftype: str) -> str | None:
+    """The fflight_msgs type a field type names (``AircraftState`` or ``fflight_msgs/AircraftState``)."""
+    if ftype in _SCALARS or ftype == "string" or ftype == "std_msgs/Header":
+        return None
+    pkg, _, name = ftype.rpartition("/")
+    if pkg not in ("", PACKAGE, f"{PACKAGE}/msg"):
+        raise FflightError(f"field type {ftype}: only fflight_msgs types can be nested")
+    return name
+
+
+def _nested_types(name: str, seen=None) -> list[str]:
+    """fflight_msgs types ``name`` contains, depth first, each once."""
+    seen = [] if seen is None else seen
+    for ftype, _ in _fields(definition(name)):
+        nested = _nested_name(ftype)
+        if nested is not None and nested not in seen:
+            seen.append(nested)
+            _nested_types(nested, seen)
+    return seen
+
+
+def _primitive_fields(name: str, prefix: str = "") -> list:
+    """(type, dotted name) of every primitive of ``name`` after its own header, nested types expanded."""
+    out = []
+    for ftype, fname in _fields(definition(name))[1:]:
+        if ftype == "std_msgs/Header":
+            out += [(t, f"{prefix}{fname}.{n}") for t, n in _HEADER_FIELDS]
+            continue
+        nested = _nested_name(ftype)
+        if nested is None:
+            out.append((ftype, prefix + fname))
+            continue
+        first = _fields(definition(nested))[:1]
+        if first == [("std_msgs/Header", "header")]:
+            out += [(t, f"{prefix}{fname}.header.{n}") for t, n in _HEADER_FIELDS]
+        out += _primitive_fields(nested, f"{prefix}{fname}.")
+    return out
+
+
 def schema_text(name: str) -> str:
-    """rosbag2 ros2msg schema: the type's .msg, then std_msgs/Header and builtin_interfaces/Time."""
-    return (f"{definition(name)}\n{_SEP}\nMSG: std_msgs/Header\n{HEADER_DEF}"
+    """rosbag2 ros2msg schema: the type's .msg, its nested fflight_msgs types, std_msgs/Header, Time."""
+    nested = "".join(f"{_SEP}\nMSG: {PACKAGE}/{n}\n{definition(n)}\n" for n in _nested_types(name))
+    return (f"{definition(name)}\n{nested}{_SEP}\nMSG: std_msgs/Header\n{HEADER_DEF}"
             f"{_SEP}\nMSG: builtin_interfaces/Time\n{TIME_DEF}")
 
 
@@ -78,11 +123,19 @@ def schema(type_name: str) -> tuple[str, str]:
     return message_type(type_name).full_name, schema_text(type_name)
 
 
-class MessageType:
-    """Packs and unpacks one flat fflight_msgs type (CDR little endian, with its 4-byte encapsulation).
+def _pad4(data: bytes) -> bytes:
+    """The payload padded with zeros to a multiple of 4 bytes, as the DDS middleware sends it, so a
+    message recorded in-process holds the same bytes as one recorded off the wire."""
+    pad = -len(data) % 4
+    return data + b"\0" * pad if pad else data
 
-    ``pack(sec, nanosec, frame_id, values)`` takes the body fields after the header in
-    .msg order; ``unpack(data)`` returns (sec, nanosec, frame_id, values).
+
+class MessageType:
+    """Packs and unpacks one fflight_msgs type (CDR little endian, with its 4-byte encapsulation).
+
+    ``pack(sec, nanosec, frame_id, values)`` takes the primitives after the header in .msg
+    order, a nested type's expanded in place (``field_names`` are dotted: ``leader.north_m``);
+    ``unpack(data)`` returns (sec, nanosec, frame_id, values).
     """
 
     def __init__(self, name: str):
@@ -91,10 +144,7 @@ class MessageType:
         fields = _fields(definition(name))
         if not fields or fields[0] != ("std_msgs/Header", "header"):
             raise FflightError(f"{name}.msg must start with 'std_msgs/Header header'")
-        self.fields = fields[1:]
-        for ftype, fname in self.fields:
-            if ftype not in _SCALARS and ftype != "string":
-                raise FflightError(f"{name}.msg: field '{fname}' of type {ftype} is not flat")
+        self.fields = _primitive_fields(name)
         self.field_names = tuple(f for _, f in self.fields)
         self._string_idx = tuple(i for i, (t, _) in enumerate(self.fields) if t == "string")
         self._string_set = frozenset(self._string_idx)
@@ -103,7 +153,7 @@ class MessageType:
     def pack(self, sec: int, nanosec: int, frame_id: str, values) -> bytes:
         frame = frame_id.encode()
         if not self._string_idx:
-            return self._layout((len(frame),)).pack(_CDR_LE, sec, nanosec, len(frame) + 1, frame, *values)
+            return _pad4(self._layout((len(frame),)).pack(_CDR_LE, sec, nanosec, len(frame) + 1, frame, *values))
         strings = [values[i].encode() for i in self._string_idx]
         layout = self._layout((len(frame), *map(len, strings)))
         args = list(values)
@@ -115,7 +165,7 @@ class MessageType:
                 flat += (len(v) + 1, v)
             else:
                 flat.append(v)
-        return layout.pack(_CDR_LE, sec, nanosec, len(frame) + 1, frame, *flat)
+        return _pad4(layout.pack(_CDR_LE, sec, nanosec, len(frame) + 1, frame, *flat))
 
     def _layout(self, lengths) -> struct.Struct:
         """One struct.Struct per combination of string lengths: alignment depends on them."""
