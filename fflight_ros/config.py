@@ -127,6 +127,10 @@ def _convert(value, tp, name: str, meta: dict, where: str):
         return value
     if origin is tuple:
         args = typing.get_args(tp)
+        if len(args) == 2 and args[1] is Ellipsis:
+            if not isinstance(value, (list, tuple)):
+                raise ConfigError(f"{where}: '{name}' must be a list, found {value!r}")
+            return tuple(_convert(v, args[0], f"{name}[{i}]", meta, where) for i, v in enumerate(value))
         if not isinstance(value, (list, tuple)) or len(value) != len(args):
             raise ConfigError(f"{where}: '{name}' must be a list of {len(args)} values, found {value!r}")
         return tuple(_convert(v, a, f"{name}[{i}]", meta, where) for i, (v, a) in enumerate(zip(value, args)))
