@@ -52,15 +52,29 @@ def test_learns_each_axis_lag():
 
 
 def test_never_commands_the_inner_wake():
-    """An optimum inside eta < 1 (the wake's real one is at 0.78): the estimate stops at the boundary."""
+    """An optimum inside eta < 1 (the wake's real one is at 0.78): the estimate stops one dither amplitude
+    outside the boundary, so the dithered path never crosses it."""
     es, status, (eta, _), _ = _run((0.78, 0.0), (1.3, 0.2))
-    assert status.eta_hat_b == pytest.approx(1.0) and eta > 0.97
+    assert status.eta_hat_b == pytest.approx(1.0 + es.p.amplitude_eta_b) and eta >= 1.0
     assert status.mode == "optimum_hold"          # pinned on the boundary = converged
 
 
 def test_per_axis_demodulation_leaks_between_axes():
-    """On the boundary optimum the eta gradient stays large; with unequal lags the thesis' per-axis
-    demodulation leaks it into zeta (digest §5.3) and the zeta estimate drifts, decoupling does not."""
-    _, dec, _, _ = _run((0.78, 0.0), (1.3, 0.2), seconds=1800.0, demodulation="decoupled")
-    _, per, _, _ = _run((0.78, 0.0), (1.3, 0.2), seconds=1800.0, demodulation="per_axis")
-    assert abs(dec.zeta_hat_b) < 0.02 and abs(dec.zeta_hat_b) < abs(per.zeta_hat_b)
+    """A purely lateral gradient seen through unequal lags (161 and 114 deg, the formation-hold loops' at
+    the 30 s dither): the thesis' per-axis demodulation leaks it into the zeta estimate by
+    sin(phi_zeta - phi_eta) (digest §5.3); the decoupled one keeps zeta's at zero."""
+    w = 2 * math.pi / 30.0
+    lags = (math.radians(161.0), math.radians(114.0))
+    got = {}
+    for mode in ("decoupled", "per_axis"):
+        es = ExtremumSeeker(dataclasses.replace(load_es(), observer="none", demodulation=mode), None,
+                            SimpleNamespace(theta=THETA_TRIM, delta_e=0.0, T_h=0.0), DT)
+        es.phase = list(lags)
+        n = int(30.0 / DT)
+        grads = [es._demodulate(math.sin(w * k * DT - lags[0]), k * DT) for k in range(20 * n)]
+        got[mode] = [sum(g[i] for g in grads[-n:]) / n for i in range(2)]
+    eta, zeta = got["decoupled"]
+    assert eta == pytest.approx(0.5, rel=0.02) and abs(zeta) < 0.01
+    eta, zeta = got["per_axis"]
+    assert eta == pytest.approx(0.5, rel=0.02) and zeta == pytest.approx(0.5 * math.sin(lags[1] - lags[0]), abs=0.02)
+

@@ -31,7 +31,8 @@ __all__ = ["Zones", "ESParams", "load_es", "PitchObserver", "EsStatus", "Extremu
 #: the approach counts as settled once eta and zeta moved less than this over a dither period [b]
 SETTLED_B = 0.01
 
-MODES = ("disengaged", "approach", "phase_sync", "coarse", "fine", "optimum_hold", "no_fly")
+#: "link_lost": the supervisor above the ES stopped it while the air-to-air link is lost (sim/components.EsSide)
+MODES = ("disengaged", "approach", "phase_sync", "coarse", "fine", "optimum_hold", "no_fly", "link_lost")
 
 
 @dataclass(frozen=True)
@@ -180,6 +181,11 @@ class ExtremumSeeker:
         fine = self.p.fine_scale
         self.s_a, self.s_K = {"coarse": (1.0, 1.0), "fine": (fine, fine), "phase_sync": (1.0, 0.0)}.get(mode, (0, 0))
 
+    def _eta_floor(self) -> float:
+        """Lowest estimate [b]: the no-fly boundary plus the dither in force, so the dithered path stays
+        outside eta < 1 (a dither clipped at the boundary makes the follower dip below it)."""
+        return self.p.zones.no_fly_eta_b + self.s_a * self.p.amplitude_eta_b
+
     def _learn_phases(self) -> None:
         """Phase lags from the last period of the sync window (digest §6.4; Eq. 7.3 as an option)."""
         rows = np.array(self._sync[-self.n_period:])   # columns: t', y_J, y_eta, y_zeta
@@ -256,7 +262,7 @@ class ExtremumSeeker:
         elif self.mode in ("coarse", "fine"):
             # the optimum inside eta >= 1 sits on the no-fly boundary (digest §4): an estimate
             # pinned there for a full period is converged as surely as the 3.9 deg margin
-            pinned = self.eta_hat <= z.no_fly_eta_b + 1e-9 and self.grad[0] > 0.0
+            pinned = self.eta_hat <= self._eta_floor() + 1e-9 and self.grad[0] > 0.0
             self._pinned = self._pinned + 1 if pinned else 0
             if self._pinned >= self.n_period:
                 self._set_mode("optimum_hold")
@@ -282,8 +288,8 @@ class ExtremumSeeker:
                 r = p.estimate_rate_max_b_s * self.dt
                 self.eta_hat -= min(max(self.s_K * p.gain_eta_b_per_deg_s * self.grad[0] * self.dt, -r), r)
                 self.zeta_hat -= min(max(self.s_K * p.gain_zeta_b_per_deg_s * self.grad[1] * self.dt, -r), r)
-                # never into the inner wake; stay in the green box (digest §8.4)
-                self.eta_hat = min(max(self.eta_hat, z.no_fly_eta_b), z.green_eta_max_b)
+                # never into the inner wake, dither included; stay in the green box (digest §8.4)
+                self.eta_hat = min(max(self.eta_hat, self._eta_floor()), z.green_eta_max_b)
                 self.zeta_hat = min(max(self.zeta_hat, -z.green_zeta_max_b), z.green_zeta_max_b)
         if self.mode == "approach":
             cmd = (schedule.xi_b, schedule.eta_b, schedule.zeta_b)

@@ -2,7 +2,8 @@
 # gradient estimates, the estimated optimum and the objective.
 std_msgs/Header header
 uint64 tick
-string mode                 # disengaged | approach | phase_sync | coarse | fine | optimum_hold | no_fly
+string mode                 # disengaged | approach | phase_sync | coarse | fine | optimum_hold | no_fly |
+                            # link_lost (stopped and retreating while the air-to-air link is lost)
 float64 phase_eta_rad       # learned plant lag of each axis at the dither frequency
 float64 phase_zeta_rad
 float64 gradient_eta        # demodulated, low-passed objective gradient [deg] (proportional to d(dtheta)/d(eta))
