@@ -200,7 +200,8 @@ def _scenario(args, m):
 def _finish_run(path, stats, args) -> int:
     """Print where the run went and its report; exit status 1 if it stopped."""
     from .sim.report import summarize
-    print(f"recorded {path} ({stats['ticks']} ticks, real-time factor {stats['real_time_factor']:.1f}x)",
+    where = f" on ROS domain {stats['domain']}" if "domain" in stats else ""
+    print(f"recorded {path} ({stats['ticks']} ticks, real-time factor {stats['real_time_factor']:.1f}x){where}",
           file=sys.stderr if args.json else sys.stdout)
     if stats.get("error"):
         print(f"fflight: run failed: {stats['error']}", file=sys.stderr)
@@ -219,8 +220,10 @@ def cmd_run(args) -> int:
     if not args.in_process:
         raise FflightError("`fflight run` runs in-process only (say --in-process); the distributed run is "
                            "`fflight launch`")
+    from .sim.components import Setup
     m = _models(args)
     scen = _scenario(args, m)
+    Setup(m, scen)                  # bad separations, gains or link parameters: refused before the file exists
     path = _bag_path(args, scen.name)
     rec = McapRecorder(path)
     try:
@@ -232,8 +235,11 @@ def cmd_run(args) -> int:
 
 def cmd_launch(args) -> int:
     """`fflight launch SCENARIO`: every node its own process (or --composed), recorded, then the report."""
-    from .nodes.launch import Launch
+    from .nodes.launch import Launch, check_nodes
     from .sim.components import Setup
+    nodes = check_nodes(args.nodes.split(",")) if args.nodes is not None else None
+    if nodes is not None and args.composed:
+        raise FflightError("--nodes and --composed exclude each other")
     m = _models(args)
     scen = _scenario(args, m)
     s = Setup(m, scen)              # bad separations, missing gains: refused before anything starts
@@ -243,8 +249,13 @@ def cmd_launch(args) -> int:
     ref = args.scenario if not args.scenario.endswith((".yaml", ".yml")) else str(Path(args.scenario).resolve())
     launch = Launch(ref, path, mode=args.mode, seed=args.seed, duration_s=args.duration, composed=args.composed,
                     config_dir=m.dir.resolve(), progress=not args.quiet, total_ticks=s.warmup_ticks + s.run_ticks,
-                    dt=s.dt, warmup_ticks=s.warmup_ticks, label=scen.name)
-    return _finish_run(path, launch.run(), args)
+                    dt=s.dt, warmup_ticks=s.warmup_ticks, label=scen.name, nodes=nodes)
+    stats = launch.run()
+    if nodes is not None and "recorder" not in nodes:
+        print(f"ran {', '.join(nodes)} ({stats['ticks']} ticks); the recording is the other host's",
+              file=sys.stderr if args.json else sys.stdout)
+        return 1 if stats["stopped"] or stats.get("error") else 0
+    return _finish_run(path, stats, args)
 
 
 def cmd_replay(args) -> int:
@@ -391,6 +402,8 @@ def build_parser() -> argparse.ArgumentParser:
     la.add_argument("--seed", type=int, help="turbulence seed (default: the scenario's)")
     la.add_argument("--bag", type=Path, help="MCAP file to write (default: bags/<scenario>-<time>.mcap)")
     la.add_argument("--composed", action="store_true", help="all nodes in one process (one executor)")
+    la.add_argument("--nodes", help="start only these nodes here (comma-separated); the others run on another "
+                    "host on the same ROS_DOMAIN_ID (docs/distributed.md, Across machines)")
     la.add_argument("--json", action="store_true")
     la.add_argument("--quiet", action="store_true", help="no progress bar")
     la.set_defaults(func=cmd_launch)

@@ -13,11 +13,12 @@ from rclpy.experimental import EventsExecutor
 from rclpy.node import Node
 
 from fflight_ros.models.aircraft import Commands
+from fflight_ros.models.link import LinkFrame
 from fflight_ros.nodes.aircraft import LeaderNode
 from fflight_ros.nodes.base import DATA_QOS, EVENT_QOS, msg_class
 from fflight_ros.nodes.clock import ClockNode
 from fflight_ros.nodes.control import ComplementaryFilterNode, FormationHoldNode
-from fflight_ros.sim.components import LeaderSide, Setup, complementary_filter, formation_hold
+from fflight_ros.sim.components import HoldSide, LeaderSide, Setup, complementary_filter
 from fflight_ros.sim.scenario import SeparationPoint
 from fflight_ros.sim.topics import (CLOCK_TOPIC, EVENTS_TOPIC, RECORDED_PROGRESS_TOPIC, decode, encode, encode_event,
                                    header_ns, topic_type)
@@ -100,17 +101,18 @@ def test_formation_hold_pairs_inputs_by_tick(models, ros):
     _wait_matched(executor, pubs.values())
     for k in range(3):
         pubs["/follower/separation_command"].publish(encode("/follower/separation_command", k, s.dt_ns, cmd))
+    frames = [LinkFrame(True, "none", k, lead) for k in range(3)]
     for k in range(3):
-        pubs["/link/leader_state"].publish(encode("/link/leader_state", k, s.dt_ns, lead))
+        pubs["/link/leader_state"].publish(encode("/link/leader_state", k, s.dt_ns, frames[k]))
     _spin_until(executor, lambda: False, timeout=0.3)
     assert out == []                          # no follower state yet: nothing may come out
     for k in range(3):
         pubs["/follower/state"].publish(encode("/follower/state", k, s.dt_ns, fol))
     assert _spin_until(executor, lambda: len(out) == 3)
-    reference = formation_hold(s)
+    reference = HoldSide(s)
     for k, data in enumerate(out):
         assert decode("/follower/demand", data)[0] == k
-        assert data == encode("/follower/demand", k, s.dt_ns, reference.step(fol, lead, cmd))
+        assert data == encode("/follower/demand", k, s.dt_ns, reference.step(k, fol, frames[k], cmd)[0])
 
 
 def test_leader_node_is_its_component(models, ros):

@@ -1,7 +1,7 @@
 """The follower's controllers as nodes: formation-hold, the complementary filter, the ES supervisor."""
 from __future__ import annotations
 
-from ..sim.components import EsSide, complementary_filter, formation_hold
+from ..sim.components import EsSide, HoldSide, complementary_filter
 from .base import TickNode, entry_point
 
 __all__ = ["FormationHoldNode", "ComplementaryFilterNode", "EsSupervisorNode", "formation_hold_main",
@@ -9,15 +9,17 @@ __all__ = ["FormationHoldNode", "ComplementaryFilterNode", "EsSupervisorNode", "
 
 
 class FormationHoldNode(TickNode):
-    """/follower/state, /link/leader_state, /follower/separation_command (k) -> /follower/demand(k)."""
+    """/follower/state, /link/leader_state, /follower/separation_command (k) -> /follower/demand,
+    /follower/link_diagnostics (k): the link receiver checks what arrived, then formation-hold."""
 
     NAME = "formation_hold"
 
     def build(self, setup):
-        self.hold = formation_hold(setup)
+        self.hold = HoldSide(setup)
 
-    def on_tick(self, k, own, leader, command):
-        return [("/follower/demand", self.hold.step(own, leader, command))]
+    def on_tick(self, k, own, frame, command):
+        demand, diagnostics = self.hold.step(k, own, frame, command)
+        return [("/follower/demand", demand), ("/follower/link_diagnostics", diagnostics)]
 
 
 class ComplementaryFilterNode(TickNode):
@@ -33,17 +35,19 @@ class ComplementaryFilterNode(TickNode):
 
 
 class EsSupervisorNode(TickNode):
-    """/follower/separation, /follower/state (k), /follower/command (k-1) -> separation command, ES status (k)."""
+    """/follower/separation, /follower/state (k), /follower/command, /follower/link_diagnostics (k-1)
+    -> separation command, ES status (k)."""
 
     NAME = "es_supervisor"
 
     def build(self, setup):
         self.es = EsSide(setup)
 
-    def on_tick(self, k, separation, own, previous_command):
+    def on_tick(self, k, separation, own, previous_command, previous_link):
         if previous_command is not None:
             self.es.observe(previous_command)
-        command, status = self.es.step(k, separation[0], own.theta_rad)
+        command, status = self.es.step(k, separation[0], own.theta_rad,
+                                       previous_link.status if previous_link is not None else None)
         return [("/follower/separation_command", command), ("/follower/es_status", status)]
 
 

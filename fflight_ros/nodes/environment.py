@@ -20,15 +20,15 @@ class TurbulenceNode(TickNode):
 
 
 class StateLinkNode(TickNode):
-    """/leader/state(k) -> /link/leader_state(k): the leader as the follower receives it."""
+    """/leader/state(k) -> /link/leader_state(k): what of the leader reaches the follower (the scenario's faults)."""
 
     NAME = "state_link"
 
     def build(self, setup):
-        self.link = Link()
+        self.link = Link(setup)
 
     def on_tick(self, k, leader):
-        return [("/link/leader_state", self.link.step(leader))]
+        return [("/link/leader_state", self.link.step(k, leader))]
 
 
 turbulence_main = entry_point(TurbulenceNode)

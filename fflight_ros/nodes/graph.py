@@ -17,16 +17,19 @@ GRAPH = {
     "state_link": (("/leader/state",), ("/link/leader_state",)),
     "follower": (("/leader/gust", "/leader/state", "/follower/command"),
                  ("/follower/state", "/follower/separation", "/follower/wake_loads", "/follower/gust")),
-    "es_supervisor": (("/follower/separation", "/follower/state", "/follower/command"),
+    "es_supervisor": (("/follower/separation", "/follower/state", "/follower/command",
+                       "/follower/link_diagnostics"),
                       ("/follower/separation_command", "/follower/es_status")),
     "formation_hold": (("/follower/state", "/link/leader_state", "/follower/separation_command"),
-                       ("/follower/demand",)),
+                       ("/follower/demand", "/follower/link_diagnostics")),
     "complementary_filter": (("/follower/demand",), ("/follower/command",)),
     "recorder": ((CLOCK_TOPIC, *TOPICS), (RECORDED_PROGRESS_TOPIC,)),
 }
 
-#: inputs a node takes from the previous tick (the follower's command of k-1 feeds tick k)
-PREVIOUS_TICK = {"follower": ("/follower/command",), "es_supervisor": ("/follower/command",)}
+#: inputs a node takes from the previous tick (the follower's command of k-1 feeds tick k; the ES
+#: supervisor reacts to the link receiver's status of k-1, which keeps it off the tick's critical path)
+PREVIOUS_TICK = {"follower": ("/follower/command",),
+                 "es_supervisor": ("/follower/command", "/follower/link_diagnostics")}
 
 #: node names in start order (the clock last: it waits for everybody's "ready")
 NODES = tuple(n for n in GRAPH if n != "clock") + ("clock",)

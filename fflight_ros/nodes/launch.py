@@ -21,7 +21,7 @@ from pathlib import Path
 from ..config import FflightError
 from .graph import NODES
 
-__all__ = ["node_main", "choose_domain", "Launch"]
+__all__ = ["node_main", "check_nodes", "choose_domain", "Launch"]
 
 #: after SIGINT, a child has this long [s] before SIGKILL
 GRACE_S = 3.0
@@ -41,6 +41,14 @@ def node_main(argv) -> int:
         print(f"fflight node: name one of {', '.join(classes)}", file=sys.stderr)
         return 2
     return main_for(*classes[argv[0]], args=[argv[0], *argv[1:]])
+
+
+def check_nodes(names) -> list[str]:
+    """The node names of ``--nodes`` (comma-separated), checked against the graph."""
+    unknown = [n for n in names if n not in NODES] or ([] if names else [""])
+    if unknown:
+        raise FflightError(f"--nodes: unknown node '{unknown[0]}' (choose from {', '.join(NODES)})")
+    return list(names)
 
 
 def choose_domain():
@@ -73,12 +81,14 @@ class Launch:
     def __init__(self, scenario_ref: str, bag: Path, *, mode: str = "lockstep", seed: int | None = None,
                  duration_s: float | None = None, composed: bool = False, config_dir: Path | None = None,
                  progress: bool = True, total_ticks: int = 0, dt: float = 0.02, warmup_ticks: int = 0,
-                 label: str = "run"):
+                 label: str = "run", nodes=None):
         self.params = {"scenario": str(scenario_ref), "bag": str(bag), "mode": mode,
                        "seed": -1 if seed is None else int(seed),
                        "duration_s": -1.0 if duration_s is None else float(duration_s),
                        "config_dir": str(config_dir or "")}
         self.composed = composed
+        #: the nodes started here (default all); the rest run elsewhere on the same ROS domain (another host)
+        self.nodes = list(NODES) if nodes is None else [n for n in NODES if n in nodes]
         self.progress = progress
         self.total, self.dt, self.warmup = total_ticks, dt, warmup_ticks
         self.label = label
@@ -119,7 +129,7 @@ class Launch:
         os.environ.update({k: env[k] for k in ("ROS_DOMAIN_ID", "ROS_AUTOMATIC_DISCOVERY_RANGE")})
         interrupted = False
         with tempfile.TemporaryDirectory(prefix="fflight-launch-") as tmp:
-            names = ["composed"] if self.composed else list(NODES)
+            names = ["composed"] if self.composed else self.nodes
             import rclpy
             from rclpy.experimental import EventsExecutor
             context = rclpy.Context()
@@ -137,6 +147,8 @@ class Launch:
                     if bar is not None:
                         bar.show(self.tick, time.monotonic() - (self.t_started or t0))
                     dead = self._dead_child()
+                    if self.done is not None and all(p.poll() == 0 for p in self.children.values()):
+                        break               # without the clock here: every node here finished
                     if dead:
                         name, code = dead
                         if self.done is not None and name in ("clock", "composed"):

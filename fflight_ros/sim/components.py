@@ -7,11 +7,14 @@ in-process runner compute the same numbers with the same code.
 
 Tick k: :class:`TurbulenceSource` gives the leader's gusts; :class:`LeaderSide`
 reports state(k) and its autopilot's command, then integrates to k+1;
-:class:`Link` passes the leader's state on; :class:`FollowerSide` reports its
-state(k), separation and wake loads (it applies the frozen-field delay itself, since
-t* depends on its own position and airspeed) and integrates with command(k) when
-that arrives; :class:`EsSide` answers with the separation command; formation-hold
-and the complementary filter (control/) turn it into command(k).
+:class:`Link` carries the leader's state through the (possibly faulty) channel;
+:class:`FollowerSide` reports its state(k), separation and wake loads (it applies the
+frozen-field delay itself, since t* depends on its own position and airspeed) and
+integrates with command(k) when that arrives; :class:`EsSide` answers with the
+separation command (retreating while the receiver of tick k-1 said the link is lost);
+:class:`HoldSide` validates and dead-reckons what the link delivered and answers with
+formation-hold's demand and the link diagnostics; the complementary filter turns the
+demand into command(k).
 """
 from __future__ import annotations
 
@@ -26,17 +29,22 @@ from ..control.autopilot import ConventionalAutopilot, load_autopilot
 from ..control.complementary_filter import ComplementaryFilter, rudder_gearing, thrust_gearing
 from ..control.extremum_seeking import EsStatus, ExtremumSeeker
 from ..control.formation_hold import FormationHold
+from ..control.link_receiver import LOST_STATUSES, LeaderReceiver, LinkDiagnostics, load_link, retreat
 from ..models.aircraft import Aircraft, Commands, State
+from ..models.link import Channel, LinkFrame
 from ..models.separation import Separation, effective, separation, time_separation
 from ..models.turbulence import FrozenField, Turbulence
 from .scenario import SeparationPoint
 
 __all__ = ["IDLE_STATUS", "LOSS_OF_CONTROL_BANK_DEG", "RunStopped", "Setup", "TurbulenceSource", "LeaderSide",
-           "Link", "FollowerReport", "FollowerSide", "EsSide", "formation_hold", "complementary_filter",
-           "load_gains", "stop_reason"]
+           "Link", "FollowerReport", "FollowerSide", "EsSide", "HoldSide", "formation_hold",
+           "complementary_filter", "load_gains", "stop_reason", "LINK_SEED_STREAM"]
 
 #: bank angle [deg] beyond which a run counts as out of control and stops
 LOSS_OF_CONTROL_BANK_DEG = 60.0
+
+#: the link channel draws from its own stream, seeded by (scenario seed, this), so faults never move the gusts
+LINK_SEED_STREAM = 1
 
 #: the status reported when the scenario runs no extremum seeking
 IDLE_STATUS = EsStatus("disengaged", 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
@@ -85,10 +93,10 @@ class Setup:
         self.max_xi = max([init.xi_b] + [c.xi_b for c in scenario.commands])
         self.warmup_ticks = int(round(scenario.warmup_s / self.dt))
         self.run_ticks = int(round(scenario.duration_s / self.dt))
+        # every file a component reads, read now: bad configuration is refused before a run starts
+        self.autopilot_config = load_autopilot(models.dir)
+        self.link_config = load_link(models.dir)
 
-    @cached_property
-    def autopilot_config(self):
-        return load_autopilot(self.m.dir)
 
     @property
     def leader_trim(self):
@@ -152,10 +160,14 @@ class LeaderSide:
 
 
 class Link:
-    """The air-to-air link: the leader's state as the follower receives it (ideal)."""
+    """The air-to-air link: what of the leader's state reaches the follower, tick by tick (models/link.py)."""
 
-    def step(self, leader: State) -> State:
-        return leader
+    def __init__(self, s: Setup):
+        rng = np.random.default_rng([s.scenario.seed, LINK_SEED_STREAM])
+        self.channel = Channel(s.scenario.link, s.dt, rng)
+
+    def step(self, k: int, leader: State) -> LinkFrame:
+        return self.channel.step(k, leader)
 
 
 @dataclass(frozen=True)
@@ -221,32 +233,81 @@ class FollowerSide:
 class EsSide:
     """The scenario's separation schedule, and the extremum-seeking supervisor when the scenario runs it.
 
-    ``step(k, sep, theta)`` answers tick k; ``observe(cmd)`` feeds the follower's actuator
-    command of the tick to the pitch observer for the next one.
+    ``step(k, sep, theta, link_status)`` answers tick k; ``observe(cmd)`` feeds the follower's
+    actuator command of the tick to the pitch observer for the next one. ``link_status`` is the
+    link receiver's status of tick k-1 (None at tick 0): while it says lost or recovering the
+    supervisor stops seeking and holds the last command moved out to the safe lateral separation;
+    when the link is back, a fresh ES approaches the optimum it had estimated and seeks again.
     """
 
     def __init__(self, s: Setup):
         self.dt = s.dt
         self.scenario = s.scenario
-        self.es = None
+        self.safe_eta_b = s.link_config.retreat.safe_eta_b
         fol_trim = s.follower_trim
+        self.last_cmd = (fol_trim.delta_e, fol_trim.T_h)
+        self._es_args = None
         if s.scenario.es is not None:
             from ..models.linearize import linearize
-            self.es = ExtremumSeeker(s.scenario.es, linearize(s.m.plant, s.leader_trim, span=s.m.span),
-                                     s.leader_trim, s.dt)
-            if self.es.observer is not None:
-                self.es.observer.settle(fol_trim.delta_e, fol_trim.T_h)
-        self.last_cmd = (fol_trim.delta_e, fol_trim.T_h)
+            self._es_args = (s.scenario.es, linearize(s.m.plant, s.leader_trim, span=s.m.span), s.leader_trim, s.dt)
+        self.es = self._new_es()
+        self._resume_at: SeparationPoint | None = None     # where a resumed ES approaches
+        self._retreat: tuple | None = None                 # (command, status) while the link is lost
+        self._last = (s.scenario.initial, IDLE_STATUS)
 
-    def step(self, k: int, sep: Separation, theta: float) -> tuple[SeparationPoint, EsStatus]:
-        cmd = self.scenario.command_at(k * self.dt)
+    def _resume_point(self, xi_b: float, status) -> SeparationPoint:
+        """Where a resumed ES approaches: the optimum it had estimated, but at least one dither amplitude
+        outside the no-fly boundary, so the new phase synchronisation's full dither is never clipped
+        there (a clipped dither's response dips into eta < 1)."""
+        p = self.scenario.es
+        eta = math.copysign(max(abs(status.eta_hat_b), p.zones.no_fly_eta_b + p.amplitude_eta_b), status.eta_hat_b)
+        return SeparationPoint(xi_b, eta, status.zeta_hat_b)
+
+    def _new_es(self):
+        if self._es_args is None:
+            return None
+        es = ExtremumSeeker(*self._es_args)
+        if es.observer is not None:
+            es.observer.settle(*self.last_cmd)
+        return es
+
+    def step(self, k: int, sep: Separation, theta: float, link_status: str | None = None):
+        """(SeparationPoint, EsStatus) of tick k."""
+        if link_status in LOST_STATUSES:
+            if self._retreat is None:
+                cmd, status = self._last
+                if self.es is not None and status.mode != "approach":
+                    self._resume_at = self._resume_point(cmd.xi_b, status)
+                self._retreat = (SeparationPoint(*retreat(cmd, self.safe_eta_b)), status._replace(mode="link_lost"))
+            return self._retreat
+        if self._retreat is not None:
+            self._retreat = None
+            self.es = self._new_es()
+        schedule = self.scenario.command_at(k * self.dt)
         if self.es is None:
-            return cmd, IDLE_STATUS
-        c, status = self.es.step(sep, theta, *self.last_cmd, cmd)
-        return SeparationPoint(*c), status
+            self._last = (schedule, IDLE_STATUS)
+            return self._last
+        if self._resume_at is not None:
+            schedule = SeparationPoint(schedule.xi_b, self._resume_at.eta_b, self._resume_at.zeta_b)
+        c, status = self.es.step(sep, theta, *self.last_cmd, schedule)
+        self._last = (SeparationPoint(*c), status)
+        return self._last
 
     def observe(self, cmd: Commands) -> None:
         self.last_cmd = (cmd.delta_e, cmd.T_h)
+
+
+class HoldSide:
+    """The follower's link receiver and formation-hold: what the link delivered, own state and the
+    separation command of tick k -> formation-hold's demand and the link diagnostics of tick k."""
+
+    def __init__(self, s: Setup):
+        self.receiver = LeaderReceiver(s.link_config.receiver, s.dt, s.initial_reports[0])
+        self.hold = formation_hold(s)
+
+    def step(self, k: int, own: State, frame: LinkFrame, command) -> tuple[Commands, LinkDiagnostics]:
+        leader, diag = self.receiver.step(k, frame)
+        return self.hold.step(own, leader, command), diag
 
 
 def formation_hold(s: Setup) -> FormationHold:

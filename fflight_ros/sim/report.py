@@ -14,6 +14,7 @@ __all__ = ["open_recording", "read_topics", "summarize", "plot_run"]
 
 _NEEDED = ("/leader/state", "/follower/state", "/follower/separation", "/follower/command")
 _ES = "/follower/es_status"
+_LINK = "/follower/link_diagnostics"
 
 
 @contextmanager
@@ -80,7 +81,7 @@ def read_topics(path, topics=None, t_from: float = 0.0, t_to: float = math.inf) 
 
 def summarize(path, t_from: float = 0.0, t_to: float = math.inf) -> dict:
     """The report of a run between t_from and t_to [s] (JSON keys: a contract)."""
-    data = read_topics(path, [*_NEEDED, _ES], t_from, t_to)
+    data = read_topics(path, [*_NEEDED, _ES, _LINK], t_from, t_to)
     missing = [t for t in _NEEDED if t not in data or len(data[t][0]) == 0]
     if missing:
         raise FflightError(f"{path}: no messages on {missing[0]} in the window")
@@ -130,7 +131,26 @@ def summarize(path, t_from: float = 0.0, t_to: float = math.inf) -> dict:
         "leader_thrust_std_kN": float(L["thrust_n"].std() / 1e3),
     }
     rep.update(_es_summary(data, tf, F, lt))
+    rep.update(_link_summary(data))
     return rep
+
+
+def _link_summary(data) -> dict:
+    """Link keys: how long the receiver had no usable leader data, what it rejected, the worst data age."""
+    if _LINK not in data:
+        return {"link_lost_s": None, "link_first_lost_at_s": None, "link_max_data_age_s": None,
+                "link_missing_pct": None, "link_rejected": None, "link_final_status": None}
+    t, D = data[_LINK]
+    lost = np.isin(D["status"], ("lost", "recovering"))
+    dt = float(np.median(np.diff(t))) if len(t) > 1 else 0.0
+    counts = {k: int(D[k][-1] - (D[k][0] if len(t) > 1 else 0)) for k in
+              ("missing", "rejected_nonfinite", "rejected_range", "rejected_stale")}
+    return {"link_lost_s": float(lost.sum() * dt),
+            "link_first_lost_at_s": float(t[np.argmax(lost)]) if lost.any() else None,
+            "link_max_data_age_s": float(D["data_age_s"].max()),
+            "link_missing_pct": float(100.0 * counts.pop("missing") / max(len(t) - 1, 1)),
+            "link_rejected": counts,
+            "link_final_status": str(D["status"][-1])}
 
 
 def _es_summary(data, tf, F, leader_thrust_kN) -> dict:
@@ -220,4 +240,20 @@ def plot_run(path, out_dir, t_from: float = 0.0, t_to: float = math.inf) -> list
     for a in ax:
         a.grid(True, lw=0.3)
     save(fig, "thrust.png")
+
+    if _LINK in data:
+        td, D = data[_LINK]
+        fig, ax = plt.subplots(2, 1, figsize=(10, 6), sharex=True, constrained_layout=True)
+        ax[0].plot(td, D["data_age_s"])
+        ax[0].set_ylabel("leader data age [s]")
+        lost = np.isin(D["status"], ("lost", "recovering"))
+        ax[1].plot(ts, S["eta_b"], label=r"$\eta$")
+        ax[1].fill_between(td, 0, 1, where=lost, transform=ax[1].get_xaxis_transform(), alpha=0.2,
+                           label="link lost / recovering")
+        ax[1].set_ylabel(r"$\eta$ [b]")
+        ax[1].set_xlabel("time [s]")
+        ax[1].legend()
+        for a in ax:
+            a.grid(True, lw=0.3)
+        save(fig, "link.png")
     return files

@@ -2,9 +2,11 @@
 
 Tick k (DESIGN.md): turbulence gives the leader's gusts and the follower's (the same
 frozen field t* later); the leader reports state(k) and its autopilot answers; the
-air-to-air link passes the leader's state on; the follower reports state(k), its
-separation and the wake loads; formation-hold answers the separation command with
-a raw demand, the complementary filter turns it into the actuator command; both
+air-to-air link carries the leader's state (with the scenario's faults); the follower
+reports state(k), its separation and the wake loads; the ES supervisor answers with the
+separation command (seeing the link receiver's status of tick k-1); the receiver checks
+and dead-reckons what the link delivered and formation-hold answers with a raw demand;
+the complementary filter turns it into the actuator command; both
 aircraft then integrate to k+1 with the commands of tick k. Every message of the
 tick is handed to the recorder with the tick's sim time.
 """
@@ -13,8 +15,8 @@ from __future__ import annotations
 import time
 from dataclasses import dataclass
 
-from .components import (EsSide, FollowerSide, LeaderSide, Link, RunStopped, Setup, TurbulenceSource,
-                         complementary_filter, formation_hold, stop_reason)
+from .components import (EsSide, FollowerSide, HoldSide, LeaderSide, Link, RunStopped, Setup, TurbulenceSource,
+                         complementary_filter, stop_reason)
 from .topics import CLOCK_TOPIC, TOPICS, encode_clock, stamp_ns, tick_messages, topic_type
 
 __all__ = ["Formation", "run", "run_metadata"]
@@ -28,12 +30,13 @@ class TickOutput:
     gust_leader: object
     leader: object
     leader_cmd: object
-    link: object
+    link: object          # LinkFrame
     follower: object      # FollowerReport
     sep_cmd: object
     demand: object
     cmd: object
     es: object
+    link_diagnostics: object
 
 
 class Formation:
@@ -44,27 +47,29 @@ class Formation:
         self.dt, self.dt_ns = s.dt, s.dt_ns
         self.turbulence = TurbulenceSource(s)
         self.leader = LeaderSide(s)
-        self.link = Link()
+        self.link = Link(s)
         self.follower = FollowerSide(s)
         self.es = EsSide(s)
-        self.hold = formation_hold(s)
+        self.hold = HoldSide(s)
         self.cf = complementary_filter(s)
         self.k = 0
+        self._link_status = None     # the receiver's status of the previous tick (the ES sees it)
 
     def tick(self) -> TickOutput:
         """Run tick k: everybody answers state(k), then both aircraft integrate to k+1."""
         k = self.k
         g_l = self.turbulence.step()
         s_l, cmd_l = self.leader.step(k, g_l)
-        link = self.link.step(s_l)
+        link = self.link.step(k, s_l)
         rep = self.follower.report(k, g_l, s_l)
-        sep_cmd, status = self.es.step(k, rep.sep, rep.state.theta_rad)
-        demand = self.hold.step(rep.state, link, sep_cmd)
+        sep_cmd, status = self.es.step(k, rep.sep, rep.state.theta_rad, self._link_status)
+        demand, diag = self.hold.step(k, rep.state, link, sep_cmd)
         cmd = self.cf.step(demand)
         self.es.observe(cmd)
         self.follower.integrate(cmd)
+        self._link_status = diag.status
         self.k += 1
-        return TickOutput(k, g_l, s_l, cmd_l, link, rep, sep_cmd, demand, cmd, status)
+        return TickOutput(k, g_l, s_l, cmd_l, link, rep, sep_cmd, demand, cmd, status, diag)
 
 
 def run_metadata(models, scenario, mode: str) -> dict:
@@ -102,7 +107,8 @@ def run(models, scenario, recorder=None, duration_s: float | None = None, progre
         if (i + 1) % every == 0 and progress:
             wall = time.perf_counter() - t0
             bar.update(every)
-            bar.set_postfix_str(f"sim {(i + 1) * f.dt:.0f} s, RTF {(i + 1) * f.dt / max(wall, 1e-9):.0f}x")
+            sim = (i + 1) * f.dt
+            bar.set_postfix_str(f"sim {sim:.0f} s, RTF {sim / max(wall, 1e-9):.0f}x", refresh=False)
     bar.close()
     wall = time.perf_counter() - t0
     done = f.k

@@ -6,6 +6,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 from ..config import ConfigError, FflightError, build, config_dir, field_range, read_yaml
+from ..models.link import LinkFaults
 
 __all__ = ["SeparationPoint", "SeparationShift", "FilterChoice", "Scenario", "load_scenario", "scenario_names"]
 
@@ -44,6 +45,7 @@ class Scenario:
     ``warmup_s``: simulated first and not recorded, so a hold starts with the filters settled;
     the recording's sim time starts there and lasts ``duration_s``. ``extremum_seeking`` in the
     file (a mapping: ``enabled`` and any key of config/extremum_seeking.yaml) runs the ES supervisor.
+    ``link``: faults of the air-to-air link (models/link.py; the ideal link when absent).
     """
 
     description: str
@@ -55,6 +57,7 @@ class Scenario:
     complementary_filter: FilterChoice = FilterChoice("off")
     warmup_s: float = field(default=0.0, metadata=field_range(0.0, 86400.0))
     wake_shift: SeparationShift | None = None
+    link: LinkFaults = LinkFaults()
     name: str = ""
     es: object = None      # ESParams when the scenario runs the extremum-seeking supervisor
 

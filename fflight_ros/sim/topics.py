@@ -11,7 +11,9 @@ import struct
 import numpy as np
 
 from ..control.extremum_seeking import EsStatus
+from ..control.link_receiver import LinkDiagnostics
 from ..models.aircraft import Commands, State
+from ..models.link import LinkFrame
 from ..models.separation import Separation
 from ..models.wake import increments
 from .messages import message_type
@@ -27,7 +29,7 @@ TOPICS = {
     "/follower/gust": "Gust",
     "/leader/state": "AircraftState",
     "/leader/command": "ActuatorCommand",
-    "/link/leader_state": "AircraftState",
+    "/link/leader_state": "LinkFrame",
     "/follower/state": "AircraftState",
     "/follower/separation": "Separation",
     "/follower/wake_loads": "WakeLoads",
@@ -35,6 +37,7 @@ TOPICS = {
     "/follower/demand": "ActuatorCommand",
     "/follower/command": "ActuatorCommand",
     "/follower/es_status": "EsStatus",
+    "/follower/link_diagnostics": "LinkDiagnostics",
 }
 
 #: header.frame_id of each topic
@@ -44,6 +47,7 @@ FRAMES = {
     "/follower/state": "ned", "/follower/separation": "leader/track", "/follower/wake_loads": "follower/stability",
     "/follower/separation_command": "leader/track", "/follower/demand": "follower/base_link",
     "/follower/command": "follower/base_link", "/follower/es_status": "leader/track",
+    "/follower/link_diagnostics": "",
 }
 
 _AIRCRAFT = {"/leader/gust": "leader", "/follower/gust": "follower", "/leader/state": "leader",
@@ -57,6 +61,7 @@ EVENTS_TOPIC = "/fflight/events"
 RECORDED_PROGRESS_TOPIC = "/fflight/recorded"
 EVENT_TYPE = "RunEvent"
 _CLOCK = struct.Struct("<2s2xiI")
+_NO_STATE = (0.0,) * len(State._fields)
 
 
 def topic_type(topic: str) -> str:
@@ -102,12 +107,16 @@ def decode_event(data: bytes) -> tuple[int, int, str, str, str]:
     return sec * 1_000_000_000 + nsec, tick, node, event, detail
 
 
-def _values(topic: str, k: int, obj) -> list:
+def _values(topic: str, k: int, dt_ns: int, obj) -> list:
     kind = TOPICS[topic]
     if kind == "Gust":
         return [k, _AIRCRAFT[topic], *np.asarray(obj, dtype=float).tolist()]
     if kind in ("AircraftState", "ActuatorCommand"):
         return [k, _AIRCRAFT[topic], *obj]
+    if kind == "LinkFrame":
+        sec, nsec = stamp(obj.sent_tick, dt_ns)
+        state = obj.state if obj.received else _NO_STATE
+        return [k, obj.received, obj.fault, sec, nsec, FRAMES[topic], obj.sent_tick, _AIRCRAFT[topic], *state]
     if kind == "Separation":
         sep, eff, t_star = obj
         return [k, *sep, *eff, t_star]
@@ -116,7 +125,7 @@ def _values(topic: str, k: int, obj) -> list:
         return [k, *increments(loads, CL_follower)]
     if kind == "SeparationCommand":
         return [k, obj.xi_b, obj.eta_b, obj.zeta_b]
-    return [k, *obj]                                    # EsStatus
+    return [k, *obj]                                    # EsStatus, LinkDiagnostics
 
 
 def encode(topic: str, k: int, dt_ns: int, obj) -> bytes:
@@ -124,10 +133,11 @@ def encode(topic: str, k: int, dt_ns: int, obj) -> bytes:
 
     obj: Gust - ndarray (6,); AircraftState - State; ActuatorCommand - Commands;
     Separation - (exact, effective, t_star); WakeLoads - (WakeLoads, follower's isolated C_L);
-    SeparationCommand - SeparationPoint; EsStatus - EsStatus.
+    SeparationCommand - SeparationPoint; EsStatus - EsStatus; LinkFrame - models.link.LinkFrame
+    (the carried state keeps the stamp of the tick the leader measured it); LinkDiagnostics - itself.
     """
     sec, nsec = stamp(k, dt_ns)
-    return message_type(TOPICS[topic]).pack(sec, nsec, FRAMES[topic], _values(topic, k, obj))
+    return message_type(TOPICS[topic]).pack(sec, nsec, FRAMES[topic], _values(topic, k, dt_ns, obj))
 
 
 def decode(topic: str, data: bytes):
@@ -147,6 +157,11 @@ def decode(topic: str, data: bytes):
         return k, SeparationPoint(*v[1:4])
     if kind == "EsStatus":
         return k, EsStatus(*v[1:])
+    if kind == "LinkFrame":
+        received = v[1]
+        return k, LinkFrame(received, v[2], v[6], State(*v[8:]) if received else None)
+    if kind == "LinkDiagnostics":
+        return k, LinkDiagnostics(*v[1:])
     return k, tuple(v[1:])
 
 
@@ -158,6 +173,6 @@ def tick_messages(k: int, dt_ns: int, out) -> list[tuple[str, bytes]]:
         "/leader/command": out.leader_cmd, "/link/leader_state": out.link, "/follower/state": f.state,
         "/follower/separation": (f.sep, f.eff, f.t_star), "/follower/wake_loads": (f.wake, f.state.lift_coefficient),
         "/follower/separation_command": out.sep_cmd, "/follower/demand": out.demand, "/follower/command": out.cmd,
-        "/follower/es_status": out.es,
+        "/follower/es_status": out.es, "/follower/link_diagnostics": out.link_diagnostics,
     }
     return [(t, encode(t, k, dt_ns, objs[t])) for t in TOPICS]
