@@ -5,7 +5,7 @@ setup:
 run: setup
 	.venv/bin/fflight launch es_nominal
 test: setup
-	.venv/bin/python -m pytest -q tests
+	.venv/bin/python -m pytest -q --durations=15 tests
 bench: setup
 	.venv/bin/fflight bench --duration 120
 	.venv/bin/fflight bench --scenario hold_light --duration 300

@@ -3,37 +3,33 @@
 Each scenario is run once per module through `fflight run --in-process` and read back from its
 MCAP with `fflight report` logic, so the numbers checked are the recorded ones.
 """
-import dataclasses
 import math
 
 import pytest
 
-from fflight_ros.sim.recorder import McapRecorder
 from fflight_ros.sim.report import read_topics, summarize
-from fflight_ros.sim.runner import TOPICS, run
-from fflight_ros.sim.scenario import load_scenario
+from fflight_ros.sim.runner import TOPICS
+
+from runs import record, record_all
 
 LEADER_TRIM_KN = 175.81  # Table 4.1 Cond. One (L969)
 
 
-def _run(models, tmp_path_factory, name, **changes):
-    scen = dataclasses.replace(load_scenario(name), **changes)
+def _run(tmp_path_factory, name, **changes):
     path = tmp_path_factory.mktemp(name) / f"{name}.mcap"
-    with McapRecorder(path) as rec:
-        stats = run(models, scen, rec, progress=False)
-    return path, stats
+    return record(name, str(path), changes)
+
+
+#: the long runs of this module, recorded two at a time when the first test asks for one
+LONG_RUNS = ("maneuver_no_cf", "maneuver_rudder_cf", "maneuver_rudder_dt_cf", "hold_light", "hold_moderate_no_cf",
+             "hold_moderate", "es_nominal")
 
 
 @pytest.fixture(scope="module")
-def recorded(models, tmp_path_factory):
-    """recorded(name) -> (path, stats): each scenario run and recorded once per module."""
-    runs = {}
-
-    def get(name):
-        if name not in runs:
-            runs[name] = _run(models, tmp_path_factory, name)
-        return runs[name]
-    return get
+def recorded(tmp_path_factory):
+    """recorded(name) -> (path, stats) of one of LONG_RUNS."""
+    runs = record_all(LONG_RUNS, tmp_path_factory.mktemp("closed_loop"))
+    return runs.__getitem__
 
 
 def test_recording_has_every_topic_every_tick(recorded):
@@ -102,38 +98,38 @@ def test_hold_light_headline(recorded):
     assert max(rep["eta_std_b"], rep["zeta_std_b"], rep["xi_std_b"]) < 0.01
 
 
-def test_same_seed_same_run(models, tmp_path_factory):
-    a, _ = _run(models, tmp_path_factory, "hold_light", warmup_s=0.0, duration_s=20.0)
-    b, _ = _run(models, tmp_path_factory, "hold_light", warmup_s=0.0, duration_s=20.0)
+def test_same_seed_same_run(tmp_path_factory):
+    a, _ = _run(tmp_path_factory, "hold_light", warmup_s=0.0, duration_s=20.0)
+    b, _ = _run(tmp_path_factory, "hold_light", warmup_s=0.0, duration_s=20.0)
     ra, rb = read_topics(a), read_topics(b)
     for topic in TOPICS:
         for key, values in ra[topic][1].items():
             assert (values == rb[topic][1][key]).all(), (topic, key)
-    c, _ = _run(models, tmp_path_factory, "hold_light", warmup_s=0.0, duration_s=20.0, seed=2)
+    c, _ = _run(tmp_path_factory, "hold_light", warmup_s=0.0, duration_s=20.0, seed=2)
     assert not (read_topics(c)["/follower/gust"][1]["w_m_s"] == ra["/follower/gust"][1]["w_m_s"]).all()
     assert math.isfinite(summarize(a)["thrust_saving_pct"])
 
 
-def test_moderate_turbulence_filter_extends_control(models, tmp_path_factory):
+def test_moderate_turbulence_filter_extends_control(recorded):
     """L2141: at (1, 0) in moderate turbulence the follower without the filter loses control.
 
     Here it does within minutes; with the filter (delta_T <= 10 %) it holds several times longer
     but, unlike the thesis' 15-minute runs, is eventually lost too (docs/controller-design.md).
     """
-    _, without = _run(models, tmp_path_factory, "hold_moderate_no_cf")
-    _, with_cf = _run(models, tmp_path_factory, "hold_moderate")
+    _, without = recorded("hold_moderate_no_cf")
+    _, with_cf = recorded("hold_moderate")
     assert without["stopped"] and without["sim_s"] < 300.0
     t_with = with_cf["sim_s"] if with_cf["stopped"] else math.inf
     assert t_with > 2.0 * without["sim_s"]
 
 
-def test_extremum_seeking_nominal(models, tmp_path_factory):
+def test_extremum_seeking_nominal(recorded):
     """E1 (L2375-L2421): from the green-zone corner the ES finds (1, 0) and stops, never in the inner wake.
 
     Tolerances of the ES digest's E1 row: eta in [0.98, 1.15], |zeta| <= 0.15. (Its 25 +/- 3.5 %
-    saving is not asserted: this run gives 21.4 % with delta_T <= 10 %, see docs/extremum-seeking.md.)
+    saving is not asserted: this run gives 20.7 % with delta_T <= 10 %, see docs/extremum-seeking.md.)
     """
-    path, stats = _run(models, tmp_path_factory, "es_nominal")
+    path, stats = recorded("es_nominal")
     rep = summarize(path)
     assert not stats["stopped"] and rep["es_converged"]
     assert 0.98 <= rep["final_eta_b"] <= 1.15 and abs(rep["final_zeta_b"]) <= 0.15

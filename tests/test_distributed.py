@@ -1,9 +1,10 @@
 """System tests: the node processes on this session's private ROS domain (localhost only), checked
 through their MCAP recordings against the in-process runner.
 
-One scenario (es_nominal, 20 s: formation-hold and the ES supervisor in its approach)
-runs in-process, distributed with one process per node, and composed; every recorded
-topic must hold the same bytes tick for tick.
+One scenario (es_nominal for 20 s, formation-hold and the ES supervisor in its approach, over
+a faulty air-to-air link: latency, jitter, dropouts, bursts, corruption, and a blackout long
+enough to stop the ES and retreat, then recover) runs in-process, distributed with one process
+per node, and composed; every recorded topic must hold the same bytes tick for tick.
 """
 import os
 import re
@@ -24,6 +25,18 @@ from fflight_ros.sim.scenario import load_scenario
 FFLIGHT = str(Path(sys.executable).parent / "fflight")
 DURATION_S = 20.0
 TICKS = 1000
+#: es_nominal's lines plus every kind of link fault within the 20 s
+FAULTY = (Path(__file__).resolve().parents[1] / "config" / "scenarios" / "es_nominal.yaml").read_text() + """
+link: {latency_ticks: 10, jitter_ticks: 3, dropout_probability: 0.2, burst_rate_per_s: 0.1, burst_duration_s: 0.3,
+       corruption_probability: 0.02, blackouts: [{start_s: 8.0, duration_s: 2.0}]}
+"""
+
+
+@pytest.fixture(scope="module")
+def faulty(tmp_path_factory):
+    path = tmp_path_factory.mktemp("scenario") / "es_nominal_faulty_link.yaml"
+    path.write_text(FAULTY)
+    return path
 
 
 def _messages(path):
@@ -36,26 +49,36 @@ def _messages(path):
     return out
 
 
-def _launch(tmp_path, name, *extra, timeout=600):
+def _launch(tmp_path, scenario, name, *extra, timeout=600):
     bag = tmp_path / f"{name}.mcap"
-    p = subprocess.run([FFLIGHT, "launch", "es_nominal", "--duration", str(DURATION_S), "--bag", str(bag),
+    p = subprocess.run([FFLIGHT, "launch", str(scenario), "--duration", str(DURATION_S), "--bag", str(bag),
                         "--quiet", *extra], capture_output=True, text=True, timeout=timeout)
     return p, bag
 
 
 @pytest.fixture(scope="module")
-def in_process(models, tmp_path_factory):
+def in_process(models, tmp_path_factory, faulty):
     path = tmp_path_factory.mktemp("inproc") / "es_nominal.mcap"
     import dataclasses
-    scen = dataclasses.replace(load_scenario("es_nominal"), duration_s=DURATION_S)
+    scen = dataclasses.replace(load_scenario(str(faulty)), duration_s=DURATION_S)
     with McapRecorder(path) as rec:
         run(models, scen, rec, progress=False)
     return _messages(path)
 
 
+def test_the_faults_happen(in_process):
+    """The shared run exercises the receiver: rejections, extrapolation, a lost link, the retreat."""
+    from fflight_ros.sim.topics import decode
+    diag = [decode("/follower/link_diagnostics", d)[1] for _, d in in_process["/follower/link_diagnostics"]]
+    modes = {decode("/follower/es_status", d)[1].mode for _, d in in_process["/follower/es_status"]}
+    assert {"ok", "extrapolating", "lost", "recovering"} <= {x.status for x in diag}
+    assert diag[-1].rejected_nonfinite + diag[-1].rejected_range > 0 and diag[-1].rejected_stale > 0
+    assert "link_lost" in modes
+
+
 @pytest.fixture(scope="module")
-def distributed(tmp_path_factory):
-    p, bag = _launch(tmp_path_factory.mktemp("dist"), "processes")
+def distributed(tmp_path_factory, faulty):
+    p, bag = _launch(tmp_path_factory.mktemp("dist"), faulty, "processes")
     assert p.returncode == 0, p.stderr[-2000:]
     return p, bag
 
@@ -68,8 +91,8 @@ def test_distributed_lockstep_equals_in_process(in_process, distributed):
         assert got[topic] == in_process[topic], topic       # same bytes, same stamps
 
 
-def test_composed_equals_in_process(in_process, tmp_path):
-    p, bag = _launch(tmp_path, "composed", "--composed")
+def test_composed_equals_in_process(in_process, tmp_path, faulty):
+    p, bag = _launch(tmp_path, faulty, "composed", "--composed")
     assert p.returncode == 0, p.stderr[-2000:]
     got = _messages(bag)
     for topic in RECORDED_TOPICS:
@@ -158,32 +181,88 @@ def test_replay_republishes_every_message(distributed):
         assert got[t] == [data for _, data in recorded[t]], t
 
 
-def test_killed_node_stops_the_run_naming_it(tmp_path):
-    """kill -9 of the follower mid-run: the launcher stops everything within 5 s, exits 1 naming it,
-    leaves no process behind, and the recording is finalized and readable."""
+@pytest.mark.parametrize("node", ["follower", "clock"])
+def test_killed_node_stops_the_run_naming_it(tmp_path, node):
+    """kill -9 of a node mid-run (the follower; the clock, which owns time): the launcher stops everything
+    within 5 s, exits 1 naming it, leaves no process behind, and the recording is finalized and readable."""
     bag = tmp_path / "killed.mcap"
     launcher = subprocess.Popen([FFLIGHT, "launch", "es_nominal", "--bag", str(bag), "--quiet"],
                                 stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
     try:
-        follower = None
+        victim = None
         deadline = time.monotonic() + 120
-        while follower is None and time.monotonic() < deadline:
+        while victim is None and time.monotonic() < deadline:
             time.sleep(0.5)
-            follower = _child(launcher.pid, "follower")
-        assert follower is not None
+            victim = _child(launcher.pid, node)
+        assert victim is not None
         _wait_for_ticks(bag, deadline)
-        os.kill(follower, signal.SIGKILL)
+        kids = _children(launcher.pid)
+        os.kill(victim, signal.SIGKILL)
         t_kill = time.monotonic()
         _, err = launcher.communicate(timeout=30)
         assert time.monotonic() - t_kill < 5.0 + 3.0   # the stop within 5 s; the rest is the recorder's close
         assert launcher.returncode == 1
-        assert "node 'follower'" in err
-        assert _children(launcher.pid) == []
+        assert f"node '{node}'" in err
+        assert len(kids) == len(GRAPH) and not any(_alive(k) for k in kids)
     finally:
         if launcher.poll() is None:
             launcher.kill()
     got = _messages(bag)
     assert 0 < len(got["/follower/command"]) < 75000
+
+
+@pytest.mark.parametrize("when", ["starting", "running"])
+def test_ctrl_c_leaves_no_process_and_a_finalized_recording(tmp_path, when):
+    """SIGINT to the launcher (a terminal's Ctrl-C) while the nodes start or mid-run: exit 130, every node
+    gone, and the MCAP, if the recorder had opened it, has its summary."""
+    bag = tmp_path / "interrupted.mcap"
+    launcher = subprocess.Popen([FFLIGHT, "launch", "es_nominal", "--bag", str(bag), "--quiet"],
+                                stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    try:
+        if when == "running":
+            _wait_for_ticks(bag, time.monotonic() + 120)
+        else:
+            time.sleep(3.0)
+        kids = _children(launcher.pid)
+        launcher.send_signal(signal.SIGINT)
+        _, err = launcher.communicate(timeout=30)
+        assert launcher.returncode == 130 and "interrupted" in err
+        assert len(kids) == len(GRAPH) and not any(_alive(k) for k in kids)     # none orphaned
+    finally:
+        if launcher.poll() is None:
+            launcher.kill()
+    if when == "starting" and not bag.exists():
+        return
+    with open(bag, "rb") as fh:
+        summary = make_reader(fh).get_summary()
+    assert summary is not None
+    if when == "running":
+        got = _messages(bag)
+        n = len(got["/follower/command"])
+        assert 0 < n < 75000 and all(len(got[t]) == n for t in ("/leader/state", "/follower/state"))
+
+
+def test_two_runs_at_once_do_not_see_each_other(tmp_path):
+    """With no ROS_DOMAIN_ID set each launch picks a free domain of its own: both runs are whole and equal."""
+    env = {k: v for k, v in os.environ.items() if k != "ROS_DOMAIN_ID"}
+    cmds = [[FFLIGHT, "launch", "es_nominal", "--duration", "4", "--bag", str(tmp_path / f"{i}.mcap"), "--quiet"]
+            for i in (1, 2)]
+    procs = [subprocess.Popen(c, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, env=env) for c in cmds]
+    outs = [p.communicate(timeout=300) for p in procs]
+    assert [p.returncode for p in procs] == [0, 0], [e[-1000:] for _, e in outs]
+    domains = [re.search(r"on ROS domain (\d+)", o).group(1) for o, _ in outs]
+    assert domains[0] != domains[1]
+    a, b = _messages(tmp_path / "1.mcap"), _messages(tmp_path / "2.mcap")
+    for topic in RECORDED_TOPICS:
+        assert len(a[topic]) == 200 and a[topic] == b[topic], topic      # nobody heard the other run
+
+
+def _alive(pid) -> bool:
+    """The process exists and is not a zombie (an orphan would be re-parented, so look it up by pid)."""
+    try:
+        return Path(f"/proc/{pid}/stat").read_text().split()[2] != "Z"
+    except OSError:
+        return False
 
 
 def _children(pid):

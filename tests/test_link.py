@@ -39,7 +39,8 @@ def test_ideal_link_passes_every_state_unchanged():
 def test_latency_and_jitter_in_ticks():
     fixed = _run_channel(LinkFaults(latency_ticks=10), 200)
     assert [f.received for f in fixed[:10]] == [False] * 10
-    assert all(f.received and f.sent_tick == k - 10 and f.state == _leader(k - 10) for k, f in enumerate(fixed[10:], 10))
+    assert all(f.received and f.sent_tick == k - 10 and f.state == _leader(k - 10)
+               for k, f in enumerate(fixed[10:], 10))
     jittered = _run_channel(LinkFaults(latency_ticks=10, jitter_ticks=3), 5000)
     ages = [k - f.sent_tick for k, f in enumerate(jittered) if f.received]
     assert min(ages) == 10 and max(ages) == 13

@@ -63,6 +63,8 @@ class RetreatParams:
 
 @dataclass(frozen=True)
 class LinkConfig:
+    """``config/link.yaml``: the receiver's checks and timeouts, and the retreat."""
+
     receiver: ReceiverParams
     retreat: RetreatParams
 
@@ -135,7 +137,8 @@ class LeaderReceiver:
                 return "rejected_range", f"tick {k}: {State._fields[i]} = {s[i]:g} outside [{lo:g}, {hi:g}]"
         expected = self.predict(sent_tick)
         jump = math.dist((s.north_m, s.east_m, s.down_m), (expected.north_m, expected.east_m, expected.down_m))
-        allowed = self.p.max_position_jump_m + self.p.position_jump_growth_m_s * abs(sent_tick - self.last_tick) * self.dt
+        gap = abs(sent_tick - self.last_tick) * self.dt
+        allowed = self.p.max_position_jump_m + self.p.position_jump_growth_m_s * gap
         if jump > allowed:
             return "rejected_range", f"tick {k}: position {jump:.0f} m from where it was expected (> {allowed:.0f} m)"
         # content first, so a corrupt frame counts as corrupt even when it also arrived late

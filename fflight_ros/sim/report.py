@@ -137,20 +137,22 @@ def summarize(path, t_from: float = 0.0, t_to: float = math.inf) -> dict:
 
 def _link_summary(data) -> dict:
     """Link keys: how long the receiver had no usable leader data, what it rejected, the worst data age."""
+    rejected = ("rejected_nonfinite", "rejected_range", "rejected_stale")
     if _LINK not in data:
-        return {"link_lost_s": None, "link_first_lost_at_s": None, "link_max_data_age_s": None,
-                "link_missing_pct": None, "link_rejected": None, "link_final_status": None}
+        return {k: None for k in ("link_lost_s", "link_first_lost_at_s", "link_max_data_age_s", "link_missing_pct",
+                                  *(f"link_{r}" for r in rejected), "link_final_status")}
     t, D = data[_LINK]
     lost = np.isin(D["status"], ("lost", "recovering"))
     dt = float(np.median(np.diff(t))) if len(t) > 1 else 0.0
-    counts = {k: int(D[k][-1] - (D[k][0] if len(t) > 1 else 0)) for k in
-              ("missing", "rejected_nonfinite", "rejected_range", "rejected_stale")}
-    return {"link_lost_s": float(lost.sum() * dt),
-            "link_first_lost_at_s": float(t[np.argmax(lost)]) if lost.any() else None,
-            "link_max_data_age_s": float(D["data_age_s"].max()),
-            "link_missing_pct": float(100.0 * counts.pop("missing") / max(len(t) - 1, 1)),
-            "link_rejected": counts,
-            "link_final_status": str(D["status"][-1])}
+    # counts since the start of the run: the window's share is the difference (all of it from t = 0)
+    count = {k: int(D[k][-1] - (D[k][0] if t[0] > 0.0 else 0)) for k in ("missing", *rejected)}
+    rep = {"link_lost_s": float(lost.sum() * dt),
+           "link_first_lost_at_s": float(t[np.argmax(lost)]) if lost.any() else None,
+           "link_max_data_age_s": float(D["data_age_s"].max()),
+           "link_missing_pct": float(100.0 * count["missing"] / len(t))}
+    rep.update({f"link_{r}": count[r] for r in rejected})
+    rep["link_final_status"] = str(D["status"][-1])
+    return rep
 
 
 def _es_summary(data, tf, F, leader_thrust_kN) -> dict:

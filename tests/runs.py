@@ -1,0 +1,24 @@
+"""Record several scenarios in-process at once (one process each, two at a time on two cores)."""
+from concurrent.futures import ProcessPoolExecutor
+from pathlib import Path
+
+
+def record(name: str, path: str, changes: dict | None = None):
+    """Run scenario ``name`` (with dataclass ``changes``) in-process into ``path``; (path, run stats)."""
+    import dataclasses
+
+    from fflight_ros.sim.recorder import McapRecorder
+    from fflight_ros.sim.runner import run
+    from fflight_ros.sim.scenario import load_scenario
+    from fflight_ros.sim.setup import Models
+    scen = dataclasses.replace(load_scenario(name), **(changes or {}))
+    with McapRecorder(path) as rec:
+        stats = run(Models(), scen, rec, progress=False)
+    return Path(path), stats
+
+
+def record_all(names, directory: Path, workers: int = 2) -> dict:
+    """{name: (path, stats)} of every scenario in ``names``, recorded under ``directory``."""
+    with ProcessPoolExecutor(workers) as pool:
+        futures = {n: pool.submit(record, n, str(directory / f"{n}.mcap")) for n in names}
+        return {n: f.result() for n, f in futures.items()}

@@ -1,0 +1,115 @@
+"""Bad input, table-driven: each case gives one line on stderr naming the problem, exit status 2, no
+traceback, and writes nothing (no recording, no plot, no half-written file)."""
+import shutil
+from pathlib import Path
+
+import pytest
+
+from fflight_ros.cli import main
+
+ROOT = Path(__file__).resolve().parents[1]
+GOOD = """description: a short hold
+duration_s: 2.0
+seed: 1
+turbulence: none
+initial: {xi_b: 10.0, eta_b: 1.5, zeta_b: 0.0}
+"""
+
+#: (case, scenario file text or None, {config file: (old, new)}, argv after the scenario, the message's words)
+SCENARIO_CASES = [
+    ("yaml syntax", GOOD + "commands: [1, 2\n", {}, [], "YAML syntax error"),
+    ("not a mapping", "- 1\n- 2\n", {}, [], "expected a mapping"),
+    ("unknown key", GOOD + "durration_s: 3\n", {}, [], "unknown key 'durration_s'"),
+    ("wrong type", GOOD.replace("duration_s: 2.0", "duration_s: long"), {}, [], "'duration_s' must be a number"),
+    ("negative duration", GOOD.replace("duration_s: 2.0", "duration_s: -5"), {}, [], "'duration_s' = -5 out of range"),
+    ("negative seed", GOOD.replace("seed: 1", "seed: -1"), {}, [], "'seed' = -1 out of range"),
+    ("unknown turbulence", GOOD.replace("none", "hurricane"), {}, [], "'turbulence' = 'hurricane' unknown"),
+    ("missing key", GOOD.replace("xi_b: 10.0, ", ""), {}, [], "missing key 'xi_b'"),
+    ("vortex core", GOOD.replace("eta_b: 1.5", "eta_b: 0.3927"), {}, [], "vortex core"),
+    ("commands out of order", GOOD + "commands:\n  - {time_s: 5, xi_b: 10, eta_b: 2, zeta_b: 0}\n"
+     "  - {time_s: 1, xi_b: 10, eta_b: 2, zeta_b: 0}\n", {}, [], "time order"),
+    ("ES period zero", GOOD + "extremum_seeking: {period_s: 0}\n", {}, [], "'period_s' = 0 out of range"),
+    ("link latency negative", GOOD + "link: {latency_ticks: -2}\n", {}, [], "'latency_ticks' = -2 out of range"),
+    ("link probability", GOOD + "link: {dropout_probability: 1.5}\n", {}, [], "'dropout_probability' = 1.5"),
+    ("link unknown key", GOOD + "link: {lossy: true}\n", {}, [], "unknown key 'lossy'"),
+    ("link corruption", GOOD + "link: {corruption: bitflip}\n", {}, [], "'corruption' = 'bitflip' unknown"),
+    ("blackout of zero", GOOD + "link: {blackouts: [{start_s: 1, duration_s: 0}]}\n", {}, [],
+     "'duration_s' = 0 out of range"),
+    ("burst without length", GOOD + "link: {burst_rate_per_s: 0.1}\n", {}, [], "'burst_duration_s' must be > 0"),
+    ("negative mass", GOOD, {"airframe.yaml": ("mass_kg: 288770.0", "mass_kg: -5.0")}, [], "'mass_kg' = -5"),
+    ("negative span", GOOD, {"airframe.yaml": ("span_m: 59.7", "span_m: -59.7")}, [], "'span_m' = -59.7"),
+    ("command rate zero", GOOD, {"autopilot.yaml": ("eta_command_rate_m_s: 1.0", "eta_command_rate_m_s: 0.0")}, [],
+     "'eta_command_rate_m_s' = 0 out of range"),
+    ("exchange rate zero", GOOD, {"sim.yaml": ("exchange_rate_hz: 50.0", "exchange_rate_hz: 0.0")}, [],
+     "'exchange_rate_hz' = 0 out of range"),
+    ("link limits unknown field", GOOD, {"link.yaml": ("lift_coefficient: [", "lift_coef: [")}, [],
+     "unknown field 'lift_coef'"),
+    ("link timeout zero", GOOD, {"link.yaml": ("lost_after_s: 1.0", "lost_after_s: 0.0")}, [],
+     "'lost_after_s' = 0 out of range"),
+    ("config yaml syntax", GOOD, {"link.yaml": ("receiver:", "receiver: [")}, [], "YAML syntax error"),
+    ("duration zero on the command line", GOOD, {}, ["--duration", "0"], "--duration"),
+]
+
+
+@pytest.fixture(scope="module")
+def recording(tmp_path_factory):
+    """A real, finished two-second recording, and a truncated copy of it."""
+    d = tmp_path_factory.mktemp("rec")
+    scen = d / "short.yaml"
+    scen.write_text(GOOD)
+    assert main(["run", str(scen), "--in-process", "--bag", str(d / "good.mcap"), "--quiet", "--json"]) == 0
+    data = (d / "good.mcap").read_bytes()
+    (d / "truncated.mcap").write_bytes(data[: len(data) // 2])
+    return d
+
+
+def _check(capsys, argv, words, out_dir: Path, before: set):
+    rc = main(argv)
+    err = capsys.readouterr().err
+    assert rc == 2, err
+    assert err.count("\n") == 1 and words in err and "Traceback" not in err, err
+    assert set(out_dir.rglob("*")) == before, "something was written"
+
+
+@pytest.mark.parametrize("case, text, edits, extra, words", SCENARIO_CASES, ids=[c[0] for c in SCENARIO_CASES])
+def test_bad_run_input(tmp_path, capsys, case, text, edits, extra, words):
+    cfg = tmp_path / "config"
+    shutil.copytree(ROOT / "config", cfg)
+    for name, (old, new) in edits.items():
+        body = (cfg / name).read_text()
+        assert old in body, (name, old)
+        (cfg / name).write_text(body.replace(old, new, 1))
+    scen = tmp_path / "case.yaml"
+    scen.write_text(text)
+    out = tmp_path / "out"
+    out.mkdir()
+    before = set(tmp_path.rglob("*"))
+    _check(capsys, ["--config-dir", str(cfg), "run", str(scen), "--in-process", "--bag", str(out / "run.mcap"),
+                    "--quiet", *extra], words, tmp_path, before)
+
+
+RECORDING_CASES = [
+    ("report truncated", ["report", "{truncated}"], "truncated.mcap: not a"),
+    ("report not mcap", ["report", str(ROOT / "README.md")], "not a readable MCAP recording"),
+    ("report missing", ["report", "{dir}/none.mcap"], "no such recording"),
+    ("report plots folder", ["report", "{good}", "--plots", "{dir}/no/such"], "no such folder"),
+    ("report empty window", ["report", "{good}", "--from", "100"], "no messages"),
+    ("replay truncated", ["replay", "{truncated}"], "truncated.mcap: not a"),
+    ("replay missing", ["replay", "{dir}/none.mcap"], "no such recording"),
+    ("replay rate zero", ["replay", "{good}", "--rate", "0"], "must be positive"),
+    ("missing scenario", ["run", "no_such_scenario", "--in-process", "--bag", "{dir}/x.mcap"],
+     "scenario 'no_such_scenario' not found"),
+    ("launch missing scenario", ["launch", "no_such_scenario", "--bag", "{dir}/x.mcap"], "not found"),
+]
+
+
+@pytest.mark.parametrize("case, argv, words", RECORDING_CASES, ids=[c[0] for c in RECORDING_CASES])
+def test_bad_recording_input(recording, capsys, case, argv, words):
+    before = set(recording.rglob("*"))
+    argv = [a.format(truncated=recording / "truncated.mcap", good=recording / "good.mcap", dir=recording)
+            for a in argv]
+    _check(capsys, argv, words, recording, before)
+
+
+def test_at_least_25_cases():
+    assert len(SCENARIO_CASES) + len(RECORDING_CASES) >= 25

@@ -1,0 +1,97 @@
+"""Air-to-air link faults in closed loop (docs/faults.md): the follower stays controlled and out of the
+inner wake (eta >= 1 at every tick), and the recording shows the fault and the reaction.
+
+The four scenarios run once each, two at a time, in-process and recorded; the checks read the recordings.
+"""
+import numpy as np
+import pytest
+
+from fflight_ros.sim.report import read_topics, summarize
+
+from runs import record_all
+
+SCENARIOS = ("link_latency", "link_dropouts", "link_blackout", "link_loss")
+SAFE_ETA_B = 1.5       # config/link.yaml retreat.safe_eta_b
+LOST_AFTER_S = 1.0     # config/link.yaml receiver.lost_after_s
+RECOVERED_AFTER_S = 3.0
+FAULT_AT_S = 420.0     # link_blackout (5 s) and link_loss: after the ES stopped at the optimum (364 s)
+
+
+@pytest.fixture(scope="module")
+def runs(tmp_path_factory):
+    return {n: path for n, (path, _) in record_all(SCENARIOS, tmp_path_factory.mktemp("faults")).items()}
+
+
+def _topics(path):
+    return read_topics(path, ["/follower/separation", "/follower/separation_command", "/follower/es_status",
+                              "/follower/link_diagnostics", "/link/leader_state"])
+
+
+@pytest.mark.parametrize("name", SCENARIOS)
+def test_follower_stays_controlled_and_out_of_the_inner_wake(runs, name):
+    rep = summarize(runs[name])
+    assert rep["controlled"] and rep["stopped"] == "", name
+    assert rep["eta_min_b"] >= 1.0, name
+    assert rep["aileron_saturated_pct"] == 0.0
+
+
+def test_latency_is_dead_reckoned_and_seeking_converges(runs):
+    """200-260 ms old leader states, light turbulence: the ES still finds the optimum (E1's box, V-targets)."""
+    rep = summarize(runs["link_latency"])
+    assert rep["link_max_data_age_s"] == pytest.approx(0.26) and rep["link_lost_s"] == 0.0
+    assert rep["link_rejected_stale"] > 0                     # jitter reorders; late ones refused
+    assert rep["es_converged"]
+    assert 0.98 <= rep["final_eta_b"] <= 1.15 and abs(rep["final_zeta_b"]) <= 0.15
+
+
+def test_dropouts_and_corruption_are_rejected_never_used(runs):
+    rep = summarize(runs["link_dropouts"])
+    d = _topics(runs["link_dropouts"])
+    _, L = d["/link/leader_state"]
+    _, D = d["/follower/link_diagnostics"]
+    delivered = L["received"].astype(bool)
+    assert 100.0 - 100.0 * delivered.mean() == pytest.approx(rep["link_missing_pct"], abs=1e-9)
+    assert 20.0 < rep["link_missing_pct"] < 22.5                          # 20 % random plus the bursts
+    corrupt = np.isin(L["fault"], ("corrupt_nan", "corrupt_range")) & delivered
+    nan = np.isnan(np.column_stack([L[k] for k in L if k.startswith("leader.") and L[k].dtype != object]))
+    assert rep["link_rejected_nonfinite"] == int(nan.any(axis=1).sum()) > 0
+    assert rep["link_rejected_range"] >= int((L["fault"] == "corrupt_range").sum()) > 0
+    assert not D["accepted"][corrupt].any()                               # no corrupt frame fed a controller
+    assert rep["link_lost_s"] == 0.0                                      # 0.4 s bursts are dead-reckoned
+    assert rep["es_converged"]
+
+
+def test_blackout_at_the_optimum_stops_seeking_retreats_and_resumes(runs):
+    d = _topics(runs["link_blackout"])
+    t, D = d["/follower/link_diagnostics"]
+    te, E = d["/follower/es_status"]
+    tc, C = d["/follower/separation_command"]
+    _, L = d["/link/leader_state"]
+    assert set(L["fault"][(t >= FAULT_AT_S) & (t < FAULT_AT_S + 5.0)]) == {"blackout"}
+    lost = np.isin(D["status"], ("lost", "recovering"))
+    assert t[lost][0] == pytest.approx(FAULT_AT_S + LOST_AFTER_S)        # the last state is of 419.98 s
+    assert t[lost][-1] == pytest.approx(FAULT_AT_S + 5.0 + RECOVERED_AFTER_S - 0.02)
+    assert E["mode"][te < FAULT_AT_S][-1] == "optimum_hold"               # it was at the optimum
+    # the ES sees the receiver's status one tick later; while lost it commands the safe separation
+    retreating = E["mode"] == "link_lost"
+    assert te[retreating][0] == pytest.approx(t[lost][0] + 0.02) and retreating.sum() == lost.sum()
+    assert (C["eta_b"][retreating] >= SAFE_ETA_B).all()
+    after = E["mode"][te > FAULT_AT_S + 10.0]
+    assert "link_lost" not in after and "phase_sync" in after             # resumed: a fresh ES engaged again
+    rep = summarize(runs["link_blackout"], 640.0, 700.0)
+    assert 0.98 <= rep["eta_mean_b"] <= 1.15 and abs(rep["zeta_mean_b"]) <= 0.15
+
+
+def test_permanent_loss_holds_a_safe_separation(runs):
+    d = _topics(runs["link_loss"])
+    t, D = d["/follower/link_diagnostics"]
+    te, E = d["/follower/es_status"]
+    lost_at = FAULT_AT_S + LOST_AFTER_S
+    assert set(D["status"][t >= lost_at]) == {"lost"} and set(E["mode"][te >= lost_at + 0.02]) == {"link_lost"}
+    rep = summarize(runs["link_loss"], 540.0, 600.0)      # two minutes after the loss, on dead reckoning alone
+    # outside the strong wake, steady (the cross-track loop's own offset is about 0.02 b)
+    assert SAFE_ETA_B - 0.05 < rep["eta_mean_b"] < SAFE_ETA_B + 0.05 and rep["eta_std_b"] < 0.01
+    # xi: out of the wake the follower needs 20 kN more thrust; the slow xi-hold (166 s settling,
+    # docs/controller-design.md) lets it fall back about 0.5 b (30 m) before it recovers
+    assert abs(rep["xi_mean_b"] - 10.0) < 0.6
+    assert rep["controlled"] and rep["link_final_status"] == "lost"
