@@ -53,6 +53,8 @@ def test_wake_and_linearize_json(capsys):
     (["launch", "es_nominal", "--mode", "fastest"], "invalid choice"),
     (["launch", "es_nominal", "--seed", "-3"], "--seed must be >= 0"),
     (["launch", "es_nominal", "--bag", "/nonexistent/dir/run.mcap"], "no such folder"),
+    (["launch", "es_nominal", "--nodes", "leader,pilot"], "--nodes: unknown node 'pilot'"),
+    (["launch", "es_nominal", "--nodes", "leader", "--composed"], "exclude each other"),
     (["replay", "/nonexistent/run.mcap"], "no such recording"),
     (["replay", str(ROOT / "README.md"), "--rate", "0"], "must be positive"),
     (["replay", str(ROOT / "README.md")], "not a readable MCAP recording"),
