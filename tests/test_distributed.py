@@ -237,9 +237,16 @@ def test_ctrl_c_leaves_no_process_and_a_finalized_recording(tmp_path, when):
         summary = make_reader(fh).get_summary()
     assert summary is not None
     if when == "running":
+        # each topic holds every tick from the first up to where it stopped, and lockstep keeps them
+        # within a tick of each other (tick k+1 starts only after command k)
         got = _messages(bag)
-        n = len(got["/follower/command"])
-        assert 0 < n < 75000 and all(len(got[t]) == n for t in ("/leader/state", "/follower/state"))
+        dt_ns = 20_000_000
+        counts = []
+        for topic in RECORDED_TOPICS:
+            stamps = [t for t, _ in got[topic]]
+            assert stamps == [k * dt_ns for k in range(len(stamps))], topic
+            counts.append(len(stamps))
+        assert 0 < min(counts) and max(counts) - min(counts) <= 2 and max(counts) < 75000
 
 
 def test_two_runs_at_once_do_not_see_each_other(tmp_path):
