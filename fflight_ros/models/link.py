@@ -19,10 +19,7 @@ from typing import NamedTuple
 from ..config import ConfigError, field_range
 from .aircraft import State
 
-__all__ = ["Window", "LinkFaults", "LinkFrame", "Channel", "FAULTS"]
-
-#: what the channel can do to a sent state (LinkFrame.fault)
-FAULTS = ("none", "dropped", "burst", "blackout", "lost", "corrupt_nan", "corrupt_range")
+__all__ = ["Window", "LinkFaults", "LinkFrame", "Channel"]
 
 
 @dataclass(frozen=True)
@@ -64,16 +61,12 @@ class LinkFaults:
         if self.burst_rate_per_s > 0.0 and self.burst_duration_s <= 0.0:
             raise ConfigError("'burst_duration_s' must be > 0 when 'burst_rate_per_s' is")
 
-    @property
-    def ideal(self) -> bool:
-        return self == LinkFaults()
-
 
 class LinkFrame(NamedTuple):
     """What the link delivers at one tick: the LinkFrame message's fields after the tick."""
 
     received: bool
-    fault: str               # what the channel did to the state sent this tick (FAULTS)
+    fault: str               # what the channel did to the state sent this tick (msg/LinkFrame.msg lists them)
     sent_tick: int           # when the leader measured ``state`` (0 when nothing arrived)
     state: State | None      # as received, possibly corrupted
 
@@ -89,7 +82,8 @@ class Channel:
         self.f = faults
         self.dt = dt
         self.rng = rng
-        self._flight: list = []     # heap of (arrival tick, sent tick, state, fault)
+        self._ideal = faults == LinkFaults()   # every state straight through, no draws
+        self._flight: list = []     # heap of (arrival tick, sent tick, state as sent)
         self._burst_end = -1        # first tick after the current burst
         self._burst_ticks = max(1, int(round(faults.burst_duration_s / dt)))
 
@@ -119,7 +113,7 @@ class Channel:
 
     def step(self, k: int, state: State) -> LinkFrame:
         """Send the leader's ``state`` of tick k; return what arrives at the follower at tick k."""
-        if self.f.ideal:
+        if self._ideal:
             return LinkFrame(True, "none", k, state)
         # drop, burst, corrupt?, which field, nan or range, jitter
         u = self.rng.random(6)

@@ -97,7 +97,6 @@ class Setup:
         self.autopilot_config = load_autopilot(models.dir)
         self.link_config = load_link(models.dir)
 
-
     @property
     def leader_trim(self):
         return self.m.leader_trim
