@@ -307,9 +307,7 @@ def cmd_bench(args) -> int:
     m = _models(args)
     if args.distributed:
         from .nodes.bench import bench_distributed
-        from .sim.scenario import load_scenario
-        result = bench_distributed(m, load_scenario(args.scenario or "es_nominal", m.dir), args.duration,
-                                   progress=not args.json)
+        result = bench_distributed(m, args.scenario or "es_nominal", args.duration, progress=not args.json)
     elif args.scenario:
         from .sim.scenario import load_scenario
         result = bench_scenario(m, load_scenario(args.scenario, m.dir), args.duration)

@@ -8,22 +8,25 @@ from pathlib import Path
 
 from ..sim.bench import bench_scenario
 from ..sim.components import Setup
+from ..sim.scenario import load_scenario, scenario_path
 from .launch import Launch
 
 __all__ = ["bench_distributed"]
 
 
-def bench_distributed(models, scenario, duration_s: float, progress: bool = False) -> dict:
-    """Real-time factors (sim s per wall s, start-up excluded) of ``scenario`` run for ``duration_s``:
-    in-process (bare and recording), distributed in lockstep (one process per node, recording) and
-    composed (every node in one process, one events executor, recording), with their ratios."""
-    scen = dataclasses.replace(scenario, warmup_s=0.0, duration_s=duration_s)
+def bench_distributed(models, scenario_ref: str, duration_s: float, progress: bool = False) -> dict:
+    """Real-time factors (sim s per wall s, start-up excluded) of the scenario ``scenario_ref`` (a name
+    or a path) run for ``duration_s``: in-process (bare and recording), distributed in lockstep (one
+    process per node, recording) and composed (every node in one process, one events executor,
+    recording), with their ratios."""
+    source = scenario_path(scenario_ref, models.dir)
+    scen = dataclasses.replace(load_scenario(str(source), models.dir), warmup_s=0.0, duration_s=duration_s)
     inproc = bench_scenario(models, scen, duration_s)
     s = Setup(models, scen)
     out = {"sim_seconds": duration_s, "exchange_rate_hz": models.integration.exchange_rate_hz,
            "in_process_rtf": inproc["real_time_factor"],
            "in_process_recording_rtf": inproc["real_time_factor_recording"]}
-    scenario_file = _scenario_file(scen)
+    scenario_file = _scenario_file(source, scen)
     try:
         for label, composed in (("distributed", False), ("composed", True)):
             fd, bag = tempfile.mkstemp(suffix=".mcap")
@@ -46,13 +49,11 @@ def bench_distributed(models, scenario, duration_s: float, progress: bool = Fals
     return out
 
 
-def _scenario_file(scen) -> str:
-    """The scenario with the bench's duration as a YAML file the nodes can load."""
+def _scenario_file(source: Path, scen) -> str:
+    """The scenario file ``source`` with the bench's duration, as a YAML file the nodes can load."""
     import yaml
 
-    from ..config import config_dir
-    src = config_dir() / "scenarios" / f"{scen.name}.yaml"
-    data = yaml.safe_load(src.read_text())
+    data = yaml.safe_load(source.read_text())
     data["duration_s"] = scen.duration_s
     data["warmup_s"] = 0.0
     fd, path = tempfile.mkstemp(suffix=".yaml", prefix=f"{scen.name}-bench-")

@@ -8,7 +8,8 @@ from pathlib import Path
 from ..config import ConfigError, FflightError, build, config_dir, field_range, read_yaml
 from ..models.link import LinkFaults
 
-__all__ = ["SeparationPoint", "SeparationShift", "FilterChoice", "Scenario", "load_scenario", "scenario_names"]
+__all__ = ["SeparationPoint", "SeparationShift", "FilterChoice", "Scenario", "scenario_path", "load_scenario",
+           "scenario_names"]
 
 
 @dataclass(frozen=True)
@@ -76,14 +77,20 @@ def scenario_names(directory: Path | None = None) -> list[str]:
     return sorted(p.stem for p in d.glob("*.yaml"))
 
 
-def load_scenario(name_or_path: str, directory: Path | None = None) -> Scenario:
-    """A scenario by name (config/scenarios/NAME.yaml) or path; errors name the file and key."""
+def scenario_path(name_or_path: str, directory: Path | None = None) -> Path:
+    """The file of a scenario given by name (config/scenarios/NAME.yaml) or as a path."""
     path = Path(name_or_path)
     if path.suffix not in (".yaml", ".yml"):
         path = (directory or config_dir()) / "scenarios" / f"{name_or_path}.yaml"
         if not path.is_file():
             names = ", ".join(scenario_names(directory)) or "none"
             raise FflightError(f"scenario '{name_or_path}' not found (available: {names})")
+    return path
+
+
+def load_scenario(name_or_path: str, directory: Path | None = None) -> Scenario:
+    """A scenario by name (config/scenarios/NAME.yaml) or path; errors name the file and key."""
+    path = scenario_path(name_or_path, directory)
     data = read_yaml(path)
     where = str(path)
     commands = data.pop("commands", [])
