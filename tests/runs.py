@@ -3,8 +3,9 @@ from concurrent.futures import ProcessPoolExecutor
 from pathlib import Path
 
 
-def record(name: str, path: str, changes: dict | None = None):
-    """Run scenario ``name`` (with dataclass ``changes``) in-process into ``path``; (path, run stats)."""
+def record(name: str, path: str, changes: dict | None = None, models=None):
+    """Run scenario ``name`` (a name or a YAML path; with dataclass ``changes``) in-process into ``path``
+    with ``models`` (default: the shipped config); (path, run stats)."""
     import dataclasses
 
     from fflight_ros.sim.recorder import McapRecorder
@@ -13,7 +14,7 @@ def record(name: str, path: str, changes: dict | None = None):
     from fflight_ros.sim.setup import Models
     scen = dataclasses.replace(load_scenario(name), **(changes or {}))
     with McapRecorder(path) as rec:
-        stats = run(Models(), scen, rec, progress=False)
+        stats = run(models or Models(), scen, rec, progress=False)
     return Path(path), stats
 
 

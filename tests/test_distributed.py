@@ -18,9 +18,8 @@ import pytest
 from mcap.reader import make_reader
 
 from fflight_ros.nodes.graph import GRAPH, RECORDED_TOPICS
-from fflight_ros.sim.recorder import McapRecorder
-from fflight_ros.sim.runner import run
-from fflight_ros.sim.scenario import load_scenario
+
+from runs import record
 
 FFLIGHT = str(Path(sys.executable).parent / "fflight")
 DURATION_S = 20.0
@@ -59,10 +58,7 @@ def _launch(tmp_path, scenario, name, *extra, timeout=600):
 @pytest.fixture(scope="module")
 def in_process(models, tmp_path_factory, faulty):
     path = tmp_path_factory.mktemp("inproc") / "es_nominal.mcap"
-    import dataclasses
-    scen = dataclasses.replace(load_scenario(str(faulty)), duration_s=DURATION_S)
-    with McapRecorder(path) as rec:
-        run(models, scen, rec, progress=False)
+    record(str(faulty), str(path), {"duration_s": DURATION_S}, models)
     return _messages(path)
 
 
@@ -351,8 +347,8 @@ def test_recording_survives_a_hard_kill_of_the_recorder(tmp_path):
     n = 0
     with open(bag, "rb") as fh:
         try:
-            for record in StreamReader(fh, skip_magic=False).records:
-                n += isinstance(record, Message)
+            for item in StreamReader(fh, skip_magic=False).records:
+                n += isinstance(item, Message)
         except Exception:           # the unfinished last chunk ends the stream
             pass
     assert n > 13 * 800              # at least the two chunks written before the kill

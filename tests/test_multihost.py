@@ -5,7 +5,6 @@ Host A runs the clock, turbulence, leader, state link and recorder; host B the f
 controllers. Fast DDS is held to UDPv4 (its shared-memory transport would otherwise carry the
 samples through /dev/shm, which the namespaces share) and discovery to the subnet.
 """
-import dataclasses
 import os
 import shutil
 import subprocess
@@ -15,10 +14,8 @@ from pathlib import Path
 import pytest
 
 from fflight_ros.nodes.graph import RECORDED_TOPICS
-from fflight_ros.sim.recorder import McapRecorder
-from fflight_ros.sim.runner import run
-from fflight_ros.sim.scenario import load_scenario
 
+from runs import record
 from test_distributed import _messages
 
 FFLIGHT = str(Path(sys.executable).parent / "fflight")
@@ -68,9 +65,7 @@ def test_leader_and_follower_sides_on_two_hosts_equal_one_host(hosts, models, tm
     assert leader.returncode == 0, leader.stderr[-2000:]
     assert follower.returncode == 0 and "250 ticks" in f_out, f_err[-2000:]
 
-    ref = tmp_path / "one_host.mcap"
-    with McapRecorder(ref) as rec:
-        run(models, dataclasses.replace(load_scenario("es_nominal"), duration_s=DURATION_S), rec, progress=False)
+    ref, _ = record("es_nominal", str(tmp_path / "one_host.mcap"), {"duration_s": DURATION_S}, models)
     got, want = _messages(bag), _messages(ref)
     for topic in RECORDED_TOPICS:
         assert len(got[topic]) == 250 and got[topic] == want[topic], topic
