@@ -11,8 +11,8 @@ MSG_DIR = Path(__file__).resolve().parents[1] / "msg_defs" / "msg"
 MSGS = sorted(MSG_DIR.glob("*.msg"))
 
 
-def _sample(ftype: str, i: int):
-    return {"string": "follower", "uint64": 123456789 + i, "bool": i % 2 == 1, "int32": -i,
+def _sample(ftype: str, i: int, text: str = "follower"):
+    return {"string": text, "uint64": 123456789 + i, "bool": i % 2 == 1, "int32": -i,
             "uint32": i}.get(ftype, -0.1 * i)
 
 
@@ -51,10 +51,11 @@ def test_round_trip(path):
 
 @pytest.mark.parametrize("path", MSGS, ids=lambda p: p.stem)
 def test_fast_codec_matches_mcap_ros2(path):
+    """Same bytes as mcap_ros2 for every string length modulo 8 (alignment after a string depends on it)."""
     mt = message_type(path.stem)
     name = mt.full_name
-    values = [_sample(t, i) for i, (t, _) in enumerate(mt.fields)]
-    for frame in ("ned", "follower/base_link", ""):
+    for j, frame in enumerate(("ned", "follower/base_link", "", "ab", "abcdefg", "a", "abcde", "abcdef")):
+        values = [_sample(t, i, "x" * ((i + j) % 9)) for i, (t, _) in enumerate(mt.fields)]
         ours = mt.pack(7, 20000000, frame, values)
         msg = {"header": {"stamp": {"sec": 7, "nanosec": 20000000}, "frame_id": frame}}
         msg.update(_nested(mt.field_names, values))

@@ -147,7 +147,10 @@ class MessageType:
         self.fields = _primitive_fields(name)
         self.field_names = tuple(f for _, f in self.fields)
         self._string_idx = tuple(i for i, (t, _) in enumerate(self.fields) if t == "string")
-        self._string_set = frozenset(self._string_idx)
+        # where each field's value sits among the unpacked items (after the encapsulation, stamp and
+        # frame id; a string's bytes follow its length word)
+        self._picks = tuple(5 + i + sum(1 for j in self._string_idx if j <= i) for i in range(len(self.fields)))
+        self._runs = self._scalar_runs()
         self._layouts: dict = {}
 
     def pack(self, sec: int, nanosec: int, frame_id: str, values) -> bytes:
@@ -155,17 +158,31 @@ class MessageType:
         if not self._string_idx:
             return _pad4(self._layout((len(frame),)).pack(_CDR_LE, sec, nanosec, len(frame) + 1, frame, *values))
         strings = [values[i].encode() for i in self._string_idx]
-        layout = self._layout((len(frame), *map(len, strings)))
-        args = list(values)
-        for i, data in zip(self._string_idx, strings):
-            args[i] = data
-        flat = []
-        for i, v in enumerate(args):
-            if i in self._string_set:
-                flat += (len(v) + 1, v)
-            else:
-                flat.append(v)
-        return _pad4(layout.pack(_CDR_LE, sec, nanosec, len(frame) + 1, frame, *flat))
+        flat = list(values)
+        # each string travels as (length + 1, bytes): insert from the last so indices stay valid
+        for i, data in zip(reversed(self._string_idx), reversed(strings)):
+            flat[i:i + 1] = (len(data) + 1, data)
+        return _pad4(self._layout((len(frame), *map(len, strings))).pack(_CDR_LE, sec, nanosec, len(frame) + 1,
+                                                                         frame, *flat))
+
+    def _scalar_runs(self) -> tuple:
+        """For each string field: how far [bytes] its length word lies past the end of the previous
+        string, for each start offset modulo 8 (the scalars between them, aligned to their size)."""
+        runs, sizes = [], []
+        for ftype, _ in self.fields:
+            if ftype != "string":
+                sizes.append(_SCALARS[ftype][1])
+                continue
+            sizes.append(4)             # the length word itself is aligned to 4
+            run = []
+            for start in range(8):
+                off = start
+                for size in sizes:
+                    off += (-off) % size + size
+                run.append(off - start - 4)
+            runs.append(tuple(run))
+            sizes = []
+        return tuple(runs)
 
     def _layout(self, lengths) -> struct.Struct:
         """One struct.Struct per combination of string lengths: alignment depends on them."""
@@ -199,26 +216,19 @@ class MessageType:
         # string lengths decide the layout: walk to each string's length word, then unpack at once
         lengths = [struct.unpack_from("<I", data, 12)[0] - 1]
         off = 12 + lengths[0] + 1
-        last = self._string_idx[-1] if self._string_idx else -1
-        for ftype, _ in self.fields[:last + 1]:
-            if ftype == "string":
-                off += (-off) % 4
-                n = struct.unpack_from("<I", data, 4 + off)[0]
-                lengths.append(n - 1)
-                off += 4 + n
-            else:
-                size = _SCALARS[ftype][1]
-                off += (-off) % size + size
+        for run in self._runs:
+            off += run[off % 8]
+            n = struct.unpack_from("<I", data, 4 + off)[0]
+            lengths.append(n - 1)
+            off += 4 + n
         # unpack_from: DDS may pad a payload to a multiple of 4 bytes
         items = self._layout(tuple(lengths)).unpack_from(data)
-        values, k = [], 5
-        for ftype, _ in self.fields:
-            if ftype == "string":
-                values.append(items[k + 1][:-1].decode())
-                k += 2
-            else:
-                values.append(items[k])
-                k += 1
+        if not self._string_idx:
+            values = list(items[5:])
+        else:
+            values = [items[i] for i in self._picks]
+            for i in self._string_idx:
+                values[i] = values[i][:-1].decode()
         return items[1], items[2], items[4][:-1].decode(), values
 
 
