@@ -157,7 +157,8 @@ class ExtremumSeeker:
         self._pitch_sum = 0.0
         self._hold = 0          # ticks a pitch condition has held
         self._sync: list = []
-        self._track = deque(maxlen=self.n_period)
+        self._track = np.zeros((self.n_period, 2))   # last period's (eta, zeta), a ring
+        self._n_track = 0
         self._pinned = 0
         self._pitch_hold = 0.0
         self._k = 0
@@ -238,12 +239,12 @@ class ExtremumSeeker:
         J = math.degrees(theta - theta_z)
         mean = math.degrees(self._mean_pitch(theta))
         green = z.no_fly_eta_b < sep.eta < z.green_eta_max_b and abs(sep.zeta) < z.green_zeta_max_b
-        self._track.append((sep.eta, sep.zeta))
+        self._track[self._n_track % self.n_period] = (sep.eta, sep.zeta)
+        self._n_track += 1
         if self.mode == "approach":
             # engage in the green zone once the approach has settled (moved < 0.01 b over a period),
             # so the phase synchronisation sees the dither and not the approach transient
-            settled = len(self._track) == self._track.maxlen and all(
-                max(v) - min(v) < SETTLED_B for v in zip(*self._track))
+            settled = self._n_track >= self.n_period and bool(np.all(np.ptp(self._track, axis=0) < SETTLED_B))
             if green and settled:
                 self.eta_hat = min(max(sep.eta, z.no_fly_eta_b), z.green_eta_max_b)
                 self.zeta_hat = min(max(sep.zeta, -z.green_zeta_max_b), z.green_zeta_max_b)
