@@ -88,19 +88,20 @@ def test_complementary_filter_node_is_its_component(models, ros):
 
 
 def test_formation_hold_pairs_inputs_by_tick(models, ros):
-    """Inputs of ticks 0-2 arrive topic by topic (all of one topic first): outputs still go by tick."""
+    """Inputs of ticks 0-2 arrive topic by topic (all of one topic first): outputs still go by tick,
+    and tick k follows the separation command of tick k-1 (the initial separation at tick 0)."""
     context, executor, probe, _ = ros
     _add(ros, FormationHoldNode(context=context, cli_args=ARGS))
     out = _collect(probe, "/follower/demand")
     from fflight_ros.sim.scenario import load_scenario
     s = Setup(models, load_scenario("es_nominal"))
     lead, fol = s.initial_reports
-    cmd = SeparationPoint(10.0, 1.45, -0.45)
+    cmds = [SeparationPoint(10.0, 1.45 - 0.2 * k, -0.45 + 0.2 * k) for k in range(3)]
     pubs = {t: probe.create_publisher(msg_class(topic_type(t)), t, DATA_QOS)
             for t in ("/follower/separation_command", "/link/leader_state", "/follower/state")}
     _wait_matched(executor, pubs.values())
     for k in range(3):
-        pubs["/follower/separation_command"].publish(encode("/follower/separation_command", k, s.dt_ns, cmd))
+        pubs["/follower/separation_command"].publish(encode("/follower/separation_command", k, s.dt_ns, cmds[k]))
     frames = [LinkFrame(True, "none", k, lead) for k in range(3)]
     for k in range(3):
         pubs["/link/leader_state"].publish(encode("/link/leader_state", k, s.dt_ns, frames[k]))
@@ -110,9 +111,14 @@ def test_formation_hold_pairs_inputs_by_tick(models, ros):
         pubs["/follower/state"].publish(encode("/follower/state", k, s.dt_ns, fol))
     assert _spin_until(executor, lambda: len(out) == 3)
     reference = HoldSide(s)
-    for k, data in enumerate(out):
-        assert decode("/follower/demand", data)[0] == k
-        assert data == encode("/follower/demand", k, s.dt_ns, reference.step(k, fol, frames[k], cmd)[0])
+    expected = [encode("/follower/demand", k, s.dt_ns,
+                       reference.step(k, fol, frames[k], cmds[k - 1] if k else None)[0]) for k in range(3)]
+    assert [decode("/follower/demand", data)[0] for data in out] == [0, 1, 2]
+    assert out == expected
+    # with the command of the same tick the demands would differ (the shift is what the node does)
+    same_tick = HoldSide(s)
+    assert [encode("/follower/demand", k, s.dt_ns, same_tick.step(k, fol, frames[k], cmds[k])[0])
+            for k in range(3)] != out
 
 
 def test_leader_node_is_its_component(models, ros):

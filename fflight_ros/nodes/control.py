@@ -9,7 +9,7 @@ __all__ = ["FormationHoldNode", "ComplementaryFilterNode", "EsSupervisorNode", "
 
 
 class FormationHoldNode(TickNode):
-    """/follower/state, /link/leader_state, /follower/separation_command (k) -> /follower/demand,
+    """/follower/state, /link/leader_state (k), /follower/separation_command (k-1) -> /follower/demand,
     /follower/link_diagnostics (k): the link receiver checks what arrived, then formation-hold."""
 
     NAME = "formation_hold"
@@ -17,8 +17,8 @@ class FormationHoldNode(TickNode):
     def build(self, setup):
         self.hold = HoldSide(setup)
 
-    def on_tick(self, k, own, frame, command):
-        demand, diagnostics = self.hold.step(k, own, frame, command)
+    def on_tick(self, k, own, frame, previous_command):
+        demand, diagnostics = self.hold.step(k, own, frame, previous_command)
         return [("/follower/demand", demand), ("/follower/link_diagnostics", diagnostics)]
 
 

@@ -27,9 +27,11 @@ GRAPH = {
 }
 
 #: inputs a node takes from the previous tick (the follower's command of k-1 feeds tick k; the ES
-#: supervisor reacts to the link receiver's status of k-1, which keeps it off the tick's critical path)
+#: supervisor reacts to the link receiver's status of k-1 and formation-hold follows the ES
+#: supervisor's separation command of k-1, which keeps the supervisor off the tick's critical path)
 PREVIOUS_TICK = {"follower": ("/follower/command",),
-                 "es_supervisor": ("/follower/command", "/follower/link_diagnostics")}
+                 "es_supervisor": ("/follower/command", "/follower/link_diagnostics"),
+                 "formation_hold": ("/follower/separation_command",)}
 
 #: node names in start order (the clock last: it waits for everybody's "ready")
 NODES = tuple(n for n in GRAPH if n != "clock") + ("clock",)

@@ -141,21 +141,40 @@ def _check_bank(name: str, x, t: float) -> None:
 
 
 class LeaderSide:
-    """The leader and its own conventional autopilot: report, command, integrate."""
+    """The leader and its own conventional autopilot: report, command, integrate.
+
+    ``step(k, gust)`` is ``report(k, gust)`` then ``integrate()``; the leader node publishes
+    between the two, so the integration is off the tick's critical path.
+    """
 
     def __init__(self, s: Setup):
         self.dt = s.dt
         self.aircraft = s.leader_aircraft()
         self.autopilot = ConventionalAutopilot(s.gains, s.autopilot_config, s.leader_trim, s.m.airframe,
                                                s.m.engine, s.dt, self.aircraft.x)
+        self._pending = None
 
-    def step(self, k: int, gust) -> tuple[State, Commands]:
-        """State report and command of tick k in ``gust``; the leader then integrates to k+1."""
+    def report(self, k: int, gust) -> tuple[State, Commands]:
+        """State report and command of tick k in ``gust``."""
         _check_bank("leader", self.aircraft.x, k * self.dt)
         report = self.aircraft.measure(gust)
         cmd = self.autopilot.step(report)
-        self.aircraft.step(cmd, gust)
+        self._pending = (cmd, gust)
         return report, cmd
+
+    def integrate(self) -> None:
+        """Integrate to the next tick with this tick's command and gust (after :meth:`report`)."""
+        if self._pending is None:
+            raise FflightError("leader: integrate() before report()")
+        cmd, gust = self._pending
+        self._pending = None
+        self.aircraft.step(cmd, gust)
+
+    def step(self, k: int, gust) -> tuple[State, Commands]:
+        """State report and command of tick k in ``gust``; the leader then integrates to k+1."""
+        out = self.report(k, gust)
+        self.integrate()
+        return out
 
 
 class Link:
@@ -297,15 +316,24 @@ class EsSide:
 
 
 class HoldSide:
-    """The follower's link receiver and formation-hold: what the link delivered, own state and the
-    separation command of tick k -> formation-hold's demand and the link diagnostics of tick k."""
+    """The follower's link receiver and formation-hold: what the link delivered and own state of
+    tick k, and the separation command of tick k-1 -> formation-hold's demand and the link
+    diagnostics of tick k.
+
+    The separation command is the supervisor's slow output (it moves at most a few mm per tick):
+    taking the previous tick's keeps the ES supervisor off the tick's critical path, so in the
+    distributed graph it runs beside formation-hold (docs/distributed.md).
+    """
 
     def __init__(self, s: Setup):
         self.receiver = LeaderReceiver(s.link_config.receiver, s.dt, s.initial_reports[0])
         self.hold = formation_hold(s)
+        self.initial_command = s.scenario.initial
 
-    def step(self, k: int, own: State, frame: LinkFrame, command) -> tuple[Commands, LinkDiagnostics]:
+    def step(self, k: int, own: State, frame: LinkFrame, previous_command) -> tuple[Commands, LinkDiagnostics]:
+        """``previous_command``: the separation command of tick k-1 (None at tick 0: the initial separation)."""
         leader, diag = self.receiver.step(k, frame)
+        command = self.initial_command if previous_command is None else previous_command
         return self.hold.step(own, leader, command), diag
 
 

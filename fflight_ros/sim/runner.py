@@ -5,7 +5,8 @@ frozen field t* later); the leader reports state(k) and its autopilot answers; t
 air-to-air link carries the leader's state (with the scenario's faults); the follower
 reports state(k), its separation and the wake loads; the ES supervisor answers with the
 separation command (seeing the link receiver's status of tick k-1); the receiver checks
-and dead-reckons what the link delivered and formation-hold answers with a raw demand;
+and dead-reckons what the link delivered and formation-hold, on the separation command of
+tick k-1, answers with a raw demand;
 the complementary filter turns it into the actuator command; both
 aircraft then integrate to k+1 with the commands of tick k. Every message of the
 tick is handed to the recorder with the tick's sim time.
@@ -54,6 +55,7 @@ class Formation:
         self.cf = complementary_filter(s)
         self.k = 0
         self._link_status = None     # the receiver's status of the previous tick (the ES sees it)
+        self._sep_cmd = None         # the ES supervisor's command of the previous tick (formation-hold's)
 
     def tick(self) -> TickOutput:
         """Run tick k: everybody answers state(k), then both aircraft integrate to k+1."""
@@ -63,11 +65,11 @@ class Formation:
         link = self.link.step(k, s_l)
         rep = self.follower.report(k, g_l, s_l)
         sep_cmd, status = self.es.step(k, rep.sep, rep.state.theta_rad, self._link_status)
-        demand, diag = self.hold.step(k, rep.state, link, sep_cmd)
+        demand, diag = self.hold.step(k, rep.state, link, self._sep_cmd)
         cmd = self.cf.step(demand)
         self.es.observe(cmd)
         self.follower.integrate(cmd)
-        self._link_status = diag.status
+        self._link_status, self._sep_cmd = diag.status, sep_cmd
         self.k += 1
         return TickOutput(k, g_l, s_l, cmd_l, link, rep, sep_cmd, demand, cmd, status, diag)
 
