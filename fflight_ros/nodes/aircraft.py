@@ -8,7 +8,7 @@ __all__ = ["LeaderNode", "FollowerNode", "leader_main", "follower_main"]
 
 
 class LeaderNode(TickNode):
-    """/leader/gust(k) -> /leader/state(k), /leader/command(k); then integrates to k+1."""
+    """/leader/gust(k) -> /leader/state(k), /leader/command(k); integrates to k+1 once they are out."""
 
     NAME = "leader"
 
@@ -16,22 +16,29 @@ class LeaderNode(TickNode):
         self.leader = LeaderSide(setup)
 
     def on_tick(self, k, gust):
-        state, cmd = self.leader.step(k, gust)
+        state, cmd = self.leader.report(k, gust)
         return [("/leader/state", state), ("/leader/command", cmd)]
+
+    def after_tick(self, k):
+        self.leader.integrate()
 
 
 class FollowerNode(TickNode):
     """/leader/gust(k), /leader/state(k) -> /follower/state, separation, wake_loads, gust (k);
-    /follower/command(k) integrates it to k+1 (done when tick k+1's inputs are in)."""
+    /follower/command(k) integrates it to k+1 as soon as it arrives (while the clock, turbulence and
+    the leader are still at work on tick k+1)."""
 
     NAME = "follower"
 
     def build(self, setup):
         self.follower = FollowerSide(setup)
 
+    def on_arrival(self, topic, k, obj):
+        # command(k) is the end of tick k's chain, so the report of tick k is out before it comes
+        if topic == "/follower/command":
+            self.follower.integrate(obj)
+
     def on_tick(self, k, gust, leader, previous_command):
-        if previous_command is not None:
-            self.follower.integrate(previous_command)
         r = self.follower.report(k, gust, leader)
         return [("/follower/state", r.state), ("/follower/separation", (r.sep, r.eff, r.t_star)),
                 ("/follower/wake_loads", (r.wake, r.state.lift_coefficient)), ("/follower/gust", r.gust)]

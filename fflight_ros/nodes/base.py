@@ -149,7 +149,9 @@ class TickNode(FlightNode):
     Its topics are its row of GRAPH: ``on_tick(k, *inputs)`` gets the decoded inputs in that
     row's order (one of the previous tick, PREVIOUS_TICK, is None at tick 0) and returns
     [(topic, object)] to encode and publish in that order. A subclass sets ``NAME`` and builds
-    its component in ``build(setup)``.
+    its component in ``build(setup)``. Two optional hooks move work off the tick's critical path
+    without changing a value: ``after_tick(k)`` runs once tick k's outputs are published, and
+    ``on_arrival(topic, k, obj)`` runs when an input of tick k arrives, before it is paired.
     """
 
     NAME = ""
@@ -190,6 +192,8 @@ class TickNode(FlightNode):
         else:
             def on_message(data):
                 k, obj = decode(topic, data)
+                if not self._stopped and k + shift < self.total_ticks:
+                    self._guarded(k + shift, self.on_arrival, topic, k, obj)
                 buf[k + shift] = obj
                 self._advance()
         self.raw_subscription(topic, on_message)
@@ -201,19 +205,32 @@ class TickNode(FlightNode):
                 if k >= shift and k not in buf:
                     return
             args = [buf.pop(k) if k >= shift else None for shift, buf in zip(self._inputs, self._buffers)]
-            try:
-                outputs = self.on_tick(k, *args)
-            except (RunStopped, FloatingPointError) as exc:
-                self._stopped = True
-                self.event("stopped", k, stop_reason(exc, k * self.dt_ns / 1e9), self.dt_ns)
+            outputs = self._guarded(k, self.on_tick, k, *args)
+            if self._stopped:
                 return
             for topic, obj in outputs:
                 self._pubs[topic].publish(encode(topic, k, self.dt_ns, obj))
             self._next = k + 1
+            self._guarded(k, self.after_tick, k)
+
+    def _guarded(self, k: int, work, *args):
+        """work(*args); a stopped run (lost control, divergence) says "stopped" for tick k instead."""
+        try:
+            return work(*args)
+        except (RunStopped, FloatingPointError) as exc:
+            self._stopped = True
+            self.event("stopped", k, stop_reason(exc, k * self.dt_ns / 1e9), self.dt_ns)
+            return None
 
     def on_tick(self, k: int, *inputs):  # pragma: no cover - every node defines it
         """[(topic, object)] of tick k from its inputs."""
         raise NotImplementedError
+
+    def on_arrival(self, topic: str, k: int, obj) -> None:
+        """Work an input of tick k allows at once (default: none)."""
+
+    def after_tick(self, k: int) -> None:
+        """Work left once tick k's outputs are published (default: none)."""
 
 
 def spin_nodes(nodes, executor) -> None:
