@@ -37,6 +37,22 @@ class ConfigError(FflightError, ValueError):
     """A configuration file or value is malformed."""
 
 
+def share_dirs(package: str) -> list[Path]:
+    """Where an installed ``package`` keeps its share/ files: the ament index's prefix (a colcon
+    install on AMENT_PREFIX_PATH), then this Python's prefix (a pip or venv install)."""
+    out = []
+    try:
+        from ament_index_python.packages import PackageNotFoundError, get_package_share_directory
+        try:
+            out.append(Path(get_package_share_directory(package)))
+        except (PackageNotFoundError, ValueError):
+            pass
+    except ImportError:
+        pass
+    out.append(Path(os.sys.prefix) / "share" / package)
+    return out
+
+
 def config_dir() -> Path:
     """Folder holding the YAML configuration.
 
@@ -47,8 +63,7 @@ def config_dir() -> Path:
     if env:
         return Path(env)
     here = Path(__file__).resolve().parent
-    for candidate in (here.parent / "config",
-                      Path(os.sys.prefix) / "share" / "fflight_ros" / "config"):
+    for candidate in (here.parent / "config", *(d / "config" for d in share_dirs("fflight_ros"))):
         if candidate.is_dir():
             return candidate
     raise ConfigError("no config folder found: set FFLIGHT_CONFIG_DIR")

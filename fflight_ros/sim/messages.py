@@ -14,11 +14,10 @@ from __future__ import annotations
 
 import os
 import struct
-import sys
 from functools import cache
 from pathlib import Path
 
-from ..config import FflightError
+from ..config import FflightError, share_dirs
 
 __all__ = ["PACKAGE", "msg_dir", "definition", "schema_text", "schema", "MessageType", "message_type"]
 
@@ -38,7 +37,7 @@ def msg_dir() -> Path:
     env = os.environ.get("FFLIGHT_MSG_DIR")
     candidates = [Path(env)] if env else []
     candidates += [Path(__file__).resolve().parents[2] / "msg_defs" / "msg",
-                   Path(sys.prefix) / "share" / PACKAGE / "msg"]
+                   *(d / "msg" for d in share_dirs(PACKAGE))]
     for c in candidates:
         if c.is_dir():
             return c
