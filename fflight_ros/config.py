@@ -45,8 +45,8 @@ def share_dirs(package: str) -> list[Path]:
         from ament_index_python.packages import PackageNotFoundError, get_package_share_directory
         try:
             out.append(Path(get_package_share_directory(package)))
-        except (PackageNotFoundError, ValueError):
-            pass
+        except (PackageNotFoundError, ValueError, OSError):
+            pass                                  # OSError: AMENT_PREFIX_PATH not set
     except ImportError:
         pass
     out.append(Path(os.sys.prefix) / "share" / package)
@@ -62,8 +62,10 @@ def config_dir() -> Path:
     env = os.environ.get("FFLIGHT_CONFIG_DIR")
     if env:
         return Path(env)
-    here = Path(__file__).resolve().parent
-    for candidate in (here.parent / "config", *(d / "config" for d in share_dirs("fflight_ros"))):
+    checkout = Path(__file__).resolve().parent.parent / "config"
+    if checkout.is_dir():
+        return checkout
+    for candidate in (d / "config" for d in share_dirs("fflight_ros")):
         if candidate.is_dir():
             return candidate
     raise ConfigError("no config folder found: set FFLIGHT_CONFIG_DIR")

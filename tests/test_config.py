@@ -53,3 +53,14 @@ def test_isa_option(tmp_path):
     m = Models(cfg)
     assert m.atmosphere.rho == pytest.approx(0.30156, abs=1e-4)  # digest §2
     assert m.leader_trim.alpha > Models().leader_trim.alpha  # thinner air, higher alpha (4.51 deg)
+
+
+def test_share_dirs_without_an_ament_environment(monkeypatch):
+    """No AMENT_PREFIX_PATH (a plain venv shell): the installed-prefix lookup falls back to this
+    Python's prefix instead of failing (it once raised from inside the message codec)."""
+    import sys
+    from pathlib import Path
+
+    from fflight_ros.config import share_dirs
+    monkeypatch.delenv("AMENT_PREFIX_PATH", raising=False)
+    assert share_dirs("fflight_ros") == [Path(sys.prefix) / "share" / "fflight_ros"]

@@ -35,10 +35,12 @@ _HEADER_FIELDS = (("int32", "stamp.sec"), ("uint32", "stamp.nanosec"), ("string"
 def msg_dir() -> Path:
     """Folder of the .msg files: msg_defs/msg in a checkout, else share/fflight_msgs/msg of the prefix."""
     env = os.environ.get("FFLIGHT_MSG_DIR")
-    candidates = [Path(env)] if env else []
-    candidates += [Path(__file__).resolve().parents[2] / "msg_defs" / "msg",
-                   *(d / "msg" for d in share_dirs(PACKAGE))]
-    for c in candidates:
+    if env:
+        return Path(env)
+    checkout = Path(__file__).resolve().parents[2] / "msg_defs" / "msg"
+    if checkout.is_dir():
+        return checkout
+    for c in (d / "msg" for d in share_dirs(PACKAGE)):
         if c.is_dir():
             return c
     raise FflightError("message definitions not found (msg_defs/msg); set FFLIGHT_MSG_DIR")
