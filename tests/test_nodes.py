@@ -162,3 +162,22 @@ def test_clock_waits_for_ready_then_for_the_command_of_each_tick(models, ros):
         assert header_ns(ticks[k]) == k * dt_ns
         pub.publish(encode("/follower/command", k, dt_ns, trim_cmd))
         assert _spin_until(executor, lambda k=k: len(ticks) == k + 2)   # ... until command(k) is in
+
+
+def test_nodes_of_one_process_share_one_time_source(ros):
+    """Composed: one /clock subscription sets the ROS clock of every sim-time node of the process."""
+    from rosgraph_msgs.msg import Clock
+
+    from fflight_ros.nodes.base import share_time_source
+    context, executor, probe, _ = ros
+    nodes = [_add(ros, cls(context=context, cli_args=ARGS))
+             for cls in (LeaderNode, ComplementaryFilterNode, FormationHoldNode)]
+    pub = probe.create_publisher(Clock, CLOCK_TOPIC, DATA_QOS)
+    assert _spin_until(executor, lambda: pub.get_subscription_count() == 3)
+    assert share_time_source(nodes) == 2
+    assert _spin_until(executor, lambda: pub.get_subscription_count() == 1)
+    msg = Clock()
+    msg.clock.sec, msg.clock.nanosec = 12, 340000000
+    pub.publish(msg)
+    assert _spin_until(executor, lambda: all(n.get_clock().now().nanoseconds == 12_340_000_000 for n in nodes))
+    assert all(n.get_parameter("use_sim_time").value for n in nodes)

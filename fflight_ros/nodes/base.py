@@ -29,7 +29,7 @@ from ..sim.topics import (CLOCK_TOPIC, EVENT_TYPE, EVENTS_TOPIC, decode, decode_
 from .graph import GRAPH, PREVIOUS_TICK, expected_subscribers
 
 __all__ = ["DATA_QOS", "EVENT_QOS", "RECORDER_WINDOW_TICKS", "msg_class", "FlightNode", "TickNode", "spin_nodes",
-           "main_for", "entry_point"]
+           "share_time_source", "main_for", "entry_point"]
 
 DATA_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=200, reliability=ReliabilityPolicy.RELIABLE,
                       durability=DurabilityPolicy.VOLATILE)
@@ -78,6 +78,8 @@ class FlightNode(Node):
         self._events = self.create_publisher(msg_class(EVENT_TYPE), EVENTS_TOPIC, EVENT_QOS)
         self._steady = Clock(clock_type=ClockType.STEADY_TIME)
         self._ready_timer = None
+        #: /clock subscriptions this process saves by sharing one TimeSource (share_time_source)
+        self.shared_clock_subscriptions = 0
 
     # -- run configuration -------------------------------------------------------------
     def load_run(self):
@@ -134,7 +136,10 @@ class FlightNode(Node):
         if self._ready:
             return
         for topic, pub in self._pubs.items():
-            if pub.get_subscription_count() < expected_subscribers(topic, self.graph_nodes):
+            expected = expected_subscribers(topic, self.graph_nodes)
+            if topic == CLOCK_TOPIC:
+                expected -= self.shared_clock_subscriptions
+            if pub.get_subscription_count() < expected:
                 return
         if any(sub.get_publisher_count() < 1 for sub in self._subs):
             return
@@ -233,6 +238,21 @@ class TickNode(FlightNode):
         """Work left once tick k's outputs are published (default: none)."""
 
 
+def share_time_source(nodes) -> int:
+    """Let the first sim-time node's TimeSource set the ROS clock of every sim-time node of this
+    process, dropping the others' /clock subscriptions (one delivery per tick instead of one per
+    node, their clocks still follow /clock). Returns how many subscriptions that saved.
+
+    Uses rclpy's Node._time_source (rclpy is pinned): rclpy gives every node its own TimeSource,
+    which in a process running the whole graph means eight /clock deliveries per tick.
+    """
+    sim = [n for n in nodes if n.get_parameter("use_sim_time").value]
+    for n in sim[1:]:
+        n._time_source.detach_node()
+        sim[0]._time_source.attach_clock(n.get_clock())
+    return max(len(sim) - 1, 0)
+
+
 def spin_nodes(nodes, executor) -> None:
     """Spin until every node is finished (or shutdown: Ctrl-C)."""
     for n in nodes:
@@ -271,6 +291,10 @@ def main_for(*factories, args=None) -> int:
     try:
         for make in factories:
             nodes.append(make())
+        clock = next((n for n in nodes if n.role == "clock"), None)
+        if clock is not None:
+            # the whole graph in this process (composed): the clock's handshake counts what is shared
+            clock.shared_clock_subscriptions = share_time_source(nodes)
         spin_nodes(nodes, EventsExecutor())
     except FflightError as exc:
         print(f"fflight {os.path.basename(sys.argv[0])}: {exc}", file=sys.stderr)
