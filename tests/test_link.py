@@ -154,3 +154,10 @@ def test_retreat_keeps_the_side_and_moves_out():
     assert retreat(SeparationPoint(10.0, 1.0, -0.1), 1.5) == (10.0, 1.5, -0.1)
     assert retreat(SeparationPoint(10.0, -1.2, 0.0), 1.5) == (10.0, -1.5, 0.0)
     assert retreat(SeparationPoint(10.0, 2.0, 0.3), 1.5) == (10.0, 2.0, 0.3)
+
+
+def test_report_counts_the_receivers_lost_statuses():
+    """sim/report.py keeps its own copy of the lost statuses (to stay light to import): they must agree."""
+    from fflight_ros.control.link_receiver import LOST_STATUSES
+    from fflight_ros.sim.report import _LOST_STATUSES
+    assert _LOST_STATUSES == LOST_STATUSES
