@@ -26,7 +26,7 @@ import numpy as np
 from ..config import field_range, load
 from .blocks import DiscreteFilter, LowPass
 
-__all__ = ["Zones", "ESParams", "load_es", "PitchObserver", "EsStatus", "ExtremumSeeker", "MODES"]
+__all__ = ["Zones", "ESParams", "load_es", "PitchObserver", "EsStatus", "ExtremumSeeker", "eta_floor", "MODES"]
 
 #: the approach counts as settled once eta and zeta moved less than this over a dither period [b]
 SETTLED_B = 0.01
@@ -117,6 +117,13 @@ class EsStatus(NamedTuple):
     gain_scale: float
 
 
+def eta_floor(params: ESParams, dither_scale: float = 1.0) -> float:
+    """Lowest estimate [b] with the dither at ``dither_scale``: the no-fly boundary plus the dither,
+    so the dithered path stays outside eta < 1 (a dither clipped at the boundary makes the follower
+    dip below it; docs/extremum-seeking.md S9)."""
+    return params.zones.no_fly_eta_b + dither_scale * params.amplitude_eta_b
+
+
 def _butter_ss(order: int, band, btype: str):
     from scipy.signal import tf2ss
     from scipy.signal import butter  # here, not at the top: nodes without ES start faster
@@ -183,9 +190,7 @@ class ExtremumSeeker:
         self.s_a, self.s_K = {"coarse": (1.0, 1.0), "fine": (fine, fine), "phase_sync": (1.0, 0.0)}.get(mode, (0, 0))
 
     def _eta_floor(self) -> float:
-        """Lowest estimate [b]: the no-fly boundary plus the dither in force, so the dithered path stays
-        outside eta < 1 (a dither clipped at the boundary makes the follower dip below it)."""
-        return self.p.zones.no_fly_eta_b + self.s_a * self.p.amplitude_eta_b
+        return eta_floor(self.p, self.s_a)
 
     def _learn_phases(self) -> None:
         """Phase lags from the last period of the sync window (digest §6.4; Eq. 7.3 as an option)."""

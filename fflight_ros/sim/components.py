@@ -27,7 +27,7 @@ import numpy as np
 from ..config import FflightError
 from ..control.autopilot import ConventionalAutopilot, load_autopilot
 from ..control.complementary_filter import ComplementaryFilter, rudder_gearing, thrust_gearing
-from ..control.extremum_seeking import EsStatus, ExtremumSeeker
+from ..control.extremum_seeking import EsStatus, ExtremumSeeker, eta_floor
 from ..control.formation_hold import FormationHold
 from ..control.link_receiver import LOST_STATUSES, LeaderReceiver, LinkDiagnostics, load_link, retreat
 from ..models.aircraft import Aircraft, Commands, State
@@ -277,8 +277,7 @@ class EsSide:
         """Where a resumed ES approaches: the optimum it had estimated, but at least one dither amplitude
         outside the no-fly boundary, so the new phase synchronisation's full dither is never clipped
         there (a clipped dither's response dips into eta < 1)."""
-        p = self.scenario.es
-        eta = math.copysign(max(abs(status.eta_hat_b), p.zones.no_fly_eta_b + p.amplitude_eta_b), status.eta_hat_b)
+        eta = math.copysign(max(abs(status.eta_hat_b), eta_floor(self.scenario.es)), status.eta_hat_b)
         return SeparationPoint(xi_b, eta, status.zeta_hat_b)
 
     def _new_es(self):
