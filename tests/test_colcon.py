@@ -32,8 +32,10 @@ def workspace(tmp_path_factory):
     src.mkdir()
     ignore = shutil.ignore_patterns("__pycache__", "*.egg-info", "build", "install", "log")
     for name in SOURCES:
-        (shutil.copytree if (ROOT / name).is_dir() else shutil.copy2)(ROOT / name, src / name, **(
-            {"ignore": ignore} if (ROOT / name).is_dir() else {}))
+        if (ROOT / name).is_dir():
+            shutil.copytree(ROOT / name, src / name, ignore=ignore)
+        else:
+            shutil.copy2(ROOT / name, src / name)
     env = dict(os.environ, AMENT_PREFIX_PATH=sys.prefix, CMAKE_PREFIX_PATH=sys.prefix,
                PATH=f"{VENV_BIN}{os.pathsep}{os.environ.get('PATH', '')}")
     p = subprocess.run([str(colcon), "--log-base", str(ws / "log"), "build", "--base-paths", ".", "msg_defs",
