@@ -71,10 +71,39 @@ def test_per_axis_demodulation_leaks_between_axes():
                             SimpleNamespace(theta=THETA_TRIM, delta_e=0.0, T_h=0.0), DT)
         es.phase = list(lags)
         n = int(30.0 / DT)
-        grads = [es._demodulate(math.sin(w * k * DT - lags[0]), k * DT) for k in range(20 * n)]
+        grads = [es._demodulate(math.sin(w * k * DT - lags[0]), 0.0, 0.0, k * DT) for k in range(20 * n)]
         got[mode] = [sum(g[i] for g in grads[-n:]) / n for i in range(2)]
     eta, zeta = got["decoupled"]
     assert eta == pytest.approx(0.5, rel=0.02) and abs(zeta) < 0.01
     eta, zeta = got["per_axis"]
     assert eta == pytest.approx(0.5, rel=0.02) and zeta == pytest.approx(0.5 * math.sin(lags[1] - lags[0]), abs=0.02)
 
+
+
+def test_separation_demodulation_sees_through_the_axes_coupling():
+    """Near eta = 1 a zeta command moves eta more than zeta (the wake's rolling moment changes with zeta;
+    measured here 0.66 against 0.36 b per b at (1.02, -0.15)). Referenced to the flown separations the
+    demodulation returns the gradient (1.4, -1.1) deg/b exactly; referenced to the commands with each
+    axis' own lag (decoupled) the zeta command's effect on eta is read as a zeta gradient of the wrong sign."""
+    w = 2 * math.pi / 30.0
+    g = (1.4, -1.1)
+
+    def signals(t):
+        eta = 0.4 * math.sin(w * t - 2.6) + 0.6 * math.cos(w * t - 2.0)
+        zeta = 0.05 * math.sin(w * t - 2.0) + 0.36 * math.cos(w * t - 2.25)
+        return g[0] * eta + g[1] * zeta, eta, zeta
+
+    got = {}
+    for mode in ("separation", "decoupled"):
+        es = ExtremumSeeker(dataclasses.replace(load_es(), observer="none", demodulation=mode), None,
+                            SimpleNamespace(theta=THETA_TRIM, delta_e=0.0, T_h=0.0), DT)
+        es._set_mode("coarse")
+        es.phase = [2.6, 2.25]                      # each commanded axis' own lag
+        n = int(30.0 / DT)
+        for k in range(6 * n):
+            es._k = k
+            grad = es._demodulate(*signals(k * DT), k * DT)
+        got[mode] = grad
+    half = 0.5 * es.p.amplitude_eta_b, 0.5 * es.p.amplitude_zeta_b
+    assert got["separation"] == pytest.approx([g[0] * half[0], g[1] * half[1]], rel=1e-6)
+    assert got["decoupled"][1] > 0.0

@@ -4,9 +4,11 @@ A slow circular dither on the separation commands (a_eta sin wt on eta, a_zeta s
 on zeta, L2270) makes the follower feel the wake's gradient in its pitch. The objective is the
 wake-induced pitch change delta_theta_w = Theta - Theta_z (Eq. 7.2), Theta_z the pitch an
 isolated-flight linear model predicts from the actuator commands (L2313-L2315). It is band-passed
-(3rd-order Butterworth, 0.5 w to 2 w), demodulated with each axis' dither delayed by its learned
-phase lag, low-passed (3rd-order Butterworth at w) and integrated into the estimate of the
-optimum (eta_hat, zeta_hat), to which the dither is added again (L2274). A logic controller
+(3rd-order Butterworth, 0.5 w to 2 w) and demodulated: by default against the band-passed
+separations the follower flies (the gradient in eta and zeta themselves, whatever the follower's
+lags and coupling between the axes), or as in the thesis with each axis' dither delayed by its
+learned phase lag and low-passed (3rd-order Butterworth at w). The gradient is integrated into the
+estimate of the optimum (eta_hat, zeta_hat), to which the dither is added again (L2274). A logic controller
 (Table 7.1, Fig. 7.9 as reconstructed in the ES digest §8.4) engages it in the green zone, learns
 the phases over two dither periods, halves gains and amplitude when the mean pitch falls below
 4.1 deg, stops at 3.9 deg and re-engages if the mean pitch rises again; it never commands the
@@ -57,7 +59,7 @@ class ESParams:
     gain_zeta_b_per_deg_s: float = field(metadata=field_range(0.0, 10.0))
     sync_periods: int = field(metadata=field_range(2, 20))
     phase_mode: str = field(metadata={"choices": ("separation_based", "thesis_literal")})
-    demodulation: str = field(metadata={"choices": ("decoupled", "per_axis")})
+    demodulation: str = field(metadata={"choices": ("separation", "decoupled", "per_axis")})
     observer: str = field(metadata={"choices": ("model", "none")})
     observer_washout_ratio: float = field(metadata=field_range(0.0, 1.0))
     fine_scale: float = field(metadata=field_range(0.0, 1.0, lo_open=True))
@@ -151,6 +153,11 @@ class ExtremumSeeker:
         self.bpf_eta = DiscreteFilter(*bpf, dt)
         self.bpf_zeta = DiscreteFilter(*bpf, dt)
         self.lpf = [DiscreteFilter(*lpf, dt), DiscreteFilter(*lpf, dt)]
+        # separation-referenced demodulation: the last period's products of the objective and both
+        # separations with sin wt and cos wt, a ring and its running sum (a one-period mean is
+        # free of the 2w ripple a low-pass leaves, which the ratio of two estimates would amplify)
+        self._prod = np.zeros((self.n_period, 6))
+        self._prod_sum = np.zeros(6)
         self.observer = PitchObserver(lin, trim, dt, p.observer_washout_ratio * self.w) \
             if p.observer == "model" else None
         self.theta_trim = trim.theta
@@ -167,6 +174,7 @@ class ExtremumSeeker:
         self._track = np.zeros((self.n_period, 2))   # last period's (eta, zeta), a ring
         self._n_track = 0
         self._pinned = 0
+        self._pin_zeta = 0.0
         self._pitch_hold = 0.0
         self._k = 0
 
@@ -208,21 +216,42 @@ class ExtremumSeeker:
                 c = float(d @ y) / max(float(np.linalg.norm(d) * np.linalg.norm(y)), 1e-300)
                 self.phase[i] = math.acos(max(-1.0, min(1.0, c)))
 
-    def _demodulate(self, y: float, tp: float) -> list:
-        """Gradient estimates (A_eta g_eta / 2, A_zeta g_zeta / 2) [deg] from the band-passed objective.
+    def _demodulate(self, y: float, y_eta: float, y_zeta: float, tp: float) -> list:
+        """Gradient estimates (A_eta g_eta / 2, A_zeta g_zeta / 2) [deg] from the band-passed objective
+        ``y`` and separations ``y_eta``, ``y_zeta``; A the dither command amplitudes in force.
 
+        separation (default): the objective's and both separations' quadrature components at the
+        dither frequency (y ~ a sin wt + b cos wt) give two real equations J = g_eta eta + g_zeta zeta
+        for the gradient with respect to the separations the follower actually flies. No lag enters,
+        and neither does the follower's coupling between the axes: near eta = 1 a zeta command
+        moves eta more than zeta (docs/extremum-seeking.md S3).
         per_axis (the thesis, L2274): each axis multiplies by its own dither delayed by its lag; the
         other axis leaks in as sin(phi_zeta - phi_eta), which does not vanish when the lateral and
-        vertical loops lag differently at the one dither frequency (digest §5.3). decoupled: take the
-        quadrature components a, b of y (y ~ a sin wt + b cos wt) and solve the 2x2 system the two
-        lags define, so each estimate carries only its own axis.
+        vertical loops lag differently at the one dither frequency (digest §5.3). decoupled: solve
+        the 2x2 system the two lags define, so each estimate carries only its own commanded axis.
         """
         wt = self.w * tp
+        s, c = math.sin(wt), math.cos(wt)
         if self.p.demodulation == "per_axis":
             m = (math.sin(wt - self.phase[0]), math.cos(wt - self.phase[1]))
             return [self.lpf[i].step(y * m[i]) for i in range(2)]
-        a = self.lpf[0].step(y * math.sin(wt))
-        b = self.lpf[1].step(y * math.cos(wt))
+        if self.p.demodulation == "separation":
+            row = np.array((y * s, y * c, y_eta * s, y_eta * c, y_zeta * s, y_zeta * c))
+            i = self._k % self.n_period
+            self._prod_sum += row - self._prod[i]
+            self._prod[i] = row
+            a, b, es, ec, zs, zc = self._prod_sum
+            det = es * zc - zs * ec
+            norm = math.hypot(es, ec) * math.hypot(zs, zc)
+            if norm < 1e-300:
+                return [0.0, 0.0]
+            # separations moving nearly in phase leave the axes indistinguishable: bound the gain
+            det = math.copysign(max(abs(det), 0.2 * norm), det)
+            g = ((a * zc - b * zs) / det, (es * b - ec * a) / det)      # [deg / b]
+            half = 0.5 * self.s_a
+            return [g[0] * half * self.p.amplitude_eta_b, g[1] * half * self.p.amplitude_zeta_b]
+        a = self.lpf[0].step(y * s)
+        b = self.lpf[1].step(y * c)
         pe, pz = self.phase
         # a = G_eta cos(pe) + G_zeta sin(pz);  b = -G_eta sin(pe) + G_zeta cos(pz)   (times 1/2)
         det = math.cos(pe - pz)
@@ -267,9 +296,14 @@ class ExtremumSeeker:
                 self._set_mode("coarse")
         elif self.mode in ("coarse", "fine"):
             # the optimum inside eta >= 1 sits on the no-fly boundary (digest §4): an estimate
-            # pinned there for a full period is converged as surely as the 3.9 deg margin
+            # pinned there for a full period, with zeta (the coordinate still free) no longer moving,
+            # is converged as surely as the 3.9 deg margin
             pinned = self.eta_hat <= self._eta_floor() + 1e-9 and self.grad[0] > 0.0
             self._pinned = self._pinned + 1 if pinned else 0
+            if self._pinned == 1:
+                self._pin_zeta = self.zeta_hat
+            if self._pinned >= self.n_period and abs(self.zeta_hat - self._pin_zeta) >= SETTLED_B:
+                self._pinned = 0        # zeta still on its way: a new window
             if self._pinned >= self.n_period:
                 self._set_mode("optimum_hold")
                 self._pitch_hold = mean
@@ -287,7 +321,7 @@ class ExtremumSeeker:
             if self._held(mean > max(z.optimum_pitch_deg, self._pitch_hold + p.reengage_margin_deg)):
                 self._set_mode("fine" if mean < z.gain_pitch_deg else "coarse")
         if self.mode in ("coarse", "fine", "phase_sync"):
-            self.grad = self._demodulate(y_J, tp)
+            self.grad = self._demodulate(y_J, y_eta, y_zeta, tp)
             if self.s_K > 0.0:
                 # the estimate moves slowly (ES is the slowest of the three time scales, L2213); the
                 # bound keeps a gust-driven spike of the objective from throwing the follower about
