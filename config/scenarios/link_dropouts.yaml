@@ -1,5 +1,5 @@
 description: "E4 (es_light: light turbulence) over a link that loses 20 % of the states at random, has 0.4 s bursts (one a minute on average) and corrupts 1 % (NaN or out of range): short gaps are dead-reckoned, corrupt states rejected (docs/faults.md)"
-duration_s: 1000.0
+duration_s: 1500.0
 seed: 1
 turbulence: light
 initial: {xi_b: 10.0, eta_b: 2.0, zeta_b: -0.8}
