@@ -19,7 +19,9 @@ def record(name: str, path: str, changes: dict | None = None, models=None):
 
 
 def record_all(names, directory: Path, workers: int = 2) -> dict:
-    """{name: (path, stats)} of every scenario in ``names``, recorded under ``directory``."""
+    """{key: (path, stats)}: ``names`` are scenario names (each its own key), or a mapping
+    {key: (name, changes)} for variants of a scenario; recorded under ``directory`` as KEY.mcap."""
+    jobs = names if isinstance(names, dict) else {n: (n, None) for n in names}
     with ProcessPoolExecutor(workers) as pool:
-        futures = {n: pool.submit(record, n, str(directory / f"{n}.mcap")) for n in names}
-        return {n: f.result() for n, f in futures.items()}
+        futures = {k: pool.submit(record, n, str(directory / f"{k}.mcap"), c) for k, (n, c) in jobs.items()}
+        return {k: f.result() for k, f in futures.items()}

@@ -126,8 +126,8 @@ def test_moderate_turbulence_filter_extends_control(recorded):
 def test_extremum_seeking_nominal(recorded):
     """E1 (L2375-L2421): from the green-zone corner the ES finds (1, 0) and stops, never in the inner wake.
 
-    Tolerances of the ES digest's E1 row: eta in [0.98, 1.15], |zeta| <= 0.15. (Its 25 +/- 3.5 %
-    saving is not asserted: this run gives 20.7 % with delta_T <= 10 %, see docs/extremum-seeking.md.)
+    Tolerances of the ES digest's E1 row (V8, L2412): eta in [0.98, 1.15], |zeta| <= 0.15, thrust saving
+    after convergence 25 +/- 3.5 points, no aileron saturation, delta_T within its 10 % (L2410).
     """
     path, stats = recorded("es_nominal")
     rep = summarize(path)
@@ -135,4 +135,4 @@ def test_extremum_seeking_nominal(recorded):
     assert 0.98 <= rep["final_eta_b"] <= 1.15 and abs(rep["final_zeta_b"]) <= 0.15
     assert rep["eta_min_b"] >= 0.98 and rep["aileron_saturated_pct"] == 0.0
     assert rep["diff_thrust_mean_kN"] <= 0.10 * rep["follower_thrust_mean_kN"] + 1e-6
-    assert rep["es_thrust_saving_pct"] > 15.0
+    assert 21.5 <= rep["es_thrust_saving_pct"] <= 28.5
