@@ -24,11 +24,12 @@ _LOST_STATUSES = ("lost", "recovering")
 def _reading(path: Path):
     """Any failure to read ``path`` as MCAP becomes one FflightError naming the file."""
     from mcap.exceptions import McapError
+    from rosbags.rosbag2 import ReaderError
     if not path.is_file():
         raise FflightError(f"{path}: no such recording")
     try:
         yield
-    except (McapError, ValueError, EOFError, OSError) as exc:
+    except (McapError, ReaderError, ValueError, EOFError, OSError) as exc:
         raise FflightError(f"{path}: not a readable MCAP recording ({exc.__class__.__name__}: {exc})") from None
 
 
@@ -52,24 +53,36 @@ def open_recording(path):
 
 
 def read_topics(path, topics=None, t_from: float = 0.0, t_to: float = math.inf) -> dict:
-    """{topic: (times [s], {field: ndarray})} for the fflight_msgs topics of an MCAP file."""
+    """{topic: (times [s], {field: ndarray})} for the fflight_msgs topics of an MCAP file, and
+    "__metadata__": {name: {key: value}} of its metadata records.
+
+    The messages come through rosbags' reader, which skips the other topics' records without
+    decoding them (8-10x faster than the mcap reader on a 25-minute run of 15 topics); the
+    metadata records through mcap's summary index.
+    """
     from mcap.reader import make_reader
+    from rosbags.rosbag2 import Reader
 
     path = Path(path)
     out: dict = {}
-    with _reading(path), open(path, "rb") as fh:
-        reader = make_reader(fh)
-        rows: dict = {}
-        out["__metadata__"] = {m.name: dict(m.metadata) for m in reader.iter_metadata()}
-        # each topic's messages are in tick order in the file (one writer per topic): no re-sorting
-        for schema, channel, message in reader.iter_messages(topics=topics, log_time_order=False):
-            if schema is None or not schema.name.startswith(PACKAGE + "/msg/"):
-                continue
-            t = message.log_time * 1e-9
-            if t < t_from - 1e-9 or t > t_to + 1e-9:
-                continue
-            mt = message_type(schema.name.rsplit("/", 1)[1])
-            rows.setdefault(channel.topic, (mt, []))[1].append((t, mt.unpack(message.data)[3]))
+    rows: dict = {}
+    # a coarse window for the reader [ns, stop exclusive]; the exact one is applied below
+    start = max(0, int((t_from - 1e-6) * 1e9)) if t_from > 0.0 else None
+    stop = int((t_to + 1e-6) * 1e9) + 1 if math.isfinite(t_to) else None
+    with _reading(path):
+        with open(path, "rb") as fh:
+            out["__metadata__"] = {m.name: dict(m.metadata) for m in make_reader(fh).iter_metadata()}
+        with Reader(path) as reader:
+            wanted = [c for c in reader.connections if c.msgtype.startswith(PACKAGE + "/msg/")
+                      and (topics is None or c.topic in topics)]
+            types = {c.id: message_type(c.msgtype.rsplit("/", 1)[1]) for c in wanted}
+            # each topic's messages come in tick order (one writer per topic, log time = sim time)
+            for conn, ns, data in reader.messages(connections=wanted, start=start, stop=stop):
+                t = ns * 1e-9
+                if t < t_from - 1e-9 or t > t_to + 1e-9:
+                    continue
+                mt = types[conn.id]
+                rows.setdefault(conn.topic, (mt, []))[1].append((t, mt.unpack(bytes(data))[3]))
     for topic, (mt, items) in rows.items():
         times = np.array([t for t, _ in items])
         numeric = [i for i, (ftype, _) in enumerate(mt.fields) if ftype != "string"]
