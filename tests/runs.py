@@ -1,5 +1,6 @@
 """Record several scenarios in-process at once (one process each, two at a time on two cores)."""
 from concurrent.futures import ProcessPoolExecutor
+from functools import cache
 from pathlib import Path
 
 
@@ -25,3 +26,10 @@ def record_all(names, directory: Path, workers: int = 2) -> dict:
     with ProcessPoolExecutor(workers) as pool:
         futures = {k: pool.submit(record, n, str(directory / f"{k}.mcap"), c) for k, (n, c) in jobs.items()}
         return {k: f.result() for k, f in futures.items()}
+
+
+@cache
+def summary(path, t_from: float = 0.0, t_to: float = float("inf")) -> dict:
+    """sim.report.summarize, once per recording and window (several tests read the same run)."""
+    from fflight_ros.sim.report import summarize
+    return summarize(path, t_from, t_to)

@@ -1,13 +1,11 @@
-"""Extremum seeking in light turbulence (ES digest experiments E4 and E5; thesis §7.5, L2438-L2454).
+"""Extremum seeking in turbulence (ES digest experiments E4-E6; thesis §7.5, L2438-L2460).
 
-E4 is es_light over three seeds, E5 es_wake_shift (the wake moves 0.2 b down at 700 s). The four runs
-are recorded once, two at a time, and checked from their recordings with `fflight report` logic.
+E4 is es_light over three seeds, E5 es_wake_shift (the wake moves 0.2 b down at 700 s), E6 es_moderate.
+The runs are recorded once, two at a time, and checked from their recordings with `fflight report` logic.
 """
 import pytest
 
-from fflight_ros.sim.report import summarize
-
-from runs import record_all
+from runs import record_all, summary
 
 E4_SEEDS = (1, 2, 3)
 DIFF_THRUST_LIMIT = 0.10        # delta_T limit of the ES runs (L2410)
@@ -16,7 +14,10 @@ DIFF_THRUST_LIMIT = 0.10        # delta_T limit of the ES runs (L2410)
 @pytest.fixture(scope="module")
 def runs(tmp_path_factory):
     jobs = {f"es_light_seed{s}": ("es_light", {"seed": s}) for s in E4_SEEDS}
-    jobs["es_wake_shift"] = ("es_wake_shift", None)
+    # E5 converges after the shift by 905-1329 s (seeds 1-3): 1500 s of its 2400 s show it and cost less
+    jobs["es_wake_shift"] = ("es_wake_shift", {"duration_s": 1500.0})
+    # E6: 600 s show that the ES never engages in moderate turbulence
+    jobs["es_moderate"] = ("es_moderate", {"duration_s": 600.0})
     return {k: path for k, (path, _) in record_all(jobs, tmp_path_factory.mktemp("es_experiments")).items()}
 
 
@@ -24,7 +25,7 @@ def runs(tmp_path_factory):
 def test_light_turbulence_converges_on_every_seed(runs, seed):
     """E4 (V17, L2438): converges in light turbulence, saving 25 +/- 4 points, in E1's box, out of the inner
     wake, differential thrust within its limit."""
-    rep = summarize(runs[f"es_light_seed{seed}"])
+    rep = summary(runs[f"es_light_seed{seed}"])
     assert rep["controlled"] and rep["es_converged"]
     assert 0.98 <= rep["final_eta_b"] <= 1.15 and abs(rep["final_zeta_b"]) <= 0.15
     assert 21.0 <= rep["es_thrust_saving_pct"] <= 29.0
@@ -37,7 +38,17 @@ def test_wake_shift_is_followed_to_the_new_optimum(runs):
 
     V18's saving of at least 23 % is not asserted: this run restores 21.6 % (the model's limit with
     delta_T <= 10 % is about 22-23 % at the optimum, docs/extremum-seeking.md)."""
-    rep = summarize(runs["es_wake_shift"])
+    rep = summary(runs["es_wake_shift"])
     assert rep["controlled"] and rep["es_converged"] and rep["es_converged_at_s"] > 700.0
     assert 0.98 <= rep["final_eta_b"] <= 1.15 and 0.1 <= rep["final_zeta_b"] <= 0.3
     assert rep["eta_min_b"] >= 0.98
+
+
+def test_moderate_turbulence_is_reported_as_not_converged(runs):
+    """E6 (V19, L2456-L2460): the separations move by more than the dither (about 0.02 b realised, L2375)
+    on their own, the approach never settles, the ES never engages; the run ends controlled, reported
+    as not converged."""
+    rep = summary(runs["es_moderate"], 200.0)      # after the approach to (1.45, -0.45)
+    assert rep["controlled"] and rep["stopped"] == ""
+    assert not rep["es_converged"] and rep["es_final_mode"] == "approach"
+    assert rep["eta_std_b"] > 0.02 and rep["zeta_std_b"] > 0.02

@@ -6,9 +6,9 @@ The four scenarios run once each, two at a time, in-process and recorded; the ch
 import numpy as np
 import pytest
 
-from fflight_ros.sim.report import read_topics, summarize
+from fflight_ros.sim.report import read_topics
 
-from runs import record_all
+from runs import record_all, summary
 
 SCENARIOS = ("link_latency", "link_dropouts", "link_blackout", "link_loss")
 SAFE_ETA_B = 1.5       # config/link.yaml retreat.safe_eta_b
@@ -29,7 +29,7 @@ def _topics(path):
 
 @pytest.mark.parametrize("name", SCENARIOS)
 def test_follower_stays_controlled_and_out_of_the_inner_wake(runs, name):
-    rep = summarize(runs[name])
+    rep = summary(runs[name])
     assert rep["controlled"] and rep["stopped"] == "", name
     assert rep["eta_min_b"] >= 1.0, name
     assert rep["aileron_saturated_pct"] == 0.0
@@ -37,7 +37,7 @@ def test_follower_stays_controlled_and_out_of_the_inner_wake(runs, name):
 
 def test_latency_is_dead_reckoned_and_seeking_converges(runs):
     """200-260 ms old leader states, light turbulence: the ES still finds the optimum (E1's box, V-targets)."""
-    rep = summarize(runs["link_latency"])
+    rep = summary(runs["link_latency"])
     assert rep["link_max_data_age_s"] == pytest.approx(0.26) and rep["link_lost_s"] == 0.0
     assert rep["link_rejected_stale"] > 0                     # jitter reorders; late ones refused
     assert rep["es_converged"]
@@ -45,7 +45,7 @@ def test_latency_is_dead_reckoned_and_seeking_converges(runs):
 
 
 def test_dropouts_and_corruption_are_rejected_never_used(runs):
-    rep = summarize(runs["link_dropouts"])
+    rep = summary(runs["link_dropouts"])
     d = _topics(runs["link_dropouts"])
     _, L = d["/link/leader_state"]
     _, D = d["/follower/link_diagnostics"]
@@ -78,7 +78,7 @@ def test_blackout_at_the_optimum_stops_seeking_retreats_and_resumes(runs):
     assert (C["eta_b"][retreating] >= SAFE_ETA_B).all()
     after = E["mode"][te > FAULT_AT_S + 10.0]
     assert "link_lost" not in after and "phase_sync" in after             # resumed: a fresh ES engaged again
-    rep = summarize(runs["link_blackout"], 640.0, 700.0)
+    rep = summary(runs["link_blackout"], 640.0, 700.0)
     assert 0.98 <= rep["eta_mean_b"] <= 1.15 and abs(rep["zeta_mean_b"]) <= 0.15
 
 
@@ -88,7 +88,7 @@ def test_permanent_loss_holds_a_safe_separation(runs):
     te, E = d["/follower/es_status"]
     lost_at = FAULT_AT_S + LOST_AFTER_S
     assert set(D["status"][t >= lost_at]) == {"lost"} and set(E["mode"][te >= lost_at + 0.02]) == {"link_lost"}
-    rep = summarize(runs["link_loss"], 540.0, 600.0)      # two minutes after the loss, on dead reckoning alone
+    rep = summary(runs["link_loss"], 540.0, 600.0)      # two minutes after the loss, on dead reckoning alone
     # outside the strong wake, steady (the cross-track loop's own offset is about 0.02 b)
     assert SAFE_ETA_B - 0.05 < rep["eta_mean_b"] < SAFE_ETA_B + 0.05 and rep["eta_std_b"] < 0.01
     # xi: out of the wake the follower needs 20 kN more thrust; the slow xi-hold (166 s settling,
