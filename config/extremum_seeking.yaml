@@ -4,12 +4,12 @@
 period_s: 30.0                    # dither period T_p (L2349); 20 s variant in es_dither20
 amplitude_eta_b: 0.04             # command amplitudes; realised about 0.02 b (L2375)
 amplitude_zeta_b: 0.04
-gain_eta_b_per_deg_s: 0.15        # integrator gains K_eta, K_zeta (digest G1: tuned on es_nominal)
+gain_eta_b_per_deg_s: 0.15        # integrator gains K_eta, K_zeta (digest G1; tuned on six runs, docs/extremum-seeking.md S1)
 gain_zeta_b_per_deg_s: 0.15
 sync_periods: 3                   # phase synchronisation: "two or more periods" (L2311); the phase is
                                   # taken over the last, after the dither-onset transient has decayed
 phase_mode: separation_based      # separation_based | thesis_literal (Eq. 7.3 as printed)
-demodulation: separation         # separation (the gradient in the flown separations) | decoupled (solves the two lags' cross-talk) | per_axis (the thesis, L2274)
+demodulation: separation          # separation (the gradient in the flown separations) | decoupled (solves the two lags' cross-talk) | per_axis (the thesis, L2274)
 observer: model                   # model (isolated linear model on the actuator commands) | none
 observer_washout_ratio: 0.1       # observer input wash-out at this fraction of the dither frequency (digest §7.3)
 fine_scale: 0.5                   # yellow zone: gains and amplitudes halved (L2358)
