@@ -127,7 +127,8 @@ def test_extremum_seeking_nominal(recorded):
     """E1 (L2375-L2421): from the green-zone corner the ES finds (1, 0) and stops, never in the inner wake.
 
     Tolerances of the ES digest's E1 row (V8, L2412): eta in [0.98, 1.15], |zeta| <= 0.15, thrust saving
-    after convergence 25 +/- 3.5 points, no aileron saturation, delta_T within its 10 % (L2410).
+    after convergence 25 +/- 3.5 points, mean pitch below 3.9 deg once stopped, no aileron saturation,
+    delta_T within its 10 % (L2410).
     """
     path, stats = recorded("es_nominal")
     rep = summarize(path)
@@ -136,3 +137,6 @@ def test_extremum_seeking_nominal(recorded):
     assert rep["eta_min_b"] >= 0.98 and rep["aileron_saturated_pct"] == 0.0
     assert rep["diff_thrust_mean_kN"] <= 0.10 * rep["follower_thrust_mean_kN"] + 1e-6
     assert 21.5 <= rep["es_thrust_saving_pct"] <= 28.5
+    # stopped: once the dither is off the one-period mean pitch is below Table 7.1's 3.9 deg margin
+    _, E = read_topics(path, ["/follower/es_status"], rep["duration_s"] - 30.0)["/follower/es_status"]
+    assert set(E["mode"]) == {"optimum_hold"} and E["pitch_mean_deg"][-1] < 3.9
