@@ -1,5 +1,6 @@
 """Bad input, table-driven: each case gives one line on stderr naming the problem, exit status 2, no
 traceback, and writes nothing (no recording, no plot, no half-written file)."""
+import json
 import shutil
 from pathlib import Path
 
@@ -60,6 +61,7 @@ def recording(tmp_path_factory):
     assert main(["run", str(scen), "--in-process", "--bag", str(d / "good.mcap"), "--quiet", "--json"]) == 0
     data = (d / "good.mcap").read_bytes()
     (d / "truncated.mcap").write_bytes(data[: len(data) // 2])
+    (d / "tiny.mcap").write_bytes(data[:4])          # shorter than the MCAP magic
     return d
 
 
@@ -92,6 +94,7 @@ RECORDING_CASES = [
     ("report truncated", ["report", "{truncated}"], "truncated.mcap: not a"),
     ("report not mcap", ["report", str(ROOT / "README.md")], "not a readable MCAP recording"),
     ("report missing", ["report", "{dir}/none.mcap"], "no such recording"),
+    ("report tiny", ["report", "{dir}/tiny.mcap"], "tiny.mcap: not a readable MCAP recording"),
     ("report plots folder", ["report", "{good}", "--plots", "{dir}/no/such"], "no such folder"),
     ("report empty window", ["report", "{good}", "--from", "100"], "no messages"),
     ("replay truncated", ["replay", "{truncated}"], "truncated.mcap: not a"),
@@ -113,3 +116,11 @@ def test_bad_recording_input(recording, capsys, case, argv, words):
 
 def test_at_least_25_cases():
     assert len(SCENARIO_CASES) + len(RECORDING_CASES) >= 25
+
+
+def test_a_recording_of_any_name_is_reported(recording, capsys, tmp_path):
+    """`fflight run --bag` takes any file name; the report reads MCAP by content, not by suffix."""
+    copy = tmp_path / "run-without-suffix"
+    copy.write_bytes((recording / "good.mcap").read_bytes())
+    assert main(["report", str(copy), "--json"]) == 0
+    assert json.loads(capsys.readouterr().out)["duration_s"] > 0.0

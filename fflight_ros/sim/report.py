@@ -23,13 +23,15 @@ _LOST_STATUSES = ("lost", "recovering")
 @contextmanager
 def _reading(path: Path):
     """Any failure to read ``path`` as MCAP becomes one FflightError naming the file."""
+    import struct
+
     from mcap.exceptions import McapError
     from rosbags.rosbag2 import ReaderError
     if not path.is_file():
         raise FflightError(f"{path}: no such recording")
     try:
         yield
-    except (McapError, ReaderError, ValueError, EOFError, OSError) as exc:
+    except (McapError, ReaderError, struct.error, ValueError, EOFError, OSError) as exc:
         raise FflightError(f"{path}: not a readable MCAP recording ({exc.__class__.__name__}: {exc})") from None
 
 
@@ -61,7 +63,9 @@ def read_topics(path, topics=None, t_from: float = 0.0, t_to: float = math.inf) 
     metadata records through mcap's summary index.
     """
     from mcap.reader import make_reader
-    from rosbags.rosbag2 import Reader
+    # rosbags' MCAP storage reader itself: its Reader front end picks the format by file suffix,
+    # and a recording may have any name (`fflight run --bag`)
+    from rosbags.rosbag2.storage_mcap import McapReader
 
     path = Path(path)
     out: dict = {}
@@ -72,7 +76,9 @@ def read_topics(path, topics=None, t_from: float = 0.0, t_to: float = math.inf) 
     with _reading(path):
         with open(path, "rb") as fh:
             out["__metadata__"] = {m.name: dict(m.metadata) for m in make_reader(fh).iter_metadata()}
-        with Reader(path) as reader:
+        reader = McapReader(path)
+        reader.open()
+        try:
             wanted = [c for c in reader.connections if c.msgtype.startswith(PACKAGE + "/msg/")
                       and (topics is None or c.topic in topics)]
             types = {c.id: message_type(c.msgtype.rsplit("/", 1)[1]) for c in wanted}
@@ -83,6 +89,8 @@ def read_topics(path, topics=None, t_from: float = 0.0, t_to: float = math.inf) 
                     continue
                 mt = types[conn.id]
                 rows.setdefault(conn.topic, (mt, []))[1].append((t, mt.unpack(bytes(data))[3]))
+        finally:
+            reader.close()
     for topic, (mt, items) in rows.items():
         times = np.array([t for t, _ in items])
         numeric = [i for i, (ftype, _) in enumerate(mt.fields) if ftype != "string"]
