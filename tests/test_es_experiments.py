@@ -36,8 +36,8 @@ def test_light_turbulence_converges_on_every_seed(runs, seed):
 def test_wake_shift_is_followed_to_the_new_optimum(runs):
     """E5 (V18, L2447-L2454): after the wake moves 0.2 b down the ES relocates to zeta in [0.1, 0.3].
 
-    V18's saving of at least 23 % is not asserted: this run restores 21.6 % (the model's limit with
-    delta_T <= 10 % is about 22-23 % at the optimum, docs/extremum-seeking.md)."""
+    V18's saving of at least 23 % is not asserted: the full 2400 s run restores 21.6 % (the model's
+    limit with delta_T <= 10 % is about 22-23 % at the optimum, docs/extremum-seeking.md)."""
     rep = summary(runs["es_wake_shift"])
     assert rep["controlled"] and rep["es_converged"] and rep["es_converged_at_s"] > 700.0
     assert 0.98 <= rep["final_eta_b"] <= 1.15 and 0.1 <= rep["final_zeta_b"] <= 0.3

@@ -59,8 +59,9 @@ def read_topics(path, topics=None, t_from: float = 0.0, t_to: float = math.inf) 
     "__metadata__": {name: {key: value}} of its metadata records.
 
     The messages come through rosbags' reader, which skips the other topics' records without
-    decoding them (8-10x faster than the mcap reader on a 25-minute run of 15 topics); the
-    metadata records through mcap's summary index.
+    decoding them (a 1500 s run's summary 10.7 -> 6.1 s against the mcap reader, most of the rest
+    is our decoding; a 100 s window of it 2.3 -> 0.2 s); the metadata records through mcap's
+    summary index.
     """
     from mcap.reader import make_reader
     # rosbags' MCAP storage reader itself: its Reader front end picks the format by file suffix,
