@@ -8,9 +8,11 @@ formation:
   xi_command_rate_m_s: 1.0         # command rate limiters outside the loops (L1844, L1933; xi: G13)
   eta_command_rate_m_s: 1.0
   zeta_command_rate_m_s: 1.0
-  cross_track_rate_from: heading   # y-dot from 'heading' (Eq. 5.32 as printed) or 'course' (G11)
+  cross_track_rate_from: heading   # y-dot from the heading (Eq. 5.32 as printed) or the ground course (G11); docs K15
 complementary_filter:              # §6.2 (L1994-L2085); mode chosen per scenario
   aileron_to_rudder_time_constant_s: 60.0     # tau_1 (G6)
   rudder_to_thrust_time_constant_s: 120.0     # tau_2
   rudder_gearing_sign: -1.0        # the rudder path must replace the aileron's roll (G7; checked in tests)
-  sideslip_limit_deg: 1.5          # L2029
+  sideslip_limit_deg: 1.5          # L2029: the rudder share's saturation is set so that the steady
+  sideslip_limit_eta_b: 1.0        # sideslip of the closed loop at this separation is the limit
+  sideslip_limit_zeta_b: 0.0       # (the thesis' optimum, where it saturates; docs K11)

@@ -57,13 +57,22 @@ def test_no_filter_sits_on_the_aileron_limit(models, recorded):
     assert abs(rep["rudder_mean_deg"]) < 3.0                      # "rudder application is minimal"
 
 
-def test_rudder_filter(recorded):
-    """L2020-L2029: aileron trims near 0, sideslip capped at 1.5 deg, saving about 42 kN (23 %)."""
+def test_rudder_filter(models, recorded):
+    """L2020-L2029: sideslip capped at 1.5 deg, aileron relieved, saving about 42 kN (23 %).
+
+    At (1, 0) this model needs 1.62 deg of sideslip to carry the whole wake roll, so the cap binds
+    and "the LPF information is fed back to the aileron" (L2029): the aileron settles at what the
+    trim with beta on the limit needs (`fflight trim --eta 1 --fix beta_deg=1.5 --fix delta_T_kN=0`,
+    -2.39 deg), about a tenth of the 20 deg it holds without the filter. With y-dot from the heading
+    (Eq. 5.32) the loop is still relieving the aileron towards that value at 900 s (-1.7 deg at
+    700-900 s; with the ground course -2.38), so the test bounds it by the trim.
+    """
     path, stats = recorded("maneuver_rudder_cf")
     assert not stats["stopped"]
     rep = summarize(path, 700.0, 900.0)
-    assert abs(rep["aileron_mean_deg"]) < 1.0
-    assert rep["beta_max_deg"] <= 1.6 and rep["beta_mean_deg"] > 1.4   # at the cap
+    capped = models.follower_trim(1.0, 0.0, fixed={"beta_deg": 1.5, "delta_T_kN": 0.0})
+    assert math.degrees(capped.delta_a) - 0.3 <= rep["aileron_mean_deg"] < 0.0
+    assert rep["beta_max_deg"] <= 1.52 and rep["beta_mean_deg"] > 1.48   # on the cap
     assert abs(rep["thrust_saving_pct"] - 23.0) <= 3.0
     assert abs(rep["eta_mean_b"] - 1.0) < 0.02
 
@@ -81,7 +90,7 @@ def test_filters_relieve_the_aileron(recorded):
     """The complementary filter moves the wake's roll trim off the aileron (rudder gearing sign -1)."""
     names = ("maneuver_no_cf", "maneuver_rudder_cf", "maneuver_rudder_dt_cf")
     a = [summarize(recorded(n)[0], 600.0, 700.0)["aileron_mean_deg"] for n in names]
-    assert a[0] < -19.0 and abs(a[1]) < 1.5 and abs(a[2]) < 1.5
+    assert a[0] < -19.0 and abs(a[1]) < 0.15 * abs(a[0]) and abs(a[2]) < 1.5
 
 
 def test_hold_light_headline(recorded):
@@ -110,17 +119,25 @@ def test_same_seed_same_run(tmp_path_factory):
     assert math.isfinite(summarize(a)["thrust_saving_pct"])
 
 
-def test_moderate_turbulence_filter_extends_control(recorded):
-    """L2141: at (1, 0) in moderate turbulence the follower without the filter loses control.
+#: Table 6.1, moderate turbulence at (1, 0), rudder and differential-thrust filters (L2100-L2101)
+TABLE_6_1_MODERATE = {"eta_std_b": 0.072, "xi_std_b": 0.075, "aileron_std_deg": 10.095,
+                      "follower_thrust_std_kN": 34.407}
 
-    Here it does within minutes; with the filter (delta_T <= 10 %) it holds several times longer
-    but, unlike the thesis' 15-minute runs, is eventually lost too (docs/controller-design.md).
+
+def test_moderate_turbulence_filter_keeps_control(recorded):
+    """L2141: at (1, 0) in moderate turbulence the follower without the filter cannot be controlled;
+    with the rudder and differential-thrust filters (delta_T <= 10 %) it stays controllable for the
+    15 minutes of Table 6.1, outside 0.9 b most of the time (L2114), its standard deviations within a
+    factor of two of the table's (zeta, rudder and delta_T are not: docs/controller-design.md).
     """
-    _, without = recorded("hold_moderate_no_cf")
-    _, with_cf = recorded("hold_moderate")
-    assert without["stopped"] and without["sim_s"] < 300.0
-    t_with = with_cf["sim_s"] if with_cf["stopped"] else math.inf
-    assert t_with > 2.0 * without["sim_s"]
+    path_without, without = recorded("hold_moderate_no_cf")
+    path_with, with_cf = recorded("hold_moderate")
+    assert without["stopped"] and summarize(path_without)["aileron_saturated_pct"] > 25.0
+    assert not with_cf["stopped"] and with_cf["ticks"] == 45000
+    rep = summarize(path_with)
+    assert rep["eta_min_b"] > 0.8 and rep["aileron_saturated_pct"] < 5.0
+    for key, thesis in TABLE_6_1_MODERATE.items():
+        assert 0.5 <= rep[key] / thesis <= 2.0, (key, rep[key], thesis)
 
 
 def test_extremum_seeking_nominal(recorded):

@@ -8,7 +8,7 @@ from fflight_ros.models.actuators import Actuator
 from fflight_ros.models.aircraft import Aircraft, Commands
 from fflight_ros.models.dynamics import NO_GUST, NO_WAKE_VECTOR, derivatives
 from fflight_ros.models.engine import Engine, EngineSet
-from fflight_ros.models.separation import effective, separation, time_separation
+from fflight_ros.models.separation import course, effective, separation, time_separation
 from fflight_ros.models.thrust import combine, distribute, thrust_gains
 
 
@@ -87,3 +87,25 @@ def test_separation_signs():
     e = effective(s, 1.0, -2.0, 236.0)
     assert e.eta == pytest.approx(-10.0 / 236.0) and e.zeta == pytest.approx(20.0 / 236.0)
     assert time_separation(10.0, b, 236.0) == pytest.approx(2.530, abs=1e-3)
+
+
+def test_course_is_the_direction_flown_over_the_ground(models, leader):
+    """Eq. 3.14's Psi* (L798): heading plus the sideslip of the velocity states, the ground course.
+
+    Level (phi = 0, theta = alpha) it is exactly Psi + beta; it is the angle of the NED velocity
+    in general; and a lateral gust, which changes the air-relative sideslip only, leaves it alone.
+    """
+    a, b_ = math.radians(4.4), math.radians(1.2)
+    V, psi = 250.0, 0.3
+    u, v, w = V * math.cos(a) * math.cos(b_), V * math.sin(b_), V * math.sin(a) * math.cos(b_)
+    assert course(u, v, w, 0.0, a, psi) == pytest.approx(psi + b_, abs=1e-12)
+    x = np.array(leader.state())
+    x[0:3] = (u, v, w)
+    x[6:9] = (math.radians(7.0), math.radians(2.0), psi)
+    xdot, _ = derivatives(models.plant.c, x, np.array(leader.controls), NO_GUST, NO_WAKE_VECTOR)
+    assert course(*x[0:3], *x[6:9]) == pytest.approx(math.atan2(xdot[10], xdot[9]), abs=1e-12)
+    ac = Aircraft(models.plant, models.airframe, models.engine, leader, 0.02)
+    still, gusty = ac.measure(), ac.measure(np.array([0.0, 2.0, 0.0, 0.0, 0.0, 0.0]))
+    assert gusty.beta_rad != pytest.approx(still.beta_rad, abs=1e-3)
+    assert course(gusty.u_m_s, gusty.v_m_s, gusty.w_m_s, gusty.phi_rad, gusty.theta_rad, gusty.psi_rad) == \
+        course(still.u_m_s, still.v_m_s, still.w_m_s, still.phi_rad, still.theta_rad, still.psi_rad)

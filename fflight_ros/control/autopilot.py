@@ -42,6 +42,8 @@ class FilterSettings:
     rudder_to_thrust_time_constant_s: float = field(metadata=field_range(0.0, None, lo_open=True))
     rudder_gearing_sign: float = field(metadata=field_range(-1.0, 1.0))
     sideslip_limit_deg: float = field(metadata=field_range(0.0, 10.0, lo_open=True))
+    sideslip_limit_eta_b: float = field(metadata=field_range(0.5, 50.0))     # where the limit is set
+    sideslip_limit_zeta_b: float = field(metadata=field_range(-5.0, 5.0))
 
 
 @dataclass(frozen=True)

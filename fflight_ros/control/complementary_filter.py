@@ -11,12 +11,13 @@ command, the clipped part returning to the rudder. Each pair is exactly compleme
 """
 from __future__ import annotations
 
-import math
+
+import numpy as np
 
 from ..models.aircraft import Commands
 from .blocks import LowPass, clamp
 
-__all__ = ["MODES", "rudder_gearing", "thrust_gearing", "ComplementaryFilter"]
+__all__ = ["MODES", "rudder_gearing", "thrust_gearing", "rudder_share_limit", "ComplementaryFilter"]
 
 MODES = ("off", "rudder", "rudder_thrust")
 
@@ -31,6 +32,25 @@ def thrust_gearing(trim_three, trim_four) -> float:
     return trim_four.delta_T / trim_three.delta_r
 
 
+def rudder_share_limit(at_limit, reference, K_dpdr, M_dpdr, K_ar: float, sign: float) -> float:
+    """Rudder share r1 [rad] at which the closed lateral loop settles at the sideslip of ``at_limit``.
+
+    at_limit : TrimResult of the follower (straight and level, delta_T = 0) with beta at the limit;
+    reference : the trim the DPDR law's states are measured from (isolated cruise);
+    K_dpdr (2x4), M_dpdr (2x2) : the DPDR law; K_ar, sign : the rudder gearing.
+    In that steady state the rudder share sits on its limit r1 and the aileron carries the rest
+    (delta_a = d_a - sign K_ar r1, delta_r = d_r + r1); the cross-track loop's bank command phi_c
+    is whatever holds the track. The DPDR law then gives two linear equations in (phi_c, r1).
+    The closed DPDR loop's own sideslip per rudder (gains G0_dpdr) is not that limit: the
+    cross-track loop around it winds the aileron demand up until the wake's roll is carried.
+    """
+    K, M = np.asarray(K_dpdr, dtype=float), np.asarray(M_dpdr, dtype=float)
+    x = np.array([at_limit.beta - reference.beta, 0.0, 0.0, at_limit.phi - reference.phi])
+    A = np.array([[M[0, 0], -sign * abs(K_ar)], [M[1, 0], 1.0]])
+    rhs = np.array([at_limit.delta_a - reference.delta_a + K[0] @ x, at_limit.delta_r - reference.delta_r + K[1] @ x])
+    return abs(float(np.linalg.solve(A, rhs)[1]))
+
+
 class ComplementaryFilter:
     """Actuator command from the raw demand.
 
@@ -39,13 +59,13 @@ class ComplementaryFilter:
     settings : FilterSettings; mode : 'off' | 'rudder' | 'rudder_thrust'
     diff_thrust_limit_fraction : |delta_T| <= this x the thrust command (0.25 manoeuvres, 0.10 turbulence)
     K_ar : rudder gearing [-]; K_rt : thrust gearing [N/rad]
-    sideslip_per_rudder : steady sideslip per added rudder in the closed DPDR loop [rad/rad] (gains G0_dpdr);
-        the rudder share is limited so that it induces at most the sideslip limit (gap G8)
+    rudder_share_max : limit of the rudder share [rad] (`rudder_share_limit`): the steady sideslip
+        stays at the sideslip limit there (gap G8)
     dt : tick [s]
     """
 
     def __init__(self, settings, mode: str, diff_thrust_limit_fraction: float, K_ar: float, K_rt: float,
-                 sideslip_per_rudder: float, dt: float):
+                 rudder_share_max: float, dt: float):
         if mode not in MODES:
             raise ValueError(f"complementary filter mode '{mode}' unknown")
         self.mode = mode
@@ -53,7 +73,7 @@ class ComplementaryFilter:
         self.K_ar = abs(K_ar)
         self.K_rt = K_rt
         self.k_T = diff_thrust_limit_fraction
-        self.r1_max = math.radians(settings.sideslip_limit_deg) / sideslip_per_rudder
+        self.r1_max = rudder_share_max
         self.lp1 = LowPass(settings.aileron_to_rudder_time_constant_s, dt)
         self.lp2 = LowPass(settings.rudder_to_thrust_time_constant_s, dt)
 

@@ -4,15 +4,17 @@ xi through auto-thrust (a P loop on xi makes the airspeed command, L1799), zeta 
 the altitude loops (z -> zeta b, L1844), eta through the cross-track loops and their
 PID (y -> eta b, L1887). The separation commands pass rate limiters outside the loops
 (1 m/s, L1864, L1933). The follower uses its own states and only what the air-to-air
-link carries of the leader: N, E, D, heading, sideslip and vertical rate (the last so
-that the vertical loop's derivative is the relative one, matching z = zeta b).
+link carries of the leader: N, E, D, heading and sideslip (Eq. 3.14's Psi*; or, for a
+'ground' track, the velocity states and attitude its course is computed from) and vertical
+rate (so that the vertical loop's derivative is the relative one, matching z = zeta b).
+y-dot comes from the heading (Eq. 5.32) or the follower's ground course (K15).
 """
 from __future__ import annotations
 
 import math
 
 from ..models.aircraft import Commands
-from ..models.separation import separation
+from ..models.separation import leader_track, separation, state_course
 from .autopilot import AutopilotConfig, initialize_bumpless, thrust_range
 from .blocks import RateLimiter
 from .lateral import LateralAutopilot, LatMeasurement
@@ -29,14 +31,16 @@ class FormationHold:
     gains : dict; config : AutopilotConfig; trim : TrimResult the gains refer to (isolated cruise)
     airframe, engine : parameters; span : b [m]; dt : tick [s]
     initial : SeparationPoint at the start [b] (the rate limiters start there)
+    track : Eq. 3.14's Psi* from the leader's 'air'-data sideslip or its 'ground' course (`leader_track`)
     """
 
-    def __init__(self, gains, config: AutopilotConfig, trim, airframe, engine, span, dt, initial):
+    def __init__(self, gains, config: AutopilotConfig, trim, airframe, engine, span, dt, initial, track="air"):
         act = airframe.actuators
         self.lon = LongitudinalAutopilot(gains, config.limits, trim, act.elevator, thrust_range(engine), dt)
         self.lat = LateralAutopilot(gains, config.limits, trim, act.aileron, act.rudder, dt)
         f = config.formation
         self.course = f.cross_track_rate_from == "course"
+        self.track = track
         self.b = span
         self.K_xi = gains["K_xi"]
         self.trim = trim
@@ -46,10 +50,10 @@ class FormationHold:
 
     def measure(self, own, leader):
         """(separation, longitudinal and lateral measurements) from the follower's and the linked leader's states."""
-        track = leader.psi_rad + leader.beta_rad
+        track = leader_track(leader, self.track)
         sep = separation((leader.north_m, leader.east_m, leader.down_m), track,
                          (own.north_m, own.east_m, own.down_m), self.b)
-        heading = own.psi_rad + (own.beta_rad if self.course else 0.0)
+        heading = state_course(own) if self.course else own.psi_rad
         ml = LongMeasurement(sep.zeta * self.b, own.down_rate_m_s - leader.down_rate_m_s, own.down_accel_m_s2,
                              own.airspeed_m_s, own.alpha_rad, own.q_rad_s, own.elevator_rad)
         mt = LatMeasurement(sep.eta * self.b, own.airspeed_m_s * math.sin(heading - track), own.beta_rad,

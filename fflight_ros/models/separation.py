@@ -1,9 +1,13 @@
 """Relative formation separation, exact and effective (thesis §3.7, Eqs. 3.14-3.15; digest §10).
 
 xi, eta, zeta are the follower's separation from the leader in the leader's
-track frame (heading plus sideslip, Psi* = Psi_j + beta_j), normalised by the
-span b: xi > 0 follower behind, eta > 0 follower to starboard, zeta > 0 follower
+track frame, normalised by the span b: xi > 0 follower behind, eta > 0 follower to starboard, zeta > 0 follower
 below (digest G8: the printed row 2 of Eq. 3.14 has the opposite sign).
+The track angle Psi* = Psi_j + beta_j (L798) is, with the sideslip of the velocity states,
+the leader's course over the ground, along which it lays its wake ('ground'). With the
+air-data sideslip ('air', the thesis read literally) the frame turns with the leader's
+lateral gust angle, counting the gust a second time after Eq. 3.15 (0.05 b of eta at
+xi = 10 in moderate turbulence; docs/model-choices.md D9). Scenarios choose.
 The effective separation shifts the wake with the air: under frozen turbulence the
 wake now at the follower drifted for t* = xi b / V with the local gust.
 """
@@ -12,7 +16,7 @@ from __future__ import annotations
 import math
 from typing import NamedTuple
 
-__all__ = ["Separation", "separation", "effective", "time_separation"]
+__all__ = ["Separation", "course", "state_course", "leader_track", "separation", "effective", "time_separation"]
 
 
 class Separation(NamedTuple):
@@ -23,10 +27,34 @@ class Separation(NamedTuple):
     zeta: float
 
 
+def course(u: float, v: float, w: float, phi: float, theta: float, psi: float) -> float:
+    """Course over the ground chi [rad] from the body velocity states u, v, w [m/s] and the Euler angles [rad].
+
+    The horizontal velocity in the heading-rotated frame is (cos theta u + sin theta (sin phi v +
+    cos phi w), cos phi v - sin phi w); with phi = 0 and theta = alpha (level flight) chi = psi + beta.
+    """
+    sph, cph, sth, cth = math.sin(phi), math.cos(phi), math.sin(theta), math.cos(theta)
+    return psi + math.atan2(cph * v - sph * w, cth * u + sth * (sph * v + cph * w))
+
+
+def state_course(state) -> float:
+    """`course` of an AircraftState-like ``state`` (fields u_m_s, v_m_s, w_m_s, phi_rad, theta_rad, psi_rad)."""
+    return course(state.u_m_s, state.v_m_s, state.w_m_s, state.phi_rad, state.theta_rad, state.psi_rad)
+
+
+def leader_track(state, frame: str) -> float:
+    """Eq. 3.14's Psi* [rad] of the leader's AircraftState-like ``state``.
+
+    frame 'air': heading plus the air-data sideslip (the thesis read literally; in turbulence the
+    frame turns with the leader's lateral gust angle); 'ground': `state_course`.
+    """
+    return state.psi_rad + state.beta_rad if frame == "air" else state_course(state)
+
+
 def separation(leader_ned, leader_track: float, follower_ned, span: float) -> Separation:
     """Eq. 3.14 with the digest's signs.
 
-    leader_ned, follower_ned : (N, E, D) [m]; leader_track : Psi_j + beta_j [rad]; span [m].
+    leader_ned, follower_ned : (N, E, D) [m]; leader_track : Psi* [rad] (`course`); span [m].
     """
     dn = follower_ned[0] - leader_ned[0]
     de = follower_ned[1] - leader_ned[1]

@@ -7,7 +7,7 @@ import time
 import numpy as np
 
 from ..models.aircraft import Aircraft, Commands
-from ..models.separation import effective, separation, time_separation
+from ..models.separation import course, effective, separation, time_separation
 from ..models.turbulence import FrozenField, Turbulence
 
 __all__ = ["bench_physics", "bench_scenario"]
@@ -45,8 +45,7 @@ def bench_physics(models, duration_s: float, turbulence: str = "light", seed: in
         field.push(g_l)
         xl = leader.x
         xf = follower.x
-        Vl, _, beta_l = leader.air(g_l)
-        sep = separation(xl[9:12], xl[8] + beta_l, xf[9:12], b)
+        sep = separation(xl[9:12], course(*xl[0:3], *xl[6:9]), xf[9:12], b)
         g_f = field.delayed(time_separation(sep.xi, b, V))
         Vf = follower.air(g_f)[0]
         eff = effective(sep, g_f[1], g_f[2], Vf)
@@ -54,7 +53,7 @@ def bench_physics(models, duration_s: float, turbulence: str = "light", seed: in
         leader.step(cmd_l, g_l)
         follower.step(cmd_f, g_f, wake)
     wall = time.perf_counter() - t0
-    final = separation(leader.x[9:12], leader.x[8], follower.x[9:12], b)
+    final = separation(leader.x[9:12], course(*leader.x[0:3], *leader.x[6:9]), follower.x[9:12], b)
     return {
         "sim_seconds": n * dt,
         "wall_seconds": wall,

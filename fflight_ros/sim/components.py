@@ -18,6 +18,7 @@ demand into command(k).
 """
 from __future__ import annotations
 
+import dataclasses
 import math
 from dataclasses import dataclass
 from functools import cached_property
@@ -26,13 +27,13 @@ import numpy as np
 
 from ..config import FflightError
 from ..control.autopilot import ConventionalAutopilot, load_autopilot
-from ..control.complementary_filter import ComplementaryFilter, rudder_gearing, thrust_gearing
+from ..control.complementary_filter import ComplementaryFilter, rudder_gearing, rudder_share_limit, thrust_gearing
 from ..control.extremum_seeking import EsStatus, ExtremumSeeker, eta_floor
 from ..control.formation_hold import FormationHold
 from ..control.link_receiver import LOST_STATUSES, LeaderReceiver, LinkDiagnostics, load_link, retreat
 from ..models.aircraft import Aircraft, Commands, State
 from ..models.link import Channel, LinkFrame
-from ..models.separation import Separation, effective, separation, time_separation
+from ..models.separation import Separation, effective, leader_track, separation, time_separation
 from ..models.turbulence import FrozenField, Turbulence
 from .scenario import SeparationPoint
 
@@ -95,6 +96,10 @@ class Setup:
         self.run_ticks = int(round(scenario.duration_s / self.dt))
         # every file a component reads, read now: bad configuration is refused before a run starts
         self.autopilot_config = load_autopilot(models.dir)
+        if scenario.cross_track_rate_from is not None:
+            formation = dataclasses.replace(self.autopilot_config.formation,
+                                            cross_track_rate_from=scenario.cross_track_rate_from)
+            self.autopilot_config = dataclasses.replace(self.autopilot_config, formation=formation)
         self.link_config = load_link(models.dir)
 
     @property
@@ -213,6 +218,7 @@ class FollowerSide:
         self.field = FrozenField(s.dt, 2.0 * s.max_xi * b / V + 5.0)
         self.max_xi = s.max_xi
         self.shift = s.scenario.wake_shift
+        self.track = s.scenario.separation_track
         self._pending = None
 
     def report(self, k: int, leader_gust, leader: State) -> FollowerReport:
@@ -220,7 +226,7 @@ class FollowerSide:
         m, b, t = self.m, self.m.span, k * self.dt
         self.field.push(leader_gust)
         x = self.aircraft.x
-        sep = separation((leader.north_m, leader.east_m, leader.down_m), leader.psi_rad + leader.beta_rad,
+        sep = separation((leader.north_m, leader.east_m, leader.down_m), leader_track(leader, self.track),
                          x[9:12], b)
         _check_bank("follower", x, t)
         if sep.xi <= 1.0 or sep.xi > 2.0 * self.max_xi or abs(sep.eta) > 50.0 or abs(sep.zeta) > 50.0:
@@ -339,7 +345,7 @@ class HoldSide:
 def formation_hold(s: Setup) -> FormationHold:
     """The follower's formation-hold autopilot, started bumpless at its trim."""
     hold = FormationHold(s.gains, s.autopilot_config, s.leader_trim, s.m.airframe, s.m.engine, s.m.span, s.dt,
-                         s.scenario.initial)
+                         s.scenario.initial, s.scenario.separation_track)
     s_l, s_f = s.initial_reports
     hold.initialize(s_f, s_l, s.follower_trim)
     return hold
@@ -347,8 +353,11 @@ def formation_hold(s: Setup) -> FormationHold:
 
 def complementary_filter(s: Setup) -> ComplementaryFilter:
     """The follower's complementary filter with the scenario's stages and differential-thrust limit."""
-    m, cf = s.m, s.scenario.complementary_filter
-    return ComplementaryFilter(s.autopilot_config.complementary_filter, cf.mode, cf.diff_thrust_limit_fraction,
-                               rudder_gearing(m.airframe.aerodynamics),
-                               thrust_gearing(m.isolated_trim("3"), m.isolated_trim("4")),
-                               abs(s.gains["G0_dpdr"][1][1]), s.dt)
+    m, cf, settings = s.m, s.scenario.complementary_filter, s.autopilot_config.complementary_filter
+    K_ar = rudder_gearing(m.airframe.aerodynamics)
+    at_limit = m.follower_trim(settings.sideslip_limit_eta_b, settings.sideslip_limit_zeta_b,
+                               fixed={"beta_deg": settings.sideslip_limit_deg, "delta_T_kN": 0.0})
+    r1_max = rudder_share_limit(at_limit, s.leader_trim, s.gains["K_dpdr"], s.gains["M_dpdr"], K_ar,
+                                settings.rudder_gearing_sign)
+    return ComplementaryFilter(settings, cf.mode, cf.diff_thrust_limit_fraction, K_ar,
+                               thrust_gearing(m.isolated_trim("3"), m.isolated_trim("4")), r1_max, s.dt)
