@@ -316,8 +316,8 @@ def _design_dpdr(lin, spec):
     C = np.array([[0, 0, 0, 1.0], [1.0, 0, 0, 0]])  # (phi, beta)
     G0 = -C @ np.linalg.solve(Acl, B)
     M = np.linalg.solve(G0, np.array([[1.0, spec.roll_per_sideslip], [0.0, 1.0]]))
-    # G0: steady (phi, beta) per unit aileron / rudder added after the DPDR law (the
-    # complementary filter's inputs); its beta-per-rudder entry sets the filter's rudder limit
+    # G0: steady (phi, beta) per unit aileron / rudder added after the DPDR law, the cross-track
+    # loop open (the filter's rudder limit needs it closed: complementary_filter.rudder_share_limit)
     g = {"K_dpdr": K.tolist(), "M_dpdr": M.tolist(), "G0_dpdr": G0.tolist()}
     poles = list(np.linalg.eigvals(Acl))
     zeta = min(-p.real / abs(p) for p in poles)   # least-damped closed-loop lateral pole
