@@ -11,7 +11,6 @@ command, the clipped part returning to the rudder. Each pair is exactly compleme
 """
 from __future__ import annotations
 
-
 import numpy as np
 
 from ..models.aircraft import Commands

@@ -1,8 +1,8 @@
 """Relative formation separation, exact and effective (thesis §3.7, Eqs. 3.14-3.15; digest §10).
 
-xi, eta, zeta are the follower's separation from the leader in the leader's
-track frame, normalised by the span b: xi > 0 follower behind, eta > 0 follower to starboard, zeta > 0 follower
-below (digest G8: the printed row 2 of Eq. 3.14 has the opposite sign).
+xi, eta, zeta are the follower's separation from the leader in the leader's track frame,
+normalised by the span b: xi > 0 follower behind, eta > 0 follower to starboard, zeta > 0
+follower below (digest G8: the printed row 2 of Eq. 3.14 has the opposite sign).
 The track angle Psi* = Psi_j + beta_j (L798) is, with the sideslip of the velocity states,
 the leader's course over the ground, along which it lays its wake ('ground'). With the
 air-data sideslip ('air', the thesis read literally) the frame turns with the leader's
@@ -54,7 +54,7 @@ def leader_track(state, frame: str) -> float:
 def separation(leader_ned, leader_track: float, follower_ned, span: float) -> Separation:
     """Eq. 3.14 with the digest's signs.
 
-    leader_ned, follower_ned : (N, E, D) [m]; leader_track : Psi* [rad] (`course`); span [m].
+    leader_ned, follower_ned : (N, E, D) [m]; leader_track : Psi* [rad] (`leader_track`); span [m].
     """
     dn = follower_ned[0] - leader_ned[0]
     de = follower_ned[1] - leader_ned[1]
