@@ -8,7 +8,7 @@ from fflight_ros.models.actuators import Actuator
 from fflight_ros.models.aircraft import Aircraft, Commands
 from fflight_ros.models.dynamics import NO_GUST, NO_WAKE_VECTOR, derivatives
 from fflight_ros.models.engine import Engine, EngineSet
-from fflight_ros.models.separation import course, effective, separation, time_separation
+from fflight_ros.models.separation import course, effective, ned_velocity, separation, time_separation
 from fflight_ros.models.thrust import combine, distribute, thrust_gains
 
 
@@ -89,11 +89,12 @@ def test_separation_signs():
     assert time_separation(10.0, b, 236.0) == pytest.approx(2.530, abs=1e-3)
 
 
-def test_course_is_the_direction_flown_over_the_ground(models, leader):
+def test_course_and_velocity_over_the_ground(models, leader):
     """Eq. 3.14's Psi* (L798): heading plus the sideslip of the velocity states, the ground course.
 
     Level (phi = 0, theta = alpha) it is exactly Psi + beta; it is the angle of the NED velocity
-    in general; and a lateral gust, which changes the air-relative sideslip only, leaves it alone.
+    in general, and `ned_velocity` is the dynamics' position derivative; and a lateral gust, which
+    changes the air-relative sideslip only, leaves it alone.
     """
     a, b_ = math.radians(4.4), math.radians(1.2)
     V, psi = 250.0, 0.3
@@ -104,6 +105,7 @@ def test_course_is_the_direction_flown_over_the_ground(models, leader):
     x[6:9] = (math.radians(7.0), math.radians(2.0), psi)
     xdot, _ = derivatives(models.plant.c, x, np.array(leader.controls), NO_GUST, NO_WAKE_VECTOR)
     assert course(*x[0:3], *x[6:9]) == pytest.approx(math.atan2(xdot[10], xdot[9]), abs=1e-12)
+    assert ned_velocity(*x[0:3], *x[6:9]) == pytest.approx(tuple(xdot[9:12]), abs=1e-9)
     ac = Aircraft(models.plant, models.airframe, models.engine, leader, 0.02)
     still, gusty = ac.measure(), ac.measure(np.array([0.0, 2.0, 0.0, 0.0, 0.0, 0.0]))
     assert gusty.beta_rad != pytest.approx(still.beta_rad, abs=1e-3)

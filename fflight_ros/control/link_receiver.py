@@ -21,6 +21,7 @@ from typing import NamedTuple
 
 from ..config import ConfigError, field_range, load
 from ..models.aircraft import State
+from ..models.separation import state_ned_velocity
 
 __all__ = ["ReceiverParams", "RetreatParams", "LinkConfig", "load_link", "LinkDiagnostics", "LeaderReceiver",
            "retreat", "LOST_STATUSES"]
@@ -89,13 +90,6 @@ class LinkDiagnostics(NamedTuple):
     last_rejection: str
 
 
-def _ned_velocity(s: State) -> tuple[float, float, float]:
-    """Inertial velocity in NED [m/s] from the body velocities and Euler angles (3-2-1)."""
-    from scipy.spatial.transform import Rotation
-    v = Rotation.from_euler("ZYX", (s.psi_rad, s.theta_rad, s.phi_rad)).apply((s.u_m_s, s.v_m_s, s.w_m_s))
-    return float(v[0]), float(v[1]), float(v[2])
-
-
 class LeaderReceiver:
     """``step(k, frame) -> (leader estimate at tick k, LinkDiagnostics)`` once per tick.
 
@@ -109,7 +103,7 @@ class LeaderReceiver:
         self.p, self.dt = params, dt
         self.last, self.last_tick = initial, 0
         self._linked = False        # a state of the link accepted yet (else ``last`` is the briefing's)
-        self.velocity = _ned_velocity(initial)
+        self.velocity = state_ned_velocity(initial)
         self._limits = [(State._fields.index(n), lo, hi) for n, (lo, hi) in params.limits.items()]
         self._recover_ticks = int(round(params.recovered_after_s / dt))
         self._good_ticks = 0

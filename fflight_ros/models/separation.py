@@ -16,7 +16,8 @@ from __future__ import annotations
 import math
 from typing import NamedTuple
 
-__all__ = ["Separation", "course", "state_course", "leader_track", "separation", "effective", "time_separation"]
+__all__ = ["Separation", "ned_velocity", "state_ned_velocity", "course", "state_course", "leader_track", "separation",
+           "effective", "time_separation"]
 
 
 class Separation(NamedTuple):
@@ -27,14 +28,32 @@ class Separation(NamedTuple):
     zeta: float
 
 
+def _heading_frame(u, v, w, phi, theta):
+    """The velocity (along the heading, across it, down) [m/s]: the body velocities rotated by phi, then theta."""
+    sph, cph, sth, cth = math.sin(phi), math.cos(phi), math.sin(theta), math.cos(theta)
+    return cth * u + sth * (sph * v + cph * w), cph * v - sph * w, -sth * u + cth * (sph * v + cph * w)
+
+
+def ned_velocity(u: float, v: float, w: float, phi: float, theta: float, psi: float) -> tuple[float, float, float]:
+    """Velocity over the ground (N, E, D) [m/s] from the body velocity states u, v, w [m/s] and the
+    Euler angles [rad] (3-2-1 body-to-NED rotation)."""
+    along, across, down = _heading_frame(u, v, w, phi, theta)
+    sps, cps = math.sin(psi), math.cos(psi)
+    return cps * along - sps * across, sps * along + cps * across, down
+
+
+def state_ned_velocity(state) -> tuple[float, float, float]:
+    """`ned_velocity` of an AircraftState-like ``state`` (fields u_m_s, v_m_s, w_m_s, phi_rad, theta_rad, psi_rad)."""
+    return ned_velocity(state.u_m_s, state.v_m_s, state.w_m_s, state.phi_rad, state.theta_rad, state.psi_rad)
+
+
 def course(u: float, v: float, w: float, phi: float, theta: float, psi: float) -> float:
     """Course over the ground chi [rad] from the body velocity states u, v, w [m/s] and the Euler angles [rad].
 
-    The horizontal velocity in the heading-rotated frame is (cos theta u + sin theta (sin phi v +
-    cos phi w), cos phi v - sin phi w); with phi = 0 and theta = alpha (level flight) chi = psi + beta.
+    With phi = 0 and theta = alpha (level flight) chi = psi + beta.
     """
-    sph, cph, sth, cth = math.sin(phi), math.cos(phi), math.sin(theta), math.cos(theta)
-    return psi + math.atan2(cph * v - sph * w, cth * u + sth * (sph * v + cph * w))
+    along, across, _ = _heading_frame(u, v, w, phi, theta)
+    return psi + math.atan2(across, along)
 
 
 def state_course(state) -> float:
