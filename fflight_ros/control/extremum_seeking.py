@@ -109,7 +109,7 @@ class EsStatus(NamedTuple):
     mode: str
     phase_eta_rad: float
     phase_zeta_rad: float
-    gradient_eta: float
+    gradient_eta: float         # (A_eta / 2) d(delta theta_w)/d(eta) [deg], A the dither amplitude in force
     gradient_zeta: float
     eta_hat_b: float
     zeta_hat_b: float
@@ -171,7 +171,7 @@ class ExtremumSeeker:
         self._pitch_sum = 0.0
         self._hold = 0          # ticks a pitch condition has held
         self._sync: list = []
-        self._track = np.zeros((self.n_period, 2))   # last period's (eta, zeta), a ring
+        self._track = np.zeros((2, self.n_period))   # last period's (eta, zeta), a ring (rows: fast reductions)
         self._n_track = 0
         self._pinned = 0
         self._pin_zeta = 0.0
@@ -273,13 +273,12 @@ class ExtremumSeeker:
         J = math.degrees(theta - theta_z)
         mean = math.degrees(self._mean_pitch(theta))
         green = z.no_fly_eta_b < sep.eta < z.green_eta_max_b and abs(sep.zeta) < z.green_zeta_max_b
-        self._track[self._n_track % self.n_period] = (sep.eta, sep.zeta)
+        self._track[:, self._n_track % self.n_period] = (sep.eta, sep.zeta)
         self._n_track += 1
         if self.mode == "approach":
             # engage in the green zone once the approach has settled (moved < 0.01 b over a period),
             # so the phase synchronisation sees the dither and not the approach transient
-            settled = self._n_track >= self.n_period and bool(np.all(np.ptp(self._track, axis=0) < SETTLED_B))
-            if green and settled:
+            if green and self._n_track >= self.n_period and bool(np.all(np.ptp(self._track, axis=1) < SETTLED_B)):
                 self.eta_hat = min(max(sep.eta, z.no_fly_eta_b), z.green_eta_max_b)
                 self.zeta_hat = min(max(sep.zeta, -z.green_zeta_max_b), z.green_zeta_max_b)
                 self.k_act = self._k

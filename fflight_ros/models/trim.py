@@ -13,7 +13,6 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
-from scipy.optimize import least_squares
 
 from ..config import FflightError
 from .aerodynamics import stability_coefficients
@@ -153,6 +152,7 @@ def trim(plant: Plant, fixed: dict, airspeed: float, wake=NO_WAKE, engine=None,
         values.update(zip(free, (z * scale).tolist()))
         return _residual(plant, airspeed, values, wake)
 
+    from scipy.optimize import least_squares  # here, not at the top: nodes that never trim start faster
     sol = least_squares(fun, np.array([values[n] for n in free]) / scale, xtol=1e-15, ftol=1e-15,
                         gtol=1e-15, max_nfev=2000, method="lm")
     values.update(zip(free, (sol.x * scale).tolist()))
