@@ -6,8 +6,8 @@ string mode                 # disengaged | approach | phase_sync | coarse | fine
                             # link_lost (stopped and retreating while the air-to-air link is lost)
 float64 phase_eta_rad       # learned plant lag of each axis at the dither frequency
 float64 phase_zeta_rad
-float64 gradient_eta        # demodulated, low-passed objective gradient [deg] (proportional to d(dtheta)/d(eta))
-float64 gradient_zeta
+float64 gradient_eta        # demodulated objective gradient times half the dither amplitude in force:
+float64 gradient_zeta       # (A_eta / 2) d(delta theta_w)/d(eta) [deg], likewise for zeta
 float64 eta_hat_b           # estimated optimum [b]
 float64 zeta_hat_b
 float64 objective_deg       # delta theta_w = Theta - Theta_z
