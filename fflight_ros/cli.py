@@ -221,9 +221,11 @@ def cmd_run(args) -> int:
         raise FflightError("`fflight run` runs in-process only (say --in-process); the distributed run is "
                            "`fflight launch`")
     from .sim.components import Setup
+    from .sim.topics import check_definitions
     m = _models(args)
     scen = _scenario(args, m)
     Setup(m, scen)                  # bad separations, gains or link parameters: refused before the file exists
+    check_definitions()             # ... and unreadable message definitions
     path = _bag_path(args, scen.name)
     rec = McapRecorder(path)
     try:
@@ -237,12 +239,14 @@ def cmd_launch(args) -> int:
     """`fflight launch SCENARIO`: every node its own process (or --composed), recorded, then the report."""
     from .nodes.launch import Launch, check_nodes
     from .sim.components import Setup
+    from .sim.topics import check_definitions
     nodes = check_nodes(args.nodes.split(",")) if args.nodes is not None else None
     if nodes is not None and args.composed:
         raise FflightError("--nodes and --composed exclude each other")
     m = _models(args)
     scen = _scenario(args, m)
     s = Setup(m, scen)              # bad separations, missing gains: refused before anything starts
+    check_definitions()
     path = _bag_path(args, scen.name).resolve()
     if not path.parent.is_dir():
         raise FflightError(f"{path.parent}: no such folder for the recording")

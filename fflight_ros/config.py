@@ -61,6 +61,8 @@ def config_dir() -> Path:
     """
     env = os.environ.get("FFLIGHT_CONFIG_DIR")
     if env:
+        if not Path(env).is_dir():
+            raise ConfigError(f"FFLIGHT_CONFIG_DIR={env}: not a folder")
         return Path(env)
     checkout = Path(__file__).resolve().parent.parent / "config"
     if checkout.is_dir():

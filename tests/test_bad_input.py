@@ -1,7 +1,10 @@
 """Bad input, table-driven: each case gives one line on stderr naming the problem, exit status 2, no
 traceback, and writes nothing (no recording, no plot, no half-written file)."""
 import json
+import os
 import shutil
+import subprocess
+import sys
 from pathlib import Path
 
 import pytest
@@ -124,3 +127,29 @@ def test_a_recording_of_any_name_is_reported(recording, capsys, tmp_path):
     copy.write_bytes((recording / "good.mcap").read_bytes())
     assert main(["report", str(copy), "--json"]) == 0
     assert json.loads(capsys.readouterr().out)["duration_s"] > 0.0
+
+
+ENV_CASES = [
+    ("config dir a file", {"FFLIGHT_CONFIG_DIR": str(ROOT / "README.md")}, ["run"], "FFLIGHT_CONFIG_DIR="),
+    ("message dir a file", {"FFLIGHT_MSG_DIR": str(ROOT / "README.md")}, ["run"], "FFLIGHT_MSG_DIR="),
+    ("message dir empty", {"FFLIGHT_MSG_DIR": "{dir}"}, ["run"], "no message definition"),
+    ("message dir empty, launch", {"FFLIGHT_MSG_DIR": "{dir}"}, ["launch"], "no message definition"),
+]
+
+
+@pytest.mark.parametrize("case, env, command, words", ENV_CASES, ids=[c[0] for c in ENV_CASES])
+def test_bad_environment(tmp_path, case, env, command, words):
+    """The folders the environment names are checked before a run writes anything (a fresh process: the
+    message definitions are cached once read)."""
+    empty = tmp_path / "empty"
+    empty.mkdir()
+    exe = Path(sys.executable).parent / "fflight"
+    bag = tmp_path / "run.mcap"
+    environ = {**os.environ, **{k: v.format(dir=empty) for k, v in env.items()}}
+    argv = [str(exe), *command, "hold_light", "--duration", "1", "--bag", str(bag), "--quiet"]
+    if command == ["run"]:
+        argv.append("--in-process")
+    res = subprocess.run(argv, capture_output=True, text=True, env=environ, timeout=120)
+    assert res.returncode == 2, res.stderr
+    assert res.stderr.count("\n") == 1 and words in res.stderr and "Traceback" not in res.stderr, res.stderr
+    assert not bag.exists()

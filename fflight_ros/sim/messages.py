@@ -36,6 +36,8 @@ def msg_dir() -> Path:
     """Folder of the .msg files: msg_defs/msg in a checkout, else share/fflight_msgs/msg of the prefix."""
     env = os.environ.get("FFLIGHT_MSG_DIR")
     if env:
+        if not Path(env).is_dir():
+            raise FflightError(f"FFLIGHT_MSG_DIR={env}: not a folder")
         return Path(env)
     checkout = Path(__file__).resolve().parents[2] / "msg_defs" / "msg"
     if checkout.is_dir():
@@ -54,6 +56,8 @@ def definition(name: str) -> str:
         return path.read_text()
     except FileNotFoundError:
         raise FflightError(f"no message definition {path}") from None
+    except OSError as exc:
+        raise FflightError(f"{path}: cannot read ({exc.strerror})") from None
 
 
 def _fields(text: str):

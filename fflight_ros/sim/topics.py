@@ -16,7 +16,7 @@ from ..models.aircraft import Commands, State
 from ..models.link import LinkFrame
 from ..models.separation import Separation
 from ..models.wake import increments
-from .messages import message_type
+from .messages import message_type, schema
 from .scenario import SeparationPoint
 
 __all__ = ["TOPICS", "FRAMES", "CLOCK_TOPIC", "EVENTS_TOPIC", "RECORDED_PROGRESS_TOPIC", "CLOCK_TYPE", "EVENT_TYPE",
@@ -71,6 +71,14 @@ def topic_type(topic: str) -> str:
     if topic in (EVENTS_TOPIC, RECORDED_PROGRESS_TOPIC):
         return EVENT_TYPE
     return TOPICS[topic]
+
+
+def check_definitions() -> None:
+    """Read every topic's message definition now, so a missing or unreadable msg_defs/ is refused
+    before a run writes anything (FflightError naming the file)."""
+    for topic in (CLOCK_TOPIC, *TOPICS):
+        schema(topic_type(topic))
+    schema(EVENT_TYPE)
 
 
 def stamp_ns(k: int, dt_ns: int) -> int:
