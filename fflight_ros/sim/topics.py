@@ -20,8 +20,8 @@ from .messages import message_type, schema
 from .scenario import SeparationPoint
 
 __all__ = ["TOPICS", "FRAMES", "CLOCK_TOPIC", "EVENTS_TOPIC", "RECORDED_PROGRESS_TOPIC", "CLOCK_TYPE", "EVENT_TYPE",
-           "topic_type", "check_definitions", "stamp", "stamp_ns", "header_ns", "encode", "decode", "encode_clock", "encode_event",
-           "decode_event", "tick_messages"]
+           "topic_type", "check_definitions", "stamp", "stamp_ns", "header_ns", "encode", "decode", "encode_clock",
+           "encode_event", "decode_event", "tick_messages"]
 
 #: every data topic and its fflight_msgs type, in the order a tick produces them
 TOPICS = {
