@@ -8,7 +8,8 @@ from fflight_ros.models.actuators import Actuator
 from fflight_ros.models.aircraft import Aircraft, Commands
 from fflight_ros.models.dynamics import NO_GUST, NO_WAKE_VECTOR, derivatives
 from fflight_ros.models.engine import Engine, EngineSet
-from fflight_ros.models.separation import course, effective, ned_velocity, separation, time_separation
+from fflight_ros.models.separation import (course, effective, ned_velocity, separation, state_course,
+                                          time_separation)
 from fflight_ros.models.thrust import combine, distribute, thrust_gains
 
 
@@ -109,5 +110,4 @@ def test_course_and_velocity_over_the_ground(models, leader):
     ac = Aircraft(models.plant, models.airframe, models.engine, leader, 0.02)
     still, gusty = ac.measure(), ac.measure(np.array([0.0, 2.0, 0.0, 0.0, 0.0, 0.0]))
     assert gusty.beta_rad != pytest.approx(still.beta_rad, abs=1e-3)
-    assert course(gusty.u_m_s, gusty.v_m_s, gusty.w_m_s, gusty.phi_rad, gusty.theta_rad, gusty.psi_rad) == \
-        course(still.u_m_s, still.v_m_s, still.w_m_s, still.phi_rad, still.theta_rad, still.psi_rad)
+    assert state_course(gusty) == state_course(still)
