@@ -8,7 +8,7 @@
 #   auto-thrust            t_s    94.0 s  OS   1.0 %  zeta  0.82  ok   spec: t_s 90 s, OS < 1 %  poles: -0.758+0.155j, -0.758-0.155j, -0.281+0.000j, -0.032+0.022j
 #   altitude P             t_s    30.0 s  OS   3.1 %  zeta  1.00  ok   spec: t_s 30 s, OS < 5 %  poles: -0.791+0.206j, -0.791-0.206j, -0.127+0.052j, -0.127-0.052j
 #   altitude PID           t_s    30.0 s  OS   0.1 %  zeta  0.92  ok   spec: t_s 30 s, OS < 5 %  poles: -1.076+0.000j, -0.288+0.305j, -0.288-0.305j, -0.140+0.000j
-#   DPDR (LQR)             t_s     3.5 s  OS   0.0 %  zeta  0.84  ok   spec: Q 1/1 deg^2, R 1/10 deg^2; roll step t_s about 4 s, no overshoot (L1584)  poles: -4.525+0.000j, -1.532+1.000j, -1.532-1.000j, -1.017+0.000j
+#   DPDR (LQR)             t_s     3.5 s  OS   0.0 %  zeta  0.84  ok   spec: Q 1/1 deg^2, R 1/10 deg^2; roll step t_s about 4 s, no overshoot; Dutch roll -Re p 1.53 1/s (about 1.4, L1584)  poles: -4.525+0.000j, -1.532+1.000j, -1.532-1.000j, -1.017+0.000j
 #   cross-track velocity   t_s    10.0 s  OS   0.0 %  zeta  0.94  ok   spec: t_s 10 s, OS < 0.5 %  poles: -4.522+0.000j, -1.612+0.938j, -1.612-0.938j, -0.430+0.159j
 #   cross-track P          t_s    30.0 s  OS   0.0 %  zeta  0.97  ok   spec: t_s 30 s, OS < 0.5 %  poles: -4.522+0.000j, -1.610+0.941j, -1.610-0.941j, -0.543+0.000j
 #   cross-track PID        t_s    30.0 s  OS   1.1 %  zeta  0.89  ok   spec: t_s 30 s, OS < 5 %  poles: -4.522+0.000j, -1.619+0.937j, -1.619-0.937j, -0.485+0.000j

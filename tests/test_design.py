@@ -59,6 +59,15 @@ def test_dpdr_steps(models, designed):
     assert ts <= 6.6
 
 
+def test_dutch_roll_decay_rate(designed):
+    """L1584: the DPDR law takes the Dutch roll's "damping" to 1.4, read as the pair's decay rate -Re(p)
+    on Fig. 5.23a's pole map (docs/controller-design.md K16), +/- 10 % as the settling times it sets."""
+    poles = designed[1]["DPDR (LQR)"].poles
+    pair = max((p for p in poles if p.imag > 1e-9), key=lambda p: p.imag)
+    assert abs(-pair.real - 1.4) <= 0.14, poles
+    assert designed[1]["DPDR (LQR)"].ok
+
+
 def test_xi_hold_within_overshoot(designed):
     r = designed[1]["xi-hold"]
     assert r.overshoot_pct <= 5.0 and all(p.real < 0 for p in r.poles)  # L1818: OS < 5 %

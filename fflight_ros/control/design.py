@@ -49,6 +49,7 @@ class _DPDRSpec:
     max_state_deg: float = field(metadata=field_range(0.0, None, lo_open=True))
     max_input_deg: float = field(metadata=field_range(0.0, None, lo_open=True))
     roll_per_sideslip: float = field(metadata=field_range(-30.0, 30.0))
+    dutch_roll_decay_rate_1_s: float = field(metadata=field_range(0.0, None, lo_open=True))
 
 
 @dataclass(frozen=True)
@@ -321,11 +322,20 @@ def _design_dpdr(lin, spec):
     g = {"K_dpdr": K.tolist(), "M_dpdr": M.tolist(), "G0_dpdr": G0.tolist()}
     poles = list(np.linalg.eigvals(Acl))
     zeta = min(-p.real / abs(p) for p in poles)   # least-damped closed-loop lateral pole
+    # L1584's "damping from 0.015 to 1.4", read off the pole map of Fig. 5.23a: the Dutch-roll pair's
+    # decay rate -Re(p) [1/s] (a damping ratio cannot exceed 1 for an oscillatory pair; docs K16).
+    # The Dutch roll is the complex pair of largest frequency, as in linearize.identify_modes.
+    pairs = [p for p in poles if p.imag > 1e-9]
+    if not pairs:
+        raise FflightError("DPDR design: the closed loop has no oscillatory (Dutch-roll) pair")
+    decay = -max(pairs, key=lambda p: p.imag).real
     sys = lateral_loop(lin, g, "dpdr")
     ts_roll, os_roll = _info(sys[0, 0], _T_FAST)
+    target = spec.dutch_roll_decay_rate_1_s
     return g, LoopReport("DPDR (LQR)", f"Q 1/{spec.max_state_deg:g} deg^2, R 1/{spec.max_input_deg:g} deg^2; "
-                         "roll step t_s about 4 s, no overshoot (L1584)", poles, zeta, ts_roll, os_roll,
-                         ts_roll <= 4.4 and os_roll <= 0.5)
+                         f"roll step t_s about 4 s, no overshoot; Dutch roll -Re p {decay:.2f} 1/s "
+                         f"(about {target:g}, L1584)", poles, zeta, ts_roll, os_roll,
+                         ts_roll <= 4.4 and os_roll <= 0.5 and abs(decay - target) <= 0.1 * target)
 
 
 def _design_cross_track(lin, g, spec):
