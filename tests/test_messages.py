@@ -2,6 +2,7 @@
 and our struct codec writes the same bytes (nested fflight_msgs types included)."""
 from pathlib import Path
 
+import numpy as np
 import pytest
 from mcap_ros2._dynamic import generate_dynamic, serialize_dynamic
 
@@ -63,6 +64,36 @@ def test_fast_codec_matches_mcap_ros2(path):
         # ours is padded to a multiple of 4 bytes, as DDS sends a payload; mcap_ros2 does not pad
         assert ours[:len(theirs)] == theirs and len(ours) % 4 == 0 and set(ours[len(theirs):]) <= {0}
         assert mt.unpack(ours) == mt.unpack(theirs) == (7, 20000000, frame, values)
+
+
+@pytest.mark.parametrize("path", MSGS, ids=lambda p: p.stem)
+def test_columns_equal_unpacking_each(path):
+    """unpack_columns (how a report reads a topic) gives what unpack gives message by message, over
+    mixed layouts: string lengths 0-8 (several sharing one message size), NaNs, payloads padded to
+    4 bytes (ours) and not (mcap_ros2's)."""
+    mt = message_type(path.stem)
+    name = mt.full_name
+    encode = serialize_dynamic(name, schema_text(path.stem))[name]
+    datas = []
+    for j in range(60):
+        values = [_sample(t, i + j, "x" * ((i + j // 3) % 9)) for i, (t, _) in enumerate(mt.fields)]
+        if j % 7 == 0:
+            values = [float("nan") if t == "float64" else v for (t, _), v in zip(mt.fields, values)]
+        if j % 4 == 3:
+            msg = {"header": {"stamp": {"sec": j, "nanosec": 0}, "frame_id": "ned"}}
+            msg.update(_nested(mt.field_names, values))
+            datas.append(encode(msg))
+        else:
+            datas.append(mt.pack(j, 0, "ned", values))
+    columns = mt.unpack_columns(datas)
+    each = [mt.unpack(d)[3] for d in datas]
+    for k, (ftype, field) in enumerate(mt.fields):
+        expected = [v[k] for v in each]
+        if ftype == "string":
+            assert list(columns[field]) == expected, field
+        else:
+            np.testing.assert_array_equal(columns[field], np.array(expected, dtype=float), err_msg=field)
+    assert mt.unpack_columns([b"\x01\x00" + datas[0][2:]]) is None          # big-endian CDR: not read
 
 
 def test_nested_type_is_expanded_in_place():

@@ -192,11 +192,16 @@ class MessageType:
     def _layout(self, lengths) -> struct.Struct:
         """One struct.Struct per combination of string lengths: alignment depends on them."""
         st = self._layouts.get(lengths)
-        if st is not None:
-            return st
+        if st is None:
+            st = self._layouts[lengths] = self._build_layout(lengths)
+        return st[0]
+
+    def _build_layout(self, lengths) -> tuple[struct.Struct, tuple]:
+        """(Struct, byte offset of every field in the message) for these string lengths."""
         # alignment counts from the first byte after the 4-byte encapsulation header
         fmt = ["<2s2x", "iII", f"{lengths[0] + 1}s"]  # encapsulation: CDR little endian, options 0
         off = 12 + lengths[0] + 1
+        offsets = []
         k = 1
         for ftype, _ in self.fields:
             if ftype == "string":
@@ -204,21 +209,18 @@ class MessageType:
                 k += 1
                 pad = (-off) % 4
                 fmt.append(f"{pad}xI{n}s")
+                offsets.append(4 + off + pad)
                 off += pad + 4 + n
             else:
                 code, size = _SCALARS[ftype]
                 pad = (-off) % size
                 fmt.append(f"{pad}x{code}")
+                offsets.append(4 + off + pad)
                 off += pad + size
-        st = struct.Struct("".join(fmt))
-        self._layouts[lengths] = st
-        return st
+        return struct.Struct("".join(fmt)), tuple(offsets)
 
-    def unpack(self, data: bytes):
-        """(sec, nanosec, frame_id, values) from CDR bytes written by :meth:`pack` (or rclpy)."""
-        if len(data) < 16 or data[:2] != _CDR_LE:
-            raise FflightError(f"{self.name}: not a little-endian CDR message")
-        # string lengths decide the layout: walk to each string's length word, then unpack at once
+    def _lengths(self, data) -> tuple:
+        """The string lengths of one message (frame id first): what its layout depends on."""
         lengths = [struct.unpack_from("<I", data, 12)[0] - 1]
         off = 12 + lengths[0] + 1
         for run in self._runs:
@@ -226,8 +228,76 @@ class MessageType:
             n = struct.unpack_from("<I", data, 4 + off)[0]
             lengths.append(n - 1)
             off += 4 + n
+        return tuple(lengths)
+
+    def unpack_columns(self, datas) -> dict | None:
+        """{field: ndarray} of many messages at once (numbers as float64, strings as objects), as
+        :meth:`unpack` of each would give; None if they are not all little-endian CDR.
+
+        The messages of one layout (one size and one set of string lengths) are read by one
+        structured view; one topic's messages have a few (a 1500 s run's state topic: 75 000
+        messages, one layout).
+        """
+        import numpy as np
+        if not datas:
+            return None
+        sizes = np.fromiter(map(len, datas), dtype=np.int64, count=len(datas))
+        columns = {}
+        for size in np.unique(sizes):
+            pending = np.flatnonzero(sizes == size)
+            while len(pending):        # one layout a pass: the first pending message's
+                first = datas[pending[0]]
+                if size < 16 or first[:2] != _CDR_LE:
+                    return None
+                lengths = self._lengths(first)
+                rows = np.frombuffer(b"".join(datas[i] for i in pending), self._view(lengths, int(size)))
+                same = (rows["encapsulation"] == 0x0100) & (rows["frame_length"] == lengths[0] + 1)
+                for j, i in enumerate(self._string_idx):
+                    same &= rows[f"{self.fields[i][1]}.length"] == lengths[1 + j] + 1
+                self._fill(columns, rows[same], pending[same], len(datas))
+                pending = pending[~same]
+        return columns
+
+    def _view(self, lengths, size: int):
+        """numpy dtype reading every field of a ``size``-byte message with these string lengths."""
+        import numpy as np
+        self._layout(lengths)
+        _, offsets = self._layouts[lengths]
+        names, formats, where = ["encapsulation", "frame_length"], ["<u2", "<u4"], [0, 12]
+        strings = iter(lengths[1:])
+        for (ftype, name), off in zip(self.fields, offsets):
+            if ftype == "string":
+                n = next(strings)
+                names += [f"{name}.length"] + ([name] if n else [])
+                formats += ["<u4"] + ([f"S{n}"] if n else [])
+                where += [off] + ([off + 4] if n else [])
+            else:
+                names.append(name)
+                formats.append("<" + _SCALARS[ftype][0].replace("?", "b1"))
+                where.append(off)
+        return np.dtype({"names": names, "formats": formats, "offsets": where, "itemsize": size})
+
+    def _fill(self, columns: dict, rows, idx, n: int) -> None:
+        """Put the structured ``rows`` (messages ``idx`` of ``n``) into ``columns``."""
+        import numpy as np
+        for ftype, name in self.fields:
+            if ftype != "string":
+                columns.setdefault(name, np.empty(n))[idx] = rows[name]
+                continue
+            col = columns.setdefault(name, np.empty(n, dtype=object))
+            if name in rows.dtype.names:
+                values, which = np.unique(rows[name], return_inverse=True)
+                col[idx] = np.array([v.decode() for v in values], dtype=object)[which]
+            else:
+                col[idx] = ""
+
+    def unpack(self, data: bytes):
+        """(sec, nanosec, frame_id, values) from CDR bytes written by :meth:`pack` (or rclpy)."""
+        if len(data) < 16 or data[:2] != _CDR_LE:
+            raise FflightError(f"{self.name}: not a little-endian CDR message")
+        # string lengths decide the layout: walk to each string's length word, then unpack at once;
         # unpack_from: DDS may pad a payload to a multiple of 4 bytes
-        items = self._layout(tuple(lengths)).unpack_from(data)
+        items = self._layout(self._lengths(data)).unpack_from(data)
         if not self._string_idx:
             values = list(items[5:])
         else:

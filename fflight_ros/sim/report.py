@@ -59,9 +59,9 @@ def read_topics(path, topics=None, t_from: float = 0.0, t_to: float = math.inf) 
     "__metadata__": {name: {key: value}} of its metadata records.
 
     The messages come through rosbags' reader, which skips the other topics' records without
-    decoding them (a 1500 s run's summary 10.7 -> 6.1 s against the mcap reader, most of the rest
-    is our decoding; a 100 s window of it 2.3 -> 0.2 s); the metadata records through mcap's
-    summary index.
+    decoding them (a 1500 s run's summary 10.7 -> 6.1 s against the mcap reader), and each topic's
+    are decoded at once by ``MessageType.unpack_columns`` (-> about 5 s with the reading, most of it
+    now); the metadata records through mcap's summary index.
     """
     from mcap.reader import make_reader
     # rosbags' MCAP storage reader itself: its Reader front end picks the format by file suffix,
@@ -88,20 +88,28 @@ def read_topics(path, topics=None, t_from: float = 0.0, t_to: float = math.inf) 
                 t = ns * 1e-9
                 if t < t_from - 1e-9 or t > t_to + 1e-9:
                     continue
-                mt = types[conn.id]
-                rows.setdefault(conn.topic, (mt, []))[1].append((t, mt.unpack(bytes(data))[3]))
+                bucket = rows.get(conn.topic)
+                if bucket is None:
+                    bucket = rows[conn.topic] = (types[conn.id], [], [])
+                bucket[1].append(t)
+                bucket[2].append(data)
         finally:
             reader.close()
-    for topic, (mt, items) in rows.items():
-        times = np.array([t for t, _ in items])
-        numeric = [i for i, (ftype, _) in enumerate(mt.fields) if ftype != "string"]
-        table = np.array([[v[i] for i in numeric] for _, v in items], dtype=float).reshape(len(items), len(numeric))
-        fields = {mt.fields[i][1]: table[:, j] for j, i in enumerate(numeric)}
-        for i, (ftype, name) in enumerate(mt.fields):
-            if ftype == "string":
-                fields[name] = np.array([v[i] for _, v in items], dtype=object)
-        out[topic] = (times, fields)
+    for topic, (mt, times, datas) in rows.items():
+        fields = mt.unpack_columns(datas)
+        if fields is None:       # not one of the layouts a structured view reads: message by message
+            fields = _unpack_each(mt, datas)
+        out[topic] = (np.array(times), fields)
     return out
+
+
+def _unpack_each(mt, datas) -> dict:
+    """{field: ndarray} (numbers as float64, strings as objects) of messages unpacked one by one."""
+    values = [mt.unpack(bytes(d))[3] for d in datas]
+    fields = {}
+    for i, (ftype, name) in enumerate(mt.fields):
+        fields[name] = np.array([v[i] for v in values], dtype=object if ftype == "string" else float)
+    return fields
 
 
 def summarize(path, t_from: float = 0.0, t_to: float = math.inf) -> dict:
