@@ -12,7 +12,9 @@ phase_mode: separation_based      # separation_based | thesis_literal (Eq. 7.3 a
 demodulation: separation          # separation (the gradient in the flown separations) | decoupled (solves the two lags' cross-talk) | per_axis (the thesis, L2274)
 observer: model                   # model (isolated linear model on the actuator commands) | none
 observer_washout_ratio: 0.1       # observer input wash-out at this fraction of the dither frequency (digest §7.3)
-fine_scale: 0.5                   # yellow zone: gains and amplitudes halved (L2358)
+fine_scale: 0.5                   # yellow zone: gains halved (L2358) ...
+fine_dither_scale: 1.0            # ... amplitudes kept (L2358 halves them: 0.5; docs/extremum-seeking.md S10)
+hold_margin_eta_b: 0.02           # an optimum on the no-fly boundary is held this far outside it, dither off
 estimate_rate_max_b_s: 0.003      # the optimum estimate moves at most this fast (0.18 m/s): ES stays slow
 reengage_margin_deg: 0.05         # after stopping, re-engage once the mean pitch rose this much (and above 3.9 deg)
 zones:                            # Table 7.1 (L2362-L2369)

@@ -18,7 +18,8 @@ DT = 0.02
 THETA_TRIM = math.radians(4.43)
 
 
-def _run(optimum, start, seconds=2400.0, **overrides):
+def _run(optimum, start, seconds=2400.0, statuses=None, **overrides):
+    """(es, last status, final (eta, zeta), lags); ``statuses`` collects each tick's EsStatus."""
     p = dataclasses.replace(load_es(), observer="none", **overrides)
     p = dataclasses.replace(p, zones=dataclasses.replace(p.zones, optimum_pitch_deg=0.0, gain_pitch_deg=0.0))
     trim = SimpleNamespace(theta=THETA_TRIM, delta_e=0.0, T_h=0.0)
@@ -32,6 +33,8 @@ def _run(optimum, start, seconds=2400.0, **overrides):
         d2 = (eta - optimum[0]) ** 2 + (zeta - optimum[1]) ** 2
         theta = THETA_TRIM + math.radians(-0.5 + 0.6 * d2 * 10.0)
         cmd, status = es.step(Separation(10.0, eta, zeta), theta, 0.0, 0.0, schedule)
+        if statuses is not None:
+            statuses.append(status)
         eta += DT / tau[0] * (cmd[1] - eta)
         zeta += DT / tau[1] * (cmd[2] - zeta)
     return es, status, (eta, zeta), tau
@@ -52,11 +55,16 @@ def test_learns_each_axis_lag():
 
 
 def test_never_commands_the_inner_wake():
-    """An optimum inside eta < 1 (the wake's real one is at 0.78): the estimate stops one dither amplitude
-    outside the boundary, so the dithered path never crosses it."""
-    es, status, (eta, _), _ = _run((0.78, 0.0), (1.3, 0.2))
-    assert status.eta_hat_b == pytest.approx(1.0 + es.p.amplitude_eta_b) and eta >= 1.0
+    """An optimum inside eta < 1 (the wake's real one is at 0.78): the estimate dithers one amplitude
+    outside the boundary, so the dithered path never crosses it, and, stopped there, is held the hold
+    margin outside it with the dither off."""
+    statuses = []
+    es, status, (eta, _), _ = _run((0.78, 0.0), (1.3, 0.2), statuses=statuses)
     assert status.mode == "optimum_hold"          # pinned on the boundary = converged
+    dithering = [s for s in statuses if s.mode in ("coarse", "fine")]
+    assert min(s.eta_hat_b - s.dither_scale * es.p.amplitude_eta_b for s in dithering) >= 1.0 - 1e-12
+    assert status.eta_hat_b == pytest.approx(es.p.zones.no_fly_eta_b + es.p.hold_margin_eta_b)
+    assert status.dither_scale == 0.0 and eta >= 1.0
 
 
 def test_per_axis_demodulation_leaks_between_axes():

@@ -14,7 +14,7 @@ SCENARIOS = ("link_latency", "link_dropouts", "link_blackout", "link_loss")
 SAFE_ETA_B = 1.5       # config/link.yaml retreat.safe_eta_b
 LOST_AFTER_S = 1.0     # config/link.yaml receiver.lost_after_s
 RECOVERED_AFTER_S = 3.0
-FAULT_AT_S = 420.0     # link_blackout (5 s) and link_loss: after the ES stopped at the optimum (400 s)
+FAULT_AT_S = 420.0     # link_blackout (5 s) and link_loss: after the ES stopped at the optimum (316 s)
 
 
 @pytest.fixture(scope="module")

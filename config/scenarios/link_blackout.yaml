@@ -1,4 +1,4 @@
-description: "Extremum seeking from (1.2, -0.1), no turbulence, with a 5 s link blackout at 420 s, after the ES found the optimum (400 s): the follower stops seeking and starts to retreat after 1 s, and resumes (approaching the optimum it had found) once the link is back (docs/faults.md)"
+description: "Extremum seeking from (1.2, -0.1), no turbulence, with a 5 s link blackout at 420 s, after the ES found the optimum (316 s): the follower stops seeking and starts to retreat after 1 s, and resumes (approaching the optimum it had found) once the link is back (docs/faults.md)"
 duration_s: 700.0
 seed: 1
 turbulence: none
@@ -6,3 +6,5 @@ initial: {xi_b: 10.0, eta_b: 1.2, zeta_b: -0.1}
 complementary_filter: {mode: rudder_thrust, diff_thrust_limit_fraction: 0.10}
 extremum_seeking: {enabled: true}
 link: {blackouts: [{start_s: 420.0, duration_s: 5.0}]}
+separation_track: ground        # the leader's course over the ground (docs/controller-design.md K15)
+cross_track_rate_from: course   # y-dot from the follower's ground course

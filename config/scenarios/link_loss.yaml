@@ -1,4 +1,4 @@
-description: "Extremum seeking from (1.2, -0.1), no turbulence, with the link lost for good at 420 s, after the ES found the optimum (400 s): the follower stops seeking and holds a safe separation (eta >= 1.5) behind the dead-reckoned leader (docs/faults.md)"
+description: "Extremum seeking from (1.2, -0.1), no turbulence, with the link lost for good at 420 s, after the ES found the optimum (316 s): the follower stops seeking and holds a safe separation (eta >= 1.5) behind the dead-reckoned leader (docs/faults.md)"
 duration_s: 600.0
 seed: 1
 turbulence: none
@@ -6,3 +6,5 @@ initial: {xi_b: 10.0, eta_b: 1.2, zeta_b: -0.1}
 complementary_filter: {mode: rudder_thrust, diff_thrust_limit_fraction: 0.10}
 extremum_seeking: {enabled: true}
 link: {lost_from_s: 420.0}
+separation_track: ground        # the leader's course over the ground (docs/controller-design.md K15)
+cross_track_rate_from: course   # y-dot from the follower's ground course

@@ -63,6 +63,8 @@ class ESParams:
     observer: str = field(metadata={"choices": ("model", "none")})
     observer_washout_ratio: float = field(metadata=field_range(0.0, 1.0))
     fine_scale: float = field(metadata=field_range(0.0, 1.0, lo_open=True))
+    fine_dither_scale: float = field(metadata=field_range(0.0, 1.0, lo_open=True))
+    hold_margin_eta_b: float = field(metadata=field_range(0.0, 0.5))
     estimate_rate_max_b_s: float = field(metadata=field_range(0.0, 1.0, lo_open=True))
     reengage_margin_deg: float = field(metadata=field_range(0.0, 5.0))
     zones: Zones
@@ -192,10 +194,15 @@ class ExtremumSeeker:
         return self._hold >= self.n_period
 
     def _set_mode(self, mode: str) -> None:
+        if mode == "optimum_hold" and self.eta_hat <= self._eta_floor() + 1e-9:
+            # an optimum on the no-fly boundary: without the dither it is held at the margin, not
+            # one dither amplitude out
+            self.eta_hat = self.p.zones.no_fly_eta_b + self.p.hold_margin_eta_b
         self.mode = mode
         self._hold = 0
-        fine = self.p.fine_scale
-        self.s_a, self.s_K = {"coarse": (1.0, 1.0), "fine": (fine, fine), "phase_sync": (1.0, 0.0)}.get(mode, (0, 0))
+        p = self.p
+        self.s_a, self.s_K = {"coarse": (1.0, 1.0), "fine": (p.fine_dither_scale, p.fine_scale),
+                              "phase_sync": (1.0, 0.0)}.get(mode, (0, 0))
 
     def _eta_floor(self) -> float:
         return eta_floor(self.p, self.s_a)
