@@ -9,6 +9,8 @@ from runs import record_all, summary
 
 E4_SEEDS = (1, 2, 3)
 DIFF_THRUST_LIMIT = 0.10        # delta_T limit of the ES runs (L2410)
+#: starts the ES was not tuned on, in light turbulence, on seeds no tuning run used
+HELD_OUT = ("es_heldout_c", "es_heldout_d")
 
 
 @pytest.fixture(scope="module")
@@ -18,6 +20,9 @@ def runs(tmp_path_factory):
     jobs["es_wake_shift"] = ("es_wake_shift", {"duration_s": 1500.0})
     # E6: 600 s show that the ES never engages in moderate turbulence
     jobs["es_moderate"] = ("es_moderate", {"duration_s": 600.0})
+    # the held-out light-turbulence starts stop by 814 / 907 s
+    for name in HELD_OUT:
+        jobs[name] = (name, {"duration_s": 1200.0})
     return {k: path for k, (path, _) in record_all(jobs, tmp_path_factory.mktemp("es_experiments")).items()}
 
 
@@ -31,6 +36,17 @@ def test_light_turbulence_converges_on_every_seed(runs, seed):
     assert 21.0 <= rep["es_thrust_saving_pct"] <= 29.0
     assert rep["eta_min_b"] >= 0.98 and rep["aileron_saturated_pct"] == 0.0
     assert rep["diff_thrust_mean_kN"] <= DIFF_THRUST_LIMIT * rep["follower_thrust_mean_kN"]
+
+
+@pytest.mark.parametrize("name", HELD_OUT)
+def test_held_out_starts_reach_the_same_optimum(runs, name):
+    """Issue 4: from starts not used for tuning ((1.45, 0.45) seed 4, (1.5, 0.0) seed 5; light
+    turbulence) the ES stops in E1's box with E4's saving, out of the inner wake."""
+    rep = summary(runs[name])
+    assert rep["controlled"] and rep["es_converged"]
+    assert 0.98 <= rep["final_eta_b"] <= 1.15 and abs(rep["final_zeta_b"]) <= 0.15
+    assert 21.0 <= rep["es_thrust_saving_pct"] <= 29.0
+    assert rep["eta_min_b"] >= 0.98 and rep["aileron_saturated_pct"] == 0.0
 
 
 def test_wake_shift_is_followed_to_the_new_optimum(runs):

@@ -19,7 +19,9 @@ FAULT_AT_S = 420.0     # link_blackout (5 s) and link_loss: after the ES stopped
 
 @pytest.fixture(scope="module")
 def runs(tmp_path_factory):
-    return {n: path for n, (path, _) in record_all(SCENARIOS, tmp_path_factory.mktemp("faults")).items()}
+    # the two light-turbulence runs stop by 588 / 632 s: 1000 s of their 1500 s show it and cost less
+    jobs = {n: (n, {"duration_s": 1000.0} if n in ("link_latency", "link_dropouts") else None) for n in SCENARIOS}
+    return {n: path for n, (path, _) in record_all(jobs, tmp_path_factory.mktemp("faults")).items()}
 
 
 def _topics(path):

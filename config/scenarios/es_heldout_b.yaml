@@ -1,0 +1,9 @@
+description: "Held-out start for the ES (docs/extremum-seeking.md; not used for tuning): from (1.3, 0.2), none turbulence, no separation commands"
+duration_s: 1500.0
+seed: 1
+turbulence: none
+initial: {xi_b: 10.0, eta_b: 1.3, zeta_b: 0.2}
+complementary_filter: {mode: rudder_thrust, diff_thrust_limit_fraction: 0.10}
+extremum_seeking: {enabled: true}
+separation_track: ground        # the leader's course over the ground (docs/controller-design.md K15)
+cross_track_rate_from: course   # y-dot from the follower's ground course
