@@ -10,6 +10,8 @@ from pathlib import Path
 import pytest
 
 from fflight_ros.cli import main
+from fflight_ros.sim.recorder import McapRecorder
+from fflight_ros.sim.report import open_recording
 
 ROOT = Path(__file__).resolve().parents[1]
 GOOD = """description: a short hold
@@ -57,7 +59,7 @@ SCENARIO_CASES = [
 
 @pytest.fixture(scope="module")
 def recording(tmp_path_factory):
-    """A real, finished two-second recording, and a truncated copy of it."""
+    """A real, finished two-second recording, a truncated copy of it, and a copy with one message garbled."""
     d = tmp_path_factory.mktemp("rec")
     scen = d / "short.yaml"
     scen.write_text(GOOD)
@@ -65,6 +67,15 @@ def recording(tmp_path_factory):
     data = (d / "good.mcap").read_bytes()
     (d / "truncated.mcap").write_bytes(data[: len(data) // 2])
     (d / "tiny.mcap").write_bytes(data[:4])          # shorter than the MCAP magic
+    channels, messages = open_recording(d / "good.mcap")
+    with McapRecorder(d / "garbled.mcap") as rec:    # a whole file whose one state message is cut short
+        for topic, full in channels.items():
+            rec.add_topic(topic, full if full.startswith("rosgraph_msgs/") else full.rsplit("/", 1)[1])
+        cut = False
+        for topic, t_ns, payload in messages():
+            if topic == "/follower/state" and not cut:
+                payload, cut = payload[:20], True
+            rec.write(topic, t_ns, payload)
     return d
 
 
@@ -96,6 +107,7 @@ def test_bad_run_input(tmp_path, capsys, case, text, edits, extra, words):
 RECORDING_CASES = [
     ("report truncated", ["report", "{truncated}"], "truncated.mcap: not a"),
     ("report not mcap", ["report", str(ROOT / "README.md")], "not a readable MCAP recording"),
+    ("report garbled message", ["report", "{dir}/garbled.mcap"], "garbled.mcap: not a readable MCAP recording"),
     ("report missing", ["report", "{dir}/none.mcap"], "no such recording"),
     ("report tiny", ["report", "{dir}/tiny.mcap"], "tiny.mcap: not a readable MCAP recording"),
     ("report plots folder", ["report", "{good}", "--plots", "{dir}/no/such"], "no such folder"),

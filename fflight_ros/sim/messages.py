@@ -251,7 +251,8 @@ class MessageType:
                     return None
                 lengths = self._lengths(first)
                 rows = np.frombuffer(b"".join(datas[i] for i in pending), self._view(lengths, int(size)))
-                same = (rows["encapsulation"] == 0x0100) & (rows["frame_length"] == lengths[0] + 1)
+                same = ((rows["encapsulation"] == int.from_bytes(_CDR_LE, "little"))
+                        & (rows["frame_length"] == lengths[0] + 1))
                 for j, i in enumerate(self._string_idx):
                     same &= rows[f"{self.fields[i][1]}.length"] == lengths[1 + j] + 1
                 self._fill(columns, rows[same], pending[same], len(datas))

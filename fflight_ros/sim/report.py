@@ -95,11 +95,12 @@ def read_topics(path, topics=None, t_from: float = 0.0, t_to: float = math.inf) 
                 bucket[2].append(data)
         finally:
             reader.close()
-    for topic, (mt, times, datas) in rows.items():
-        fields = mt.unpack_columns(datas)
-        if fields is None:       # not one of the layouts a structured view reads: message by message
-            fields = _unpack_each(mt, datas)
-        out[topic] = (np.array(times), fields)
+    with _reading(path):         # a garbled message is a bad recording too
+        for topic, (mt, times, datas) in rows.items():
+            fields = mt.unpack_columns(datas)
+            if fields is None:   # not little-endian CDR: message by message, which names the fault
+                fields = _unpack_each(mt, datas)
+            out[topic] = (np.array(times), fields)
     return out
 
 
