@@ -6,6 +6,7 @@ import numpy as np
 import pytest
 from mcap_ros2._dynamic import generate_dynamic, serialize_dynamic
 
+from fflight_ros.config import FflightError
 from fflight_ros.sim.messages import message_type, schema_text
 
 MSG_DIR = Path(__file__).resolve().parents[1] / "msg_defs" / "msg"
@@ -93,7 +94,9 @@ def test_columns_equal_unpacking_each(path):
             assert list(columns[field]) == expected, field
         else:
             np.testing.assert_array_equal(columns[field], np.array(expected, dtype=float), err_msg=field)
-    assert mt.unpack_columns([b"\x01\x00" + datas[0][2:]]) is None          # big-endian CDR: not read
+    with pytest.raises(FflightError, match="not a little-endian CDR"):
+        mt.unpack_columns([datas[0], b"\x00\x00" + datas[0][2:]])             # one not CDR little endian
+    assert all(len(c) == 0 for c in mt.unpack_columns([]).values()) and set(mt.unpack_columns([])) == set(columns)
 
 
 def test_nested_type_is_expanded_in_place():

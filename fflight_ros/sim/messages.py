@@ -191,10 +191,14 @@ class MessageType:
 
     def _layout(self, lengths) -> struct.Struct:
         """One struct.Struct per combination of string lengths: alignment depends on them."""
-        st = self._layouts.get(lengths)
-        if st is None:
-            st = self._layouts[lengths] = self._build_layout(lengths)
-        return st[0]
+        return self._built(lengths)[0]
+
+    def _built(self, lengths) -> tuple[struct.Struct, tuple]:
+        """The cached (Struct, field offsets) of :meth:`_build_layout`."""
+        built = self._layouts.get(lengths)
+        if built is None:
+            built = self._layouts[lengths] = self._build_layout(lengths)
+        return built
 
     def _build_layout(self, lengths) -> tuple[struct.Struct, tuple]:
         """(Struct, byte offset of every field in the message) for these string lengths."""
@@ -230,40 +234,38 @@ class MessageType:
             off += 4 + n
         return tuple(lengths)
 
-    def unpack_columns(self, datas) -> dict | None:
+    def unpack_columns(self, datas) -> dict:
         """{field: ndarray} of many messages at once (numbers as float64, strings as objects), as
-        :meth:`unpack` of each would give; None if they are not all little-endian CDR.
+        :meth:`unpack` of each would give; FflightError if one is not little-endian CDR.
 
         The messages of one layout (one size and one set of string lengths) are read by one
         structured view; one topic's messages have a few (a 1500 s run's state topic: 75 000
         messages, one layout).
         """
         import numpy as np
-        if not datas:
-            return None
-        sizes = np.fromiter(map(len, datas), dtype=np.int64, count=len(datas))
-        columns = {}
+        n = len(datas)
+        columns = {name: np.empty(n, dtype=object if ftype == "string" else float) for ftype, name in self.fields}
+        sizes = np.fromiter(map(len, datas), dtype=np.int64, count=n)
         for size in np.unique(sizes):
             pending = np.flatnonzero(sizes == size)
             while len(pending):        # one layout a pass: the first pending message's
                 first = datas[pending[0]]
                 if size < 16 or first[:2] != _CDR_LE:
-                    return None
+                    raise FflightError(f"{self.name}: not a little-endian CDR message")
                 lengths = self._lengths(first)
                 rows = np.frombuffer(b"".join(datas[i] for i in pending), self._view(lengths, int(size)))
                 same = ((rows["encapsulation"] == int.from_bytes(_CDR_LE, "little"))
                         & (rows["frame_length"] == lengths[0] + 1))
                 for j, i in enumerate(self._string_idx):
                     same &= rows[f"{self.fields[i][1]}.length"] == lengths[1 + j] + 1
-                self._fill(columns, rows[same], pending[same], len(datas))
+                self._fill(columns, rows[same], pending[same])
                 pending = pending[~same]
         return columns
 
     def _view(self, lengths, size: int):
         """numpy dtype reading every field of a ``size``-byte message with these string lengths."""
         import numpy as np
-        self._layout(lengths)
-        _, offsets = self._layouts[lengths]
+        _, offsets = self._built(lengths)
         names, formats, where = ["encapsulation", "frame_length"], ["<u2", "<u4"], [0, 12]
         strings = iter(lengths[1:])
         for (ftype, name), off in zip(self.fields, offsets):
@@ -278,19 +280,17 @@ class MessageType:
                 where.append(off)
         return np.dtype({"names": names, "formats": formats, "offsets": where, "itemsize": size})
 
-    def _fill(self, columns: dict, rows, idx, n: int) -> None:
-        """Put the structured ``rows`` (messages ``idx`` of ``n``) into ``columns``."""
+    def _fill(self, columns: dict, rows, idx) -> None:
+        """Put the structured ``rows`` (the messages at ``idx``) into ``columns``."""
         import numpy as np
         for ftype, name in self.fields:
             if ftype != "string":
-                columns.setdefault(name, np.empty(n))[idx] = rows[name]
-                continue
-            col = columns.setdefault(name, np.empty(n, dtype=object))
-            if name in rows.dtype.names:
+                columns[name][idx] = rows[name]
+            elif name in rows.dtype.names:
                 values, which = np.unique(rows[name], return_inverse=True)
-                col[idx] = np.array([v.decode() for v in values], dtype=object)[which]
+                columns[name][idx] = np.array([v.decode() for v in values], dtype=object)[which]
             else:
-                col[idx] = ""
+                columns[name][idx] = ""
 
     def unpack(self, data: bytes):
         """(sec, nanosec, frame_id, values) from CDR bytes written by :meth:`pack` (or rclpy)."""

@@ -97,20 +97,8 @@ def read_topics(path, topics=None, t_from: float = 0.0, t_to: float = math.inf) 
             reader.close()
     with _reading(path):         # a garbled message is a bad recording too
         for topic, (mt, times, datas) in rows.items():
-            fields = mt.unpack_columns(datas)
-            if fields is None:   # not little-endian CDR: message by message, which names the fault
-                fields = _unpack_each(mt, datas)
-            out[topic] = (np.array(times), fields)
+            out[topic] = (np.array(times), mt.unpack_columns(datas))
     return out
-
-
-def _unpack_each(mt, datas) -> dict:
-    """{field: ndarray} (numbers as float64, strings as objects) of messages unpacked one by one."""
-    values = [mt.unpack(bytes(d))[3] for d in datas]
-    fields = {}
-    for i, (ftype, name) in enumerate(mt.fields):
-        fields[name] = np.array([v[i] for v in values], dtype=object if ftype == "string" else float)
-    return fields
 
 
 def summarize(path, t_from: float = 0.0, t_to: float = math.inf) -> dict:
