@@ -9,7 +9,7 @@ import yaml
 
 from fflight_ros.config import config_dir
 from fflight_ros.control.design import _info, design, lateral_loop
-from fflight_ros.models.linearize import linearize
+from fflight_ros.models.linearize import dutch_roll_index, linearize
 
 
 @pytest.fixture(scope="module")
@@ -63,8 +63,7 @@ def test_dutch_roll_decay_rate(designed):
     """L1584: the DPDR law takes the Dutch roll's "damping" to 1.4, read as the pair's decay rate -Re(p)
     on Fig. 5.23a's pole map (docs/controller-design.md K16), +/- 10 % as the settling times it sets."""
     poles = designed[1]["DPDR (LQR)"].poles
-    pair = max((p for p in poles if p.imag > 1e-9), key=lambda p: p.imag)
-    assert abs(-pair.real - 1.4) <= 0.14, poles
+    assert abs(-poles[dutch_roll_index(poles)].real - 1.4) <= 0.14, poles
     assert designed[1]["DPDR (LQR)"].ok
 
 

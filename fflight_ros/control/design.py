@@ -21,7 +21,7 @@ import numpy as np
 from scipy.optimize import minimize, minimize_scalar
 
 from ..config import FflightError, field_range, load
-from ..models.linearize import linearize
+from ..models.linearize import dutch_roll_index, linearize
 
 __all__ = ["DesignSpecs", "LoopReport", "design", "load_specs", "longitudinal_loop", "lateral_loop",
            "write_gains"]
@@ -323,12 +323,11 @@ def _design_dpdr(lin, spec):
     poles = list(np.linalg.eigvals(Acl))
     zeta = min(-p.real / abs(p) for p in poles)   # least-damped closed-loop lateral pole
     # L1584's "damping from 0.015 to 1.4", read off the pole map of Fig. 5.23a: the Dutch-roll pair's
-    # decay rate -Re(p) [1/s] (a damping ratio cannot exceed 1 for an oscillatory pair; docs K16).
-    # The Dutch roll is the complex pair of largest frequency, as in linearize.identify_modes.
-    pairs = [p for p in poles if p.imag > 1e-9]
-    if not pairs:
+    # decay rate -Re(p) [1/s] (a damping ratio cannot exceed 1 for an oscillatory pair; docs K16)
+    dr = dutch_roll_index(poles)
+    if dr is None:
         raise FflightError("DPDR design: the closed loop has no oscillatory (Dutch-roll) pair")
-    decay = -max(pairs, key=lambda p: p.imag).real
+    decay = -poles[dr].real
     sys = lateral_loop(lin, g, "dpdr")
     ts_roll, os_roll = _info(sys[0, 0], _T_FAST)
     target = spec.dutch_roll_decay_rate_1_s

@@ -19,7 +19,7 @@ import numpy as np
 from .dynamics import NO_GUST, Plant, derivatives
 from .wake import NO_WAKE
 
-__all__ = ["LinearModel", "linearize", "identify_modes"]
+__all__ = ["LinearModel", "linearize", "dutch_roll_index", "identify_modes"]
 
 LONG_STATES = ("V", "alpha", "q", "theta")
 LAT_STATES = ("beta", "p", "r", "phi")
@@ -107,6 +107,13 @@ def _pairs(eigs):
     return [[float(e.real), float(e.imag)] for e in eigs]
 
 
+def dutch_roll_index(eigs):
+    """Index of the Dutch roll's upper eigenvalue among a lateral system's ``eigs``: the complex pair
+    of largest frequency (None if there is none)."""
+    upper = [i for i in range(len(eigs)) if eigs[i].imag > 1e-9]
+    return max(upper, key=lambda i: eigs[i].imag) if upper else None
+
+
 def identify_modes(model: LinearModel) -> dict:
     """Eigenvalues by mode: short_period, phugoid, dutch_roll, roll, spiral (lists of [re, im]).
 
@@ -132,8 +139,7 @@ def identify_modes(model: LinearModel) -> dict:
 
     lam, _ = np.linalg.eig(model.A_lat)
     idx = list(range(len(lam)))
-    complex_idx = [i for i in idx if lam[i].imag > 1e-9]
-    dr = max(complex_idx, key=lambda i: lam[i].imag) if complex_idx else None
+    dr = dutch_roll_index(lam)
     taken = []
     if dr is not None:
         conj = min((i for i in idx if i != dr), key=lambda i: abs(lam[i] - np.conj(lam[dr])))
