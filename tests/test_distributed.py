@@ -163,9 +163,14 @@ def test_replay_republishes_every_message(distributed):
     player = subprocess.Popen([FFLIGHT, "replay", str(bag), "--rate", "10", "--wait-subscribers", "1"],
                               stderr=subprocess.PIPE, text=True)
     try:
-        deadline = time.monotonic() + 120
-        while time.monotonic() < deadline and sum(map(len, got.values())) < len(RECORDED_TOPICS) * TICKS:
+        # wait while messages keep coming (a slow or loaded machine delivers them late, not never);
+        # 30 s without one means the rest are lost
+        expected, count, quiet_since = len(RECORDED_TOPICS) * TICKS, 0, time.monotonic()
+        while count < expected and time.monotonic() - quiet_since < 30.0:
             ex.spin_once(timeout_sec=0.1)
+            now = sum(map(len, got.values()))
+            if now > count:
+                count, quiet_since = now, time.monotonic()
         assert player.wait(timeout=60) == 0, player.stderr.read()
     finally:
         if player.poll() is None:
