@@ -8,7 +8,7 @@ formation:
   xi_command_rate_m_s: 1.0         # command rate limiters outside the loops (L1844, L1933; xi: G13)
   eta_command_rate_m_s: 1.0
   zeta_command_rate_m_s: 1.0
-  cross_track_rate_from: heading   # y-dot from the heading (Eq. 5.32 as printed) or the ground course (G11); docs K15
+  cross_track_rate_from: course    # y-dot from the ground course (G11) or the heading (Eq. 5.32 as printed); docs K15
 complementary_filter:              # §6.2 (L1994-L2085); mode chosen per scenario
   aileron_to_rudder_time_constant_s: 60.0     # tau_1 (G6)
   rudder_to_thrust_time_constant_s: 120.0     # tau_2

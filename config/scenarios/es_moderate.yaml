@@ -7,5 +7,3 @@ commands:
   - {time_s: 0.0, xi_b: 10.0, eta_b: 1.45, zeta_b: -0.45}
 complementary_filter: {mode: rudder_thrust, diff_thrust_limit_fraction: 0.10}
 extremum_seeking: {enabled: true}
-separation_track: ground        # the leader's course over the ground (docs/controller-design.md K15)
-cross_track_rate_from: course   # y-dot from the follower's ground course

@@ -5,5 +5,3 @@ turbulence: none
 initial: {xi_b: 10.0, eta_b: 1.3, zeta_b: 0.3}
 complementary_filter: {mode: rudder_thrust, diff_thrust_limit_fraction: 0.10}
 extremum_seeking: {enabled: true}
-separation_track: ground        # the leader's course over the ground (docs/controller-design.md K15)
-cross_track_rate_from: course   # y-dot from the follower's ground course

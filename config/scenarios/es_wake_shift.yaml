@@ -8,5 +8,3 @@ commands:
 complementary_filter: {mode: rudder_thrust, diff_thrust_limit_fraction: 0.10}
 extremum_seeking: {enabled: true}
 wake_shift: {time_s: 700.0, zeta_b: 0.2}
-separation_track: ground        # the leader's course over the ground (docs/controller-design.md K15)
-cross_track_rate_from: course   # y-dot from the follower's ground course

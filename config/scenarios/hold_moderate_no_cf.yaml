@@ -5,5 +5,3 @@ seed: 1
 turbulence: moderate
 initial: {xi_b: 10.0, eta_b: 1.0, zeta_b: 0.0}
 complementary_filter: {mode: "off"}
-separation_track: ground       # Eq. 3.14 on the ground course, and y-dot from it: with the air-data sideslip and the
-cross_track_rate_from: course  # heading the follower is thrown into the inner wake (docs/controller-design.md K15)

@@ -8,5 +8,3 @@ commands:
 complementary_filter: {mode: rudder_thrust, diff_thrust_limit_fraction: 0.10}
 extremum_seeking: {enabled: true}
 link: {dropout_probability: 0.2, burst_rate_per_s: 0.0167, burst_duration_s: 0.4, corruption_probability: 0.01, corruption: mixed}
-separation_track: ground        # the leader's course over the ground (docs/controller-design.md K15)
-cross_track_rate_from: course   # y-dot from the follower's ground course

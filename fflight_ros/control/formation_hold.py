@@ -31,10 +31,10 @@ class FormationHold:
     gains : dict; config : AutopilotConfig; trim : TrimResult the gains refer to (isolated cruise)
     airframe, engine : parameters; span : b [m]; dt : tick [s]
     initial : SeparationPoint at the start [b] (the rate limiters start there)
-    track : Eq. 3.14's Psi* from the leader's 'air'-data sideslip or its 'ground' course (`leader_track`)
+    track : Eq. 3.14's Psi* from the leader's 'ground' course or its 'air'-data sideslip (`leader_track`)
     """
 
-    def __init__(self, gains, config: AutopilotConfig, trim, airframe, engine, span, dt, initial, track="air"):
+    def __init__(self, gains, config: AutopilotConfig, trim, airframe, engine, span, dt, initial, track="ground"):
         act = airframe.actuators
         self.lon = LongitudinalAutopilot(gains, config.limits, trim, act.elevator, thrust_range(engine), dt)
         self.lat = LateralAutopilot(gains, config.limits, trim, act.aileron, act.rudder, dt)

@@ -47,8 +47,8 @@ class Scenario:
     the recording's sim time starts there and lasts ``duration_s``. ``extremum_seeking`` in the
     file (a mapping: ``enabled`` and any key of config/extremum_seeking.yaml) runs the ES supervisor.
     ``link``: faults of the air-to-air link (models/link.py; the ideal link when absent).
-    ``separation_track``: Eq. 3.14's Psi* from the leader's air-data sideslip ('air', the thesis
-    read literally) or its ground course ('ground'), for the wake and formation-hold alike;
+    ``separation_track``: Eq. 3.14's Psi* from the leader's ground course ('ground', the default)
+    or its air-data sideslip ('air', the thesis read literally), for the wake and formation-hold alike;
     ``cross_track_rate_from``: formation-hold's y-dot for this run ('heading' | 'course'),
     instead of config/autopilot.yaml's (docs/controller-design.md K15, docs/model-choices.md D9).
     """
@@ -63,7 +63,7 @@ class Scenario:
     warmup_s: float = field(default=0.0, metadata=field_range(0.0, 86400.0))
     wake_shift: SeparationShift | None = None
     link: LinkFaults = LinkFaults()
-    separation_track: str = field(default="air", metadata={"choices": ("air", "ground")})
+    separation_track: str = field(default="ground", metadata={"choices": ("air", "ground")})
     cross_track_rate_from: str | None = field(default=None, metadata={"choices": ("heading", "course")})
     name: str = ""
     es: object = None      # ESParams when the scenario runs the extremum-seeking supervisor
