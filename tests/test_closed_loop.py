@@ -55,6 +55,9 @@ def test_no_filter_sits_on_the_aileron_limit(models, recorded):
     assert abs(rep["follower_thrust_mean_kN"] - limited.T_h / 1e3) < 1.0
     assert 0.4 < rep["beta_mean_deg"] < 0.8 and 0.4 < rep["phi_mean_deg"] < 0.9
     assert abs(rep["rudder_mean_deg"]) < 3.0                      # "rudder application is minimal"
+    # measured on the ground course (docs/controller-design.md K15) the equilibrium holds to the end
+    late = summarize(path, 650.0, 900.0)
+    assert not stats["stopped"] and late["aileron_mean_deg"] < -19.9 and late["aileron_std_deg"] < 0.05
 
 
 def test_rudder_filter(models, recorded):
@@ -63,17 +66,16 @@ def test_rudder_filter(models, recorded):
     At (1, 0) this model needs 1.62 deg of sideslip to carry the whole wake roll, so the cap binds
     and "the LPF information is fed back to the aileron" (L2029): the aileron settles at what the
     trim with beta on the limit needs (`fflight trim --eta 1 --fix beta_deg=1.5 --fix delta_T_kN=0`,
-    -2.39 deg), about a tenth of the 20 deg it holds without the filter. With y-dot from the heading
-    (Eq. 5.32) the loop is still relieving the aileron towards that value at 900 s (-1.7 deg at
-    700-900 s, beta 1.479 mean, 1.494 max; with the ground course -2.38 and 1.500), so the test
-    bounds the aileron by the trim and asks the sideslip to reach the cap, not to sit on it.
+    -2.39 deg), about a tenth of the 20 deg it holds without the filter (700-900 s: -2.381 deg, beta
+    1.4998 mean, 1.49999 max). With y-dot from the heading (Eq. 5.32, `cross_track_rate_from:
+    heading`) the loop was still relieving the aileron at 900 s (-1.7 deg, beta 1.479).
     """
     path, stats = recorded("maneuver_rudder_cf")
     assert not stats["stopped"]
     rep = summarize(path, 700.0, 900.0)
     capped = models.follower_trim(1.0, 0.0, fixed={"beta_deg": 1.5, "delta_T_kN": 0.0})
-    assert math.degrees(capped.delta_a) - 0.3 <= rep["aileron_mean_deg"] < 0.0
-    assert 1.48 <= rep["beta_max_deg"] <= 1.52     # reaches the cap, never beyond
+    assert rep["aileron_mean_deg"] == pytest.approx(math.degrees(capped.delta_a), abs=0.05)
+    assert rep["beta_mean_deg"] >= 1.49 and rep["beta_max_deg"] <= 1.505   # on the cap, never beyond
     assert abs(rep["thrust_saving_pct"] - 23.0) <= 3.0
     assert abs(rep["eta_mean_b"] - 1.0) < 0.02
 
@@ -94,6 +96,11 @@ def test_filters_relieve_the_aileron(recorded):
     assert a[0] < -19.0 and abs(a[1]) < 0.15 * abs(a[0]) and abs(a[2]) < 1.5
 
 
+#: Table 6.1, light turbulence at (1, 0) (L2094): the entries this model reproduces within a factor of two
+#: (zeta, xi, rudder, elevator and delta_T it does not: docs/controller-design.md)
+TABLE_6_1_LIGHT = {"eta_std_b": 0.002, "aileron_std_deg": 0.413, "follower_thrust_std_kN": 1.628}
+
+
 def test_hold_light_headline(recorded):
     """L2158-L2162: follower ~130 kN against the leader's 175.8 kN (26 % +/- 3), fuel 2.21 vs 2.91 (24 % +/- 3)."""
     path, stats = recorded("hold_light")
@@ -106,6 +113,8 @@ def test_hold_light_headline(recorded):
     assert rep["beta_max_deg"] < 1.5 and rep["aileron_saturated_pct"] == 0.0
     # Table 6.1 light, (1, 0): separation standard deviations below 0.01 b (L2110)
     assert max(rep["eta_std_b"], rep["zeta_std_b"], rep["xi_std_b"]) < 0.01
+    for key, thesis in TABLE_6_1_LIGHT.items():
+        assert thesis / 2 <= rep[key] <= 2 * thesis, (key, rep[key], thesis)
 
 
 def test_same_seed_same_run(tmp_path_factory):
