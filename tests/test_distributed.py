@@ -163,10 +163,10 @@ def test_replay_republishes_every_message(distributed):
     player = subprocess.Popen([FFLIGHT, "replay", str(bag), "--rate", "10", "--wait-subscribers", "1"],
                               stderr=subprocess.PIPE, text=True)
     try:
-        # wait while messages keep coming (a slow or loaded machine delivers them late, not never);
-        # 30 s without one means the rest are lost
+        # wait while messages keep coming (a slow or loaded machine delivers them late, not never):
+        # 120 s for the player to start, then 30 s without a message means the rest are lost
         expected, count, quiet_since = len(RECORDED_TOPICS) * TICKS, 0, time.monotonic()
-        while count < expected and time.monotonic() - quiet_since < 30.0:
+        while count < expected and time.monotonic() - quiet_since < (30.0 if count else 120.0):
             ex.spin_once(timeout_sec=0.1)
             now = sum(map(len, got.values()))
             if now > count:
