@@ -15,6 +15,12 @@ from runs import record, record_all
 LEADER_TRIM_KN = 175.81  # Table 4.1 Cond. One (L969)
 
 
+def _within_factor_two(rep, table):
+    """Each of the thesis' entries in ``table`` {report key: value} is matched by ``rep`` within a factor of two."""
+    for key, thesis in table.items():
+        assert 0.5 <= rep[key] / thesis <= 2.0, (key, rep[key], thesis)
+
+
 def _run(tmp_path_factory, name, **changes):
     path = tmp_path_factory.mktemp(name) / f"{name}.mcap"
     return record(name, str(path), changes)
@@ -113,8 +119,7 @@ def test_hold_light_headline(recorded):
     assert rep["beta_max_deg"] < 1.5 and rep["aileron_saturated_pct"] == 0.0
     # Table 6.1 light, (1, 0): separation standard deviations below 0.01 b (L2110)
     assert max(rep["eta_std_b"], rep["zeta_std_b"], rep["xi_std_b"]) < 0.01
-    for key, thesis in TABLE_6_1_LIGHT.items():
-        assert thesis / 2 <= rep[key] <= 2 * thesis, (key, rep[key], thesis)
+    _within_factor_two(rep, TABLE_6_1_LIGHT)
 
 
 def test_same_seed_same_run(tmp_path_factory):
@@ -146,8 +151,7 @@ def test_moderate_turbulence_filter_keeps_control(recorded):
     assert not with_cf["stopped"] and with_cf["ticks"] == 45000
     rep = summarize(path_with)
     assert rep["eta_min_b"] > 0.8 and rep["aileron_saturated_pct"] < 5.0
-    for key, thesis in TABLE_6_1_MODERATE.items():
-        assert 0.5 <= rep[key] / thesis <= 2.0, (key, rep[key], thesis)
+    _within_factor_two(rep, TABLE_6_1_MODERATE)
 
 
 def test_extremum_seeking_nominal(recorded):
