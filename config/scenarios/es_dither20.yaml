@@ -1,9 +1,9 @@
-description: "E2 (App. B.3.1, L2408): 20 s dither (realised about 0.015 b), from above; formation-hold brings the follower into the green zone at (1.45, -0.45)"
+description: "E2 (App. B.3.1, L2408): 20 s dither (realised about 0.015 b), from below like E3 (App. B: both periods approach from below, L2375); formation-hold brings the follower into the green zone at (1.45, +0.45)"
 duration_s: 1500.0
 seed: 1
 turbulence: none
-initial: {xi_b: 10.0, eta_b: 2.0, zeta_b: -0.8}
+initial: {xi_b: 10.0, eta_b: 2.0, zeta_b: 0.8}
 commands:
-  - {time_s: 0.0, xi_b: 10.0, eta_b: 1.45, zeta_b: -0.45}
+  - {time_s: 0.0, xi_b: 10.0, eta_b: 1.45, zeta_b: 0.45}
 complementary_filter: {mode: rudder_thrust, diff_thrust_limit_fraction: 0.10}
 extremum_seeking: {enabled: true, period_s: 20.0, amplitude_eta_b: 0.06, amplitude_zeta_b: 0.06}

@@ -1,0 +1,91 @@
+"""Extremum seeking in still air (ES digest experiments E1b, E2, E3; thesis §7.3-7.4, App. B.3).
+
+E1b are the tuning starts 0.3 b from the optimum (es_tuning_a/b/c, L2299), E2 the 20 s dither and E3
+the 30 s dither, both approaching from below (es_dither20, es_below; App. B, L2375, L2408). E1 itself
+is in tests/test_closed_loop.py. The runs are recorded once, two at a time, and read back from their
+recordings with `fflight report` logic.
+"""
+import numpy as np
+import pytest
+
+from fflight_ros.sim.report import read_topics
+
+from runs import record_all, summary
+
+TUNING = ("es_tuning_a", "es_tuning_b", "es_tuning_c")
+DIFF_THRUST_LIMIT = 0.10        # delta_T limit of the ES runs (L2410)
+
+
+@pytest.fixture(scope="module")
+def runs(tmp_path_factory):
+    # the tuning starts stop by 395-737 s, E2 and E3 by 514 / 983 s (docs/extremum-seeking.md)
+    jobs = {name: (name, {"duration_s": 900.0}) for name in TUNING}
+    jobs["es_dither20"] = ("es_dither20", {"duration_s": 1000.0})
+    jobs["es_below"] = ("es_below", {"duration_s": 1200.0})
+    return {k: path for k, (path, _) in record_all(jobs, tmp_path_factory.mktemp("es_still_air")).items()}
+
+
+def _distance_from_optimum(path):
+    """|(eta, zeta) - (1, 0)| [b] of the flown separation, each tick."""
+    _, S = read_topics(path, ["/follower/separation"])["/follower/separation"]
+    return np.hypot(S["eta_b"] - 1.0, S["zeta_b"])
+
+
+def _assert_stopped_in_box(path):
+    """E1's end state (V6, V7, V11, V13; L2375-L2412): stopped in eta [0.98, 1.15], |zeta| <= 0.15, never in
+    the inner wake, no aileron saturation, delta_T within its 10 %; the report."""
+    rep = summary(path)
+    assert rep["controlled"] and rep["es_converged"] and rep["es_final_mode"] == "optimum_hold"
+    assert 0.98 <= rep["final_eta_b"] <= 1.15 and abs(rep["final_zeta_b"]) <= 0.15
+    assert rep["eta_min_b"] >= 0.98 and rep["aileron_saturated_pct"] == 0.0
+    assert rep["diff_thrust_mean_kN"] <= DIFF_THRUST_LIMIT * rep["follower_thrust_mean_kN"] + 1e-6
+    return rep
+
+
+def _final_mean_pitch(path):
+    """The one-period mean pitch [deg] at the end of the run (V6: below Table 7.1's 3.9 deg once stopped)."""
+    _, E = read_topics(path, ["/follower/es_status"], summary(path)["duration_s"] - 1.0)["/follower/es_status"]
+    return float(E["pitch_mean_deg"][-1])
+
+
+@pytest.mark.parametrize("name", TUNING)
+def test_tuning_starts_converge_without_divergence(runs, name):
+    """E1b (L2299): from 0.3 b off the optimum the ES stops in E1's box, and the follower never strays
+    further from (1, 0) than it started plus the dither it flies (about 0.02 b realised, L2375)."""
+    _assert_stopped_in_box(runs[name])
+    d = _distance_from_optimum(runs[name])
+    assert d.max() <= d[0] + 0.05, (d[0], d.max())
+
+
+def test_below_mirrors_nominal(runs):
+    """E3 (App. B, L2375): approaching from below, the 30 s ES ends as E1 does from above (V6-V8: in the
+    box, mean pitch below 3.9 deg, saving 25 +/- 3.5 points after convergence)."""
+    rep = _assert_stopped_in_box(runs["es_below"])
+    assert 21.5 <= rep["es_thrust_saving_pct"] <= 28.5
+    assert _final_mean_pitch(runs["es_below"]) < 3.9
+
+
+def _active(path):
+    """(engaged, converged) [s]: the ES left `approach`, and first reached `optimum_hold`."""
+    t, E = read_topics(path, ["/follower/es_status"])["/follower/es_status"]
+    engaged = t[np.flatnonzero(E["mode"] != "approach")[0]]
+    return float(engaged), summary(path)["es_converged_at_s"]
+
+
+def test_faster_dither_converges_sooner_working_the_elevator_harder(runs):
+    """E2 against E3 (V16, L2408): from the same side, the 20 s dither converges sooner than the 30 s one
+    and works the elevator harder while it seeks (measured: 351 against 893 s; elevator standard
+    deviation 0.057 against 0.045 deg; the aileron's 1.25 against 1.44 and the rudder's 0.23 against
+    0.66 deg are lower, docs/extremum-seeking.md)."""
+    (on2, at2), (on3, at3) = _active(runs["es_dither20"]), _active(runs["es_below"])
+    assert at2 - on2 < at3 - on3, (at2 - on2, at3 - on3)
+    seek2, seek3 = summary(runs["es_dither20"], on2, at2), summary(runs["es_below"], on3, at3)
+    assert seek2["elevator_std_deg"] > seek3["elevator_std_deg"]
+
+
+@pytest.mark.xfail(strict=True, reason="E2 from below stops at zeta 0.216 b, pitch 4.03 deg (V6, V7 unmet; "
+                   "docs/extremum-seeking.md, Open)")
+def test_faster_dither_ends_in_the_nominal_box(runs):
+    """E2 (V6, V7): the 20 s dither too stops in E1's box with the mean pitch below 3.9 deg."""
+    _assert_stopped_in_box(runs["es_dither20"])
+    assert _final_mean_pitch(runs["es_dither20"]) < 3.9
