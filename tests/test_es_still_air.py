@@ -18,10 +18,11 @@ DIFF_THRUST_LIMIT = 0.10        # delta_T limit of the ES runs (L2410)
 
 @pytest.fixture(scope="module")
 def runs(tmp_path_factory):
-    # the tuning starts stop by 395-737 s, E2 and E3 by 514 / 983 s (docs/extremum-seeking.md)
-    jobs = {name: (name, {"duration_s": 900.0}) for name in TUNING}
-    jobs["es_dither20"] = ("es_dither20", {"duration_s": 1000.0})
-    jobs["es_below"] = ("es_below", {"duration_s": 1200.0})
+    # each run ends at least 200 s after its stop: the tuning starts stop at 395 / 737 / 365 s, E2 and
+    # E3 at 431 / 983 s (docs/extremum-seeking.md)
+    durations = {"es_tuning_a": 600.0, "es_tuning_b": 950.0, "es_tuning_c": 600.0, "es_dither20": 650.0,
+                 "es_below": 1200.0}
+    jobs = {name: (name, {"duration_s": d}) for name, d in durations.items()}
     return {k: path for k, (path, _) in record_all(jobs, tmp_path_factory.mktemp("es_still_air")).items()}
 
 
