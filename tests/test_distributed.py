@@ -222,9 +222,13 @@ def test_ctrl_c_leaves_no_process_and_a_finalized_recording(tmp_path, when):
     try:
         if when == "running":
             _wait_for_ticks(bag, time.monotonic() + 120)
+            kids = _children(launcher.pid)
         else:
-            time.sleep(3.0)
-        kids = _children(launcher.pid)
+            # as soon as every node's process exists (they are still importing rclpy and starting):
+            # a fixed 3 s found none yet on a loaded machine
+            deadline = time.monotonic() + 60.0
+            while len(kids := _children(launcher.pid)) < len(GRAPH) and time.monotonic() < deadline:
+                time.sleep(0.1)
         launcher.send_signal(signal.SIGINT)
         _, err = launcher.communicate(timeout=30)
         assert launcher.returncode == 130 and "interrupted" in err
