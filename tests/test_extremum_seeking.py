@@ -20,7 +20,7 @@ THETA_TRIM = math.radians(4.43)
 
 def _run(optimum, start, seconds=2400.0, statuses=None, **overrides):
     """(es, last status, final (eta, zeta), lags); ``statuses`` collects each tick's EsStatus."""
-    p = dataclasses.replace(load_es(), observer="none", **overrides)
+    p = dataclasses.replace(load_es(), **{"objective": "pitch", "observer": "none", **overrides})
     p = dataclasses.replace(p, zones=dataclasses.replace(p.zones, optimum_pitch_deg=0.0, gain_pitch_deg=0.0))
     trim = SimpleNamespace(theta=THETA_TRIM, delta_e=0.0, T_h=0.0)
     es = ExtremumSeeker(p, None, trim, DT)
@@ -31,8 +31,12 @@ def _run(optimum, start, seconds=2400.0, statuses=None, **overrides):
     for _ in range(int(seconds / DT)):
         # pitch decrease grows toward the optimum: 0.6 deg per b^2 of distance
         d2 = (eta - optimum[0]) ** 2 + (zeta - optimum[1]) ** 2
-        theta = THETA_TRIM + math.radians(-0.5 + 0.6 * d2 * 10.0)
-        cmd, status = es.step(Separation(10.0, eta, zeta), theta, 0.0, 0.0, schedule)
+        wake_deg = 0.5 - 0.6 * d2 * 10.0           # the pitch the wake saves
+        if p.objective == "pitch":
+            theta, wake_alpha = THETA_TRIM - math.radians(wake_deg), 0.0
+        else:   # the wake's saving arrives as the lift balance's angle of attack; the pitch stays at trim
+            theta, wake_alpha = THETA_TRIM, math.radians(wake_deg)
+        cmd, status = es.step(Separation(10.0, eta, zeta), theta, 0.0, 0.0, schedule, wake_alpha)
         if statuses is not None:
             statuses.append(status)
         eta += DT / tau[0] * (cmd[1] - eta)
@@ -40,9 +44,10 @@ def _run(optimum, start, seconds=2400.0, statuses=None, **overrides):
     return es, status, (eta, zeta), tau
 
 
+@pytest.mark.parametrize("objective", ["pitch", "wake_lift"])
 @pytest.mark.parametrize("start", [(1.45, -0.4), (1.45, 0.4), (1.05, 0.3), (1.4, 0.0)])
-def test_finds_an_interior_optimum_from_every_side(start):
-    es, status, (eta, zeta), _ = _run((1.2, 0.1), start)
+def test_finds_an_interior_optimum_from_every_side(start, objective):
+    es, status, (eta, zeta), _ = _run((1.2, 0.1), start, objective=objective)
     assert status.mode in ("coarse", "fine")
     assert abs(status.eta_hat_b - 1.2) < 0.02 and abs(status.zeta_hat_b - 0.1) < 0.02
 
@@ -75,7 +80,7 @@ def test_per_axis_demodulation_leaks_between_axes():
     lags = (math.radians(161.0), math.radians(114.0))
     got = {}
     for mode in ("decoupled", "per_axis"):
-        es = ExtremumSeeker(dataclasses.replace(load_es(), observer="none", demodulation=mode), None,
+        es = ExtremumSeeker(dataclasses.replace(load_es(), objective="pitch", observer="none", demodulation=mode), None,
                             SimpleNamespace(theta=THETA_TRIM, delta_e=0.0, T_h=0.0), DT)
         es.phase = list(lags)
         n = int(30.0 / DT)
@@ -103,7 +108,7 @@ def test_separation_demodulation_sees_through_the_axes_coupling():
 
     got = {}
     for mode in ("separation", "decoupled"):
-        es = ExtremumSeeker(dataclasses.replace(load_es(), observer="none", demodulation=mode), None,
+        es = ExtremumSeeker(dataclasses.replace(load_es(), objective="pitch", observer="none", demodulation=mode), None,
                             SimpleNamespace(theta=THETA_TRIM, delta_e=0.0, T_h=0.0), DT)
         es._set_mode("coarse")
         es.phase = [2.6, 2.25]                      # each commanded axis' own lag

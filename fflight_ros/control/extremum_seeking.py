@@ -1,9 +1,12 @@
 """Extremum-seeking supervisor: find the minimum-pitch (minimum-thrust) separation (thesis Ch. 7).
 
 A slow circular dither on the separation commands (a_eta sin wt on eta, a_zeta sin(wt + pi/2)
-on zeta, L2270) makes the follower feel the wake's gradient in its pitch. The objective is the
-wake-induced pitch change delta_theta_w = Theta - Theta_z (Eq. 7.2), Theta_z the pitch an
-isolated-flight linear model predicts from the actuator commands (L2313-L2315). It is band-passed
+on zeta, L2270) makes the follower feel the wake's gradient. The objective is by default the
+angle of attack the wake's lift saves, from the follower's vertical force balance
+(models/lift_balance.py: the quasi-static trim pitch's wake part the thesis' pitch stands for,
+without the pitch the follower's own manoeuvring adds); as in the thesis it can be the wake-induced
+pitch change delta_theta_w = Theta - Theta_z (Eq. 7.2), Theta_z the pitch an isolated-flight linear
+model predicts from the actuator commands (L2313-L2315). It is band-passed
 (3rd-order Butterworth, 0.5 w to 2 w) and demodulated: by default against the band-passed
 separations the follower flies (the gradient in eta and zeta themselves, whatever the follower's
 lags and coupling between the axes), or as in the thesis with each axis' dither delayed by its
@@ -60,6 +63,7 @@ class ESParams:
     sync_periods: int = field(metadata=field_range(2, 20))
     phase_mode: str = field(metadata={"choices": ("separation_based", "thesis_literal")})
     demodulation: str = field(metadata={"choices": ("separation", "decoupled", "per_axis")})
+    objective: str = field(metadata={"choices": ("pitch", "wake_lift")})
     observer: str = field(metadata={"choices": ("model", "none")})
     observer_washout_ratio: float = field(metadata=field_range(0.0, 1.0))
     fine_scale: float = field(metadata=field_range(0.0, 1.0, lo_open=True))
@@ -161,7 +165,7 @@ class ExtremumSeeker:
         self._prod = np.zeros((self.n_period, 6))
         self._prod_sum = np.zeros(6)
         self.observer = PitchObserver(lin, trim, dt, p.observer_washout_ratio * self.w) \
-            if p.observer == "model" else None
+            if p.objective == "pitch" and p.observer == "model" else None
         self.theta_trim = trim.theta
         self.mode = "approach"
         self.k_act = 0
@@ -200,6 +204,7 @@ class ExtremumSeeker:
             self.eta_hat = self.p.zones.no_fly_eta_b + self.p.hold_margin_eta_b
         self.mode = mode
         self._hold = 0
+        self._pinned = 0        # a new mode's boundary stop needs a full pinned period of its own
         p = self.p
         self.s_a, self.s_K = {"coarse": (1.0, 1.0), "fine": (p.fine_dither_scale, p.fine_scale),
                               "phase_sync": (1.0, 0.0)}.get(mode, (0, 0))
@@ -267,17 +272,22 @@ class ExtremumSeeker:
         return [(a * math.cos(pz) - b * math.sin(pz)) / det, (a * math.sin(pe) + b * math.cos(pe)) / det]
 
     # ------------------------------------------------------------------ the tick
-    def step(self, sep, theta: float, command_e: float, command_T: float, schedule):
+    def step(self, sep, theta: float, command_e: float, command_T: float, schedule, wake_alpha: float = 0.0):
         """Separation command (xi, eta, zeta) [b] and EsStatus for this tick.
 
         sep : the true separation (xi, eta, zeta) [b]; theta : measured pitch [rad];
         command_e, command_T : the follower's last actuator commands (observer);
-        schedule : the scenario's separation command (used until ES engages, and for xi).
+        schedule : the scenario's separation command (used until ES engages, and for xi);
+        wake_alpha : the angle of attack the wake's lift saves [rad] (models.lift_balance; the
+        objective when ``objective`` is ``wake_lift``).
         """
         p, z = self.p, self.p.zones
         self._k += 1
-        theta_z = self.observer.step(command_e, command_T) if self.observer else self.theta_trim
-        J = math.degrees(theta - theta_z)
+        if p.objective == "wake_lift":
+            J = -math.degrees(wake_alpha)
+        else:
+            theta_z = self.observer.step(command_e, command_T) if self.observer else self.theta_trim
+            J = math.degrees(theta - theta_z)
         mean = math.degrees(self._mean_pitch(theta))
         green = z.no_fly_eta_b < sep.eta < z.green_eta_max_b and abs(sep.zeta) < z.green_zeta_max_b
         self._track[:, self._n_track % self.n_period] = (sep.eta, sep.zeta)

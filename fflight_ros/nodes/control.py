@@ -46,7 +46,7 @@ class EsSupervisorNode(TickNode):
     def on_tick(self, k, separation, own, previous_command, previous_link):
         if previous_command is not None:
             self.es.observe(previous_command)
-        command, status = self.es.step(k, separation[0], own.theta_rad,
+        command, status = self.es.step(k, separation[0], own,
                                        previous_link.status if previous_link is not None else None)
         return [("/follower/separation_command", command), ("/follower/es_status", status)]
 

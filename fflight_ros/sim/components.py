@@ -32,6 +32,7 @@ from ..control.extremum_seeking import EsStatus, ExtremumSeeker, eta_floor
 from ..control.formation_hold import FormationHold
 from ..control.link_receiver import LOST_STATUSES, LeaderReceiver, LinkDiagnostics, load_link, retreat
 from ..models.aircraft import Aircraft, Commands, State
+from ..models.lift_balance import wake_lift_alpha
 from ..models.link import Channel, LinkFrame
 from ..models.separation import Separation, effective, leader_track, separation, time_separation
 from ..models.turbulence import FrozenField, Turbulence
@@ -274,6 +275,9 @@ class EsSide:
         if s.scenario.es is not None:
             from ..models.linearize import linearize
             self._es_args = (s.scenario.es, linearize(s.m.plant, s.leader_trim, span=s.m.span), s.leader_trim, s.dt)
+        plant, af = s.m.plant, s.m.airframe
+        self._lift_constants = (plant.m, plant.g, s.m.atmosphere.rho, af.geometry.wing_area_m2,
+                                af.aerodynamics.CL_alpha)
         self.es = self._new_es()
         self._resume_at: SeparationPoint | None = None     # where a resumed ES approaches
         self._retreat: tuple | None = None                 # (command, status) while the link is lost
@@ -294,8 +298,8 @@ class EsSide:
             es.observer.settle(*self.last_cmd)
         return es
 
-    def step(self, k: int, sep: Separation, theta: float, link_status: str | None = None):
-        """(SeparationPoint, EsStatus) of tick k."""
+    def step(self, k: int, sep: Separation, state, link_status: str | None = None):
+        """(SeparationPoint, EsStatus) of tick k from the follower's separation and State."""
         if link_status in LOST_STATUSES:
             if self._retreat is None:
                 cmd, status = self._last
@@ -312,7 +316,8 @@ class EsSide:
             return self._last
         if self._resume_at is not None:
             schedule = SeparationPoint(schedule.xi_b, self._resume_at.eta_b, self._resume_at.zeta_b)
-        c, status = self.es.step(sep, theta, *self.last_cmd, schedule)
+        wake_alpha = wake_lift_alpha(state, *self._lift_constants) if self.es.p.objective == "wake_lift" else 0.0
+        c, status = self.es.step(sep, state.theta_rad, *self.last_cmd, schedule, wake_alpha)
         self._last = (SeparationPoint(*c), status)
         return self._last
 

@@ -10,7 +10,8 @@ float64 gradient_eta        # demodulated objective gradient times half the dith
 float64 gradient_zeta       # (A_eta / 2) d(delta theta_w)/d(eta) [deg], likewise for zeta
 float64 eta_hat_b           # estimated optimum [b]
 float64 zeta_hat_b
-float64 objective_deg       # delta theta_w = Theta - Theta_z
+float64 objective_deg       # minus the angle of attack the wake's lift saves (objective wake_lift), or
+                            # delta theta_w = Theta - Theta_z (objective pitch) [deg]
 float64 pitch_mean_deg      # one-period moving mean of the measured pitch
 float64 dither_scale        # s_a: 1 coarse, 0.5 fine, 0 off
 float64 gain_scale          # s_K
