@@ -18,10 +18,10 @@ DIFF_THRUST_LIMIT = 0.10        # delta_T limit of the ES runs (L2410)
 
 @pytest.fixture(scope="module")
 def runs(tmp_path_factory):
-    # each run ends at least 200 s after its stop: the tuning starts stop at 395 / 737 / 365 s, E2 and
-    # E3 at 431 / 983 s (docs/extremum-seeking.md)
-    durations = {"es_tuning_a": 600.0, "es_tuning_b": 950.0, "es_tuning_c": 600.0, "es_dither20": 650.0,
-                 "es_below": 1200.0}
+    # each run ends at least 200 s after its stop: the tuning starts stop at 498 / 441 / 325 s, E2 and
+    # E3 at 460 / 678 s (docs/extremum-seeking.md)
+    durations = {"es_tuning_a": 700.0, "es_tuning_b": 700.0, "es_tuning_c": 600.0, "es_dither20": 700.0,
+                 "es_below": 900.0}
     jobs = {name: (name, {"duration_s": d}) for name, d in durations.items()}
     return {k: path for k, (path, _) in record_all(jobs, tmp_path_factory.mktemp("es_still_air")).items()}
 
@@ -73,20 +73,13 @@ def _active(path):
     return float(engaged), summary(path)["es_converged_at_s"]
 
 
-def test_faster_dither_converges_sooner_working_the_elevator_harder(runs):
+def test_faster_dither_converges_sooner_with_more_surface_work(runs):
     """E2 against E3 (V16, L2408): from the same side, the 20 s dither converges sooner than the 30 s one
-    and works the elevator harder while it seeks (measured: 351 against 893 s; elevator standard
-    deviation 0.057 against 0.045 deg; the aileron's 1.25 against 1.44 and the rudder's 0.23 against
-    0.66 deg are lower, docs/extremum-seeking.md)."""
+    and works the aileron and elevator harder while it seeks; it too stops in E1's box (V6, V7)."""
+    _assert_stopped_in_box(runs["es_dither20"])
+    assert _final_mean_pitch(runs["es_dither20"]) < 3.9
     (on2, at2), (on3, at3) = _active(runs["es_dither20"]), _active(runs["es_below"])
     assert at2 - on2 < at3 - on3, (at2 - on2, at3 - on3)
     seek2, seek3 = summary(runs["es_dither20"], on2, at2), summary(runs["es_below"], on3, at3)
+    assert seek2["aileron_std_deg"] > seek3["aileron_std_deg"]
     assert seek2["elevator_std_deg"] > seek3["elevator_std_deg"]
-
-
-@pytest.mark.xfail(strict=True, reason="E2 from below stops at zeta 0.216 b, pitch 4.03 deg (V6, V7 unmet; "
-                   "docs/extremum-seeking.md, Open)")
-def test_faster_dither_ends_in_the_nominal_box(runs):
-    """E2 (V6, V7): the 20 s dither too stops in E1's box with the mean pitch below 3.9 deg."""
-    _assert_stopped_in_box(runs["es_dither20"])
-    assert _final_mean_pitch(runs["es_dither20"]) < 3.9
