@@ -19,7 +19,7 @@ DIFF_THRUST_LIMIT = 0.10        # delta_T limit of the ES runs (L2410)
 @pytest.fixture(scope="module")
 def runs(tmp_path_factory):
     # each run ends at least 200 s after its stop: the tuning starts stop at 498 / 441 / 325 s, E2 and
-    # E3 at 460 / 678 s (docs/extremum-seeking.md)
+    # E3 at 472 / 678 s (docs/extremum-seeking.md)
     durations = {"es_tuning_a": 700.0, "es_tuning_b": 700.0, "es_tuning_c": 600.0, "es_dither20": 700.0,
                  "es_below": 900.0}
     jobs = {name: (name, {"duration_s": d}) for name, d in durations.items()}
