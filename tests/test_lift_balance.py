@@ -23,7 +23,7 @@ def _measured(models, trim, wake=None):
 @pytest.mark.parametrize("eta, zeta", [(1.02, 0.0), (1.05, 0.1), (1.2, 0.0), (1.5, 0.4)])
 def test_lift_balance_finds_the_wake_lift(models, constants, eta, zeta):
     """Trimmed in the wake (aileron 0, delta_T 13.2 kN: the ES runs' configuration) the estimate, less
-    its isolated-flight value (the thrust's small lift-axis share it leaves out), is the wake model's
+    its isolated-flight value (small terms the balance leaves out, such as the thrust line's tilt), is the wake model's
     delta C_L / C_L,alpha within 1 %."""
     isolated = wake_lift_alpha(_measured(models, models.leader_trim), *constants)
     trim = models.follower_trim(eta, zeta, fixed={"delta_a_deg": 0.0, "delta_T_kN": 13.2})
