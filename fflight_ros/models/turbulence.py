@@ -1,7 +1,11 @@
 """von Karman turbulence, MIL-F-8785C forms (thesis §3.9, Eq. 3.20; digest §12).
 
 Band-limited white noise of power pi through forming filters gives body-axis gust
-velocities (u_g, v_g, w_g) [m/s] and rates (p_g, q_g, r_g) [rad/s]. The printed
+velocities (u_g, v_g, w_g) [m/s] and rates (p_g, q_g, r_g) [rad/s]. The rates are the
+field's gradients as the aerodynamics see them (air-relative rate = body rate - gust rate,
+models/dynamics.py): p_g = dw_g/dY, q_g = -dw_g/dX, r_g = dv_g/dX with X forward and Y to
+starboard; flown through a frozen field, d/dX = (1/V) d/dt, so q_g = -w_g_dot / V and
+r_g = +v_g_dot / V (tests/test_gust_gradient.py derives the signs). The printed
 filters mix the MIL-F-8785C and MIL-HDBK-1797 conventions; with L_u = L_v = L_w =
 762 m the 8785C forms are used (docs/model-choices.md). Each filter is built as a
 python-control transfer function and discretised exactly for noise held over one
@@ -47,7 +51,8 @@ class TurbulenceParams:
 def forming_filters(sigma: float, L: float, V: float, b: float):
     """Transfer functions (control.TransferFunction) of Eq. 3.20 from unit-power noise.
 
-    Returns dict channel -> (tf, noise source); q is driven by w's noise, r by v's.
+    Returns dict channel -> (tf, noise source); q is driven by w's noise, r by v's. Eq. 3.20
+    prints H_q with a + sign; the pitch gradient's sign is minus (module docstring).
     sigma [m/s], L scale length [m], V airspeed [m/s], b span [m].
     """
     import control  # here, not at the top: nodes without turbulence start faster
@@ -60,7 +65,7 @@ def forming_filters(sigma: float, L: float, V: float, b: float):
     Hw = Hv
     Hp = (sigma * math.sqrt(0.8 / V) * (math.pi / (4.0 * b)) ** (1.0 / 6.0)
           / (L ** (1.0 / 3.0) * (1 + 4.0 * b / (math.pi * V) * s)))
-    Hq = (s / V) / (1 + 4.0 * b / (math.pi * V) * s) * Hw
+    Hq = -(s / V) / (1 + 4.0 * b / (math.pi * V) * s) * Hw
     Hr = (s / V) / (1 + 3.0 * b / (math.pi * V) * s) * Hv
     return {"u": (Hu, 0), "v": (Hv, 1), "w": (Hw, 2), "p": (Hp, 3), "q": (Hq, 2), "r": (Hr, 1)}
 
