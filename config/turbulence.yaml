@@ -5,3 +5,4 @@ intensity_m_s:                 # sigma_u = sigma_v = sigma_w
   light: 0.06
   moderate: 1.3
   severe: 4.7
+gust_injection: aerodynamics     # sensors measure the rigid body; 'states': gusts added to the fed-back states (L916)

@@ -105,11 +105,15 @@ class Aircraft:
     position : (N, E, D) [m]
     heading : float
         Psi [rad].
+    sensed_gusts : bool
+        Report the body velocities and rates relative to the air (the gusts superimposed on
+        the states, L916) instead of the rigid body's (TurbulenceParams.gust_injection).
     """
 
     def __init__(self, plant: Plant, airframe, engine, trim, dt: float, substeps: int = 1,
-                 position=(0.0, 0.0, 0.0), heading: float = 0.0):
+                 position=(0.0, 0.0, 0.0), heading: float = 0.0, sensed_gusts: bool = False):
         self.plant = plant
+        self.sensed_gusts = sensed_gusts
         self.dt = dt
         self.h = dt / substeps
         self.substeps = substeps
@@ -146,6 +150,9 @@ class Aircraft:
         Vt, alpha, beta = air_data(U - gust[0], V - gust[1], W - gust[2])
         CL = stability_coefficients(self.plant.c, Vt, alpha, beta, P - gust[3], Q - gust[4], R - gust[5],
                                     alpha_dot, u[0], u[1], u[2])[0]
+        if self.sensed_gusts:
+            U, V, W = U - float(gust[0]), V - float(gust[1]), W - float(gust[2])
+            P, Q, R = P - float(gust[3]), Q - float(gust[4]), R - float(gust[5])
         return State(float(x[9]), float(x[10]), float(x[11]), U, V, W, P, Q, R, phi, theta, float(x[8]),
                      float(xdot[11]), float(-sth * ax + cth * sph * ay + cth * cph * az), Vt, alpha, beta,
                      float(u[0]), float(u[1]), float(u[2]), float(u[3]), float(u[4]), self.engines.fuel_flow,

@@ -37,6 +37,10 @@ class TurbulenceParams:
     scale_length_m: float = field(metadata=field_range(0.0, None, lo_open=True))
     noise_power: float = field(metadata=field_range(0.0, None, lo_open=True))
     intensity_m_s: dict[str, float] = field(metadata=field_range(0.0))
+    # 'aerodynamics': the gusts move the air only, the sensors measure the rigid body;
+    # 'states': L916 read literally, the gusts superimposed on the velocity and rate states
+    # that the autopilots feed back (docs/controller-design.md, Known deviations)
+    gust_injection: str = field(metadata={"choices": ("aerodynamics", "states")})
 
     def sigma(self, level: str) -> float:
         """Intensity [m/s] of a level ('none' is zero)."""

@@ -50,7 +50,8 @@ class Scenario:
     ``separation_track``: Eq. 3.14's Psi* from the leader's ground course ('ground', the default)
     or its air-data sideslip ('air', the thesis read literally), for the wake and formation-hold alike;
     ``cross_track_rate_from``: formation-hold's y-dot for this run ('heading' | 'course'),
-    instead of config/autopilot.yaml's (docs/controller-design.md K15, docs/model-choices.md D9).
+    instead of config/autopilot.yaml's (docs/controller-design.md K15, docs/model-choices.md D9);
+    ``gust_injection``: config/turbulence.yaml's key for this run ('aerodynamics' | 'states').
     """
 
     description: str
@@ -65,6 +66,7 @@ class Scenario:
     link: LinkFaults = LinkFaults()
     separation_track: str = field(default="ground", metadata={"choices": ("air", "ground")})
     cross_track_rate_from: str | None = field(default=None, metadata={"choices": ("heading", "course")})
+    gust_injection: str | None = field(default=None, metadata={"choices": ("aerodynamics", "states")})
     name: str = ""
     es: object = None      # ESParams when the scenario runs the extremum-seeking supervisor
 
