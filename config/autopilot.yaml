@@ -4,6 +4,8 @@ limits:                            # values the thesis does not print (gap G2)
   zddot_command_max_m_s2: 2.0      # normal-acceleration command
   zdot_command_max_m_s: 5.0        # climb-rate command
   roll_command_max_deg: 25.0       # bank command of the cross-track loop
+sideslip:                          # the DPDR law's sideslip (docs/controller-design.md K17)
+  blend_time_constant_s: 5.0       # air data below 1/tau, inertial above; 0: air data alone (Eq. 5.21)
 formation:
   xi_command_rate_m_s: 1.0         # command rate limiters outside the loops (L1844, L1933; xi: G13)
   eta_command_rate_m_s: 1.0

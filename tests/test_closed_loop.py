@@ -135,23 +135,31 @@ def test_same_seed_same_run(tmp_path_factory):
 
 
 #: Table 6.1, moderate turbulence at (1, 0), rudder and differential-thrust filters (L2100-L2101)
-TABLE_6_1_MODERATE = {"eta_std_b": 0.072, "xi_std_b": 0.075, "aileron_std_deg": 10.095,
-                      "follower_thrust_std_kN": 34.407}
+TABLE_6_1_MODERATE = {"xi_std_b": 0.075, "aileron_std_deg": 10.095, "follower_thrust_std_kN": 34.407}
+#: its eta (0.072 b) is held tighter here: the sideslip blend's, measured 0.45 of the table (seed 1;
+#: 0.65 with the blend off), docs/controller-design.md Known deviations
+TABLE_6_1_MODERATE_ETA_B, ETA_RATIO_MEASURED = 0.072, (0.40, 0.50)
 
 
 def test_moderate_turbulence_filter_keeps_control(recorded):
-    """L2141: at (1, 0) in moderate turbulence the follower without the filter cannot be controlled;
-    with the rudder and differential-thrust filters (delta_T <= 10 %) it stays controllable for the
-    15 minutes of Table 6.1, outside 0.9 b most of the time (L2114), its standard deviations within a
-    factor of two of the table's (zeta, rudder and delta_T are not: docs/controller-design.md).
+    """L2141: at (1, 0) in moderate turbulence the follower without the filter cannot be controlled:
+    it is stopped, or thrown through the inner wake past the leader's centreline (eta < 0) with the
+    aileron saturated over a quarter of the time. With the rudder and differential-thrust filters
+    (delta_T <= 10 %) it stays controllable for the 15 minutes of Table 6.1, outside 0.9 b most of the
+    time (L2114), its standard deviations within a factor of two of the table's (eta is held tighter;
+    zeta, rudder and delta_T are not: docs/controller-design.md).
     """
     path_without, without = recorded("hold_moderate_no_cf")
     path_with, with_cf = recorded("hold_moderate")
-    assert without["stopped"] and summarize(path_without)["aileron_saturated_pct"] > 25.0
+    rep_without = summarize(path_without)
+    assert without["stopped"] or rep_without["eta_min_b"] < 0.0
+    assert rep_without["aileron_saturated_pct"] > 25.0
     assert not with_cf["stopped"] and with_cf["ticks"] == 45000
     rep = summarize(path_with)
     assert rep["eta_min_b"] > 0.8 and rep["aileron_saturated_pct"] < 5.0
     _within_factor_two(rep, TABLE_6_1_MODERATE)
+    lo, hi = ETA_RATIO_MEASURED
+    assert lo <= rep["eta_std_b"] / TABLE_6_1_MODERATE_ETA_B <= hi
 
 
 def test_extremum_seeking_nominal(recorded):

@@ -7,12 +7,13 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ..config import field_range, load
+from ..models.aerodynamics import air_data
 from ..models.aircraft import Commands
 from .lateral import LateralAutopilot, LatMeasurement
 from .longitudinal import LongitudinalAutopilot, LongMeasurement
 
 __all__ = ["Limits", "FormationSettings", "FilterSettings", "AutopilotConfig", "load_autopilot",
-           "ConventionalAutopilot", "thrust_range", "initialize_bumpless"]
+           "ConventionalAutopilot", "inertial_sideslip", "thrust_range", "initialize_bumpless"]
 
 
 @dataclass(frozen=True)
@@ -22,6 +23,13 @@ class Limits:
     zddot_command_max_m_s2: float = field(metadata=field_range(0.0, None, lo_open=True))
     zdot_command_max_m_s: float = field(metadata=field_range(0.0, None, lo_open=True))
     roll_command_max_deg: float = field(metadata=field_range(0.0, 60.0, lo_open=True))
+
+
+@dataclass(frozen=True)
+class SideslipSettings:
+    """The lateral law's sideslip measurement (docs/controller-design.md K17)."""
+
+    blend_time_constant_s: float = field(metadata=field_range(0.0, 600.0))
 
 
 @dataclass(frozen=True)
@@ -51,6 +59,7 @@ class AutopilotConfig:
     """``config/autopilot.yaml``."""
 
     limits: Limits
+    sideslip: SideslipSettings
     formation: FormationSettings
     complementary_filter: FilterSettings
 
@@ -58,6 +67,11 @@ class AutopilotConfig:
 def load_autopilot(directory=None, overrides=None) -> AutopilotConfig:
     """Autopilot settings from ``config/autopilot.yaml``."""
     return load(AutopilotConfig, "autopilot.yaml", directory=directory, overrides=overrides)
+
+
+def inertial_sideslip(s) -> float:
+    """Sideslip [rad] of an AircraftState's velocity over the ground (body axes, no air data)."""
+    return air_data(s.u_m_s, s.v_m_s, s.w_m_s)[2]
 
 
 def thrust_range(engine) -> tuple[float, float]:
@@ -96,7 +110,8 @@ class ConventionalAutopilot:
     def __init__(self, gains, config: AutopilotConfig, trim, airframe, engine, dt, x0):
         act = airframe.actuators
         self.lon = LongitudinalAutopilot(gains, config.limits, trim, act.elevator, thrust_range(engine), dt)
-        self.lat = LateralAutopilot(gains, config.limits, trim, act.aileron, act.rudder, dt)
+        self.lat = LateralAutopilot(gains, config.limits, trim, act.aileron, act.rudder, dt,
+                                    sideslip_tau=config.sideslip.blend_time_constant_s)
         self.trim = trim
         self.D_ref = float(x0[11])
         self.track = float(x0[8])
@@ -109,7 +124,8 @@ class ConventionalAutopilot:
         ydot = s.airspeed_m_s * math.sin(s.psi_rad - self.track)
         ml = LongMeasurement(s.down_m, s.down_rate_m_s, s.down_accel_m_s2, s.airspeed_m_s, s.alpha_rad, s.q_rad_s,
                              s.elevator_rad)
-        mt = LatMeasurement(y, ydot, s.beta_rad, s.p_rad_s, s.r_rad_s, s.phi_rad, s.aileron_rad, s.rudder_rad)
+        mt = LatMeasurement(y, ydot, s.beta_rad, s.p_rad_s, s.r_rad_s, s.phi_rad, s.aileron_rad, s.rudder_rad,
+                            inertial_sideslip(s))
         return ml, mt
 
     def step(self, s) -> Commands:

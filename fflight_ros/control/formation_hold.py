@@ -15,7 +15,7 @@ import math
 
 from ..models.aircraft import Commands
 from ..models.separation import leader_track, separation, state_course
-from .autopilot import AutopilotConfig, initialize_bumpless, thrust_range
+from .autopilot import AutopilotConfig, inertial_sideslip, initialize_bumpless, thrust_range
 from .blocks import RateLimiter
 from .lateral import LateralAutopilot, LatMeasurement
 from .longitudinal import LongitudinalAutopilot, LongMeasurement
@@ -37,7 +37,8 @@ class FormationHold:
     def __init__(self, gains, config: AutopilotConfig, trim, airframe, engine, span, dt, initial, track="ground"):
         act = airframe.actuators
         self.lon = LongitudinalAutopilot(gains, config.limits, trim, act.elevator, thrust_range(engine), dt)
-        self.lat = LateralAutopilot(gains, config.limits, trim, act.aileron, act.rudder, dt)
+        self.lat = LateralAutopilot(gains, config.limits, trim, act.aileron, act.rudder, dt,
+                                    sideslip_tau=config.sideslip.blend_time_constant_s)
         f = config.formation
         self.course = f.cross_track_rate_from == "course"
         self.track = track
@@ -57,7 +58,8 @@ class FormationHold:
         ml = LongMeasurement(sep.zeta * self.b, own.down_rate_m_s - leader.down_rate_m_s, own.down_accel_m_s2,
                              own.airspeed_m_s, own.alpha_rad, own.q_rad_s, own.elevator_rad)
         mt = LatMeasurement(sep.eta * self.b, own.airspeed_m_s * math.sin(heading - track), own.beta_rad,
-                            own.p_rad_s, own.r_rad_s, own.phi_rad, own.aileron_rad, own.rudder_rad)
+                            own.p_rad_s, own.r_rad_s, own.phi_rad, own.aileron_rad, own.rudder_rad,
+                            inertial_sideslip(own))
         return sep, ml, mt
 
     def initialize(self, own, leader, trim) -> None:

@@ -6,6 +6,11 @@ are two cascaded P loops, y -> y-dot command -> bank command (saturated); in
 formation a PID around them removes the wake side force's steady error (L1887),
 reconstructed like the altitude PID (controllers digest §7.4). y is positive to
 starboard of the track.
+
+The law's sideslip is a complementary blend (:class:`SideslipBlend`): the inertial sideslip
+of the velocity over the ground, plus the low-passed difference of the air-data sideslip from
+it, so the steady air-relative sideslip is kept and the gusts' fast part does not reach the
+rudder (docs/controller-design.md K17).
 """
 from __future__ import annotations
 
@@ -14,14 +19,15 @@ from typing import NamedTuple
 
 import numpy as np
 
-from .blocks import clamp
+from .blocks import LowPass, clamp
 
-__all__ = ["LatMeasurement", "LateralAutopilot"]
+__all__ = ["LatMeasurement", "SideslipBlend", "LateralAutopilot"]
 
 
 class LatMeasurement(NamedTuple):
-    """y [m] starboard of the track, ydot [m/s], beta [rad], p, r [rad/s], phi [rad];
-    aileron, rudder: actual positions [rad] (for anti-windup)."""
+    """y [m] starboard of the track, ydot [m/s], beta [rad] (air data), p, r [rad/s], phi [rad];
+    aileron, rudder: actual positions [rad] (for anti-windup); beta_inertial [rad]: the sideslip
+    of the velocity over the ground (asin(v / |V|) of the body velocities)."""
 
     y: float
     ydot: float
@@ -31,6 +37,26 @@ class LatMeasurement(NamedTuple):
     phi: float
     aileron: float
     rudder: float
+    beta_inertial: float
+
+
+class SideslipBlend:
+    """beta_hat = beta_i + LPF(beta_air - beta_i), LPF = 1 / (tau s + 1).
+
+    Equivalently LPF(beta_air) + HPF(beta_i): the air data below 1/tau [rad/s], the inertial
+    sideslip above. tau [s] = 0 passes the air data alone (the thesis' law, Eq. 5.21).
+    """
+
+    __slots__ = ("lp",)
+
+    def __init__(self, tau: float, dt: float):
+        self.lp = LowPass(tau, dt) if tau > 0.0 else None
+
+    def step(self, beta_air: float, beta_inertial: float) -> float:
+        """The law's sideslip of this tick [rad]."""
+        if self.lp is None:
+            return beta_air
+        return beta_inertial + self.lp.step(beta_air - beta_inertial)
 
 
 class LateralAutopilot:
@@ -40,9 +66,11 @@ class LateralAutopilot:
     ----------
     gains : dict (config/gains.yaml); limits : autopilot limits (bank command)
     trim : TrimResult; aileron, rudder : ActuatorLimits; dt : tick [s]; pid : cross-track PID on
+    sideslip_tau : the sideslip blend's time constant [s] (:class:`SideslipBlend`; 0: air data)
     """
 
-    def __init__(self, gains: dict, limits, trim, aileron, rudder, dt: float, pid: bool = True):
+    def __init__(self, gains: dict, limits, trim, aileron, rudder, dt: float, pid: bool = True,
+                 sideslip_tau: float = 0.0):
         self.g = gains
         self.K = np.asarray(gains["K_dpdr"], dtype=float)
         self.M = np.asarray(gains["M_dpdr"], dtype=float)
@@ -53,6 +81,7 @@ class LateralAutopilot:
         self.dr_lim = (math.radians(rudder.min_deg), math.radians(rudder.max_deg))
         self.trim = trim
         self.x_y = 0.0
+        self.sideslip = SideslipBlend(sideslip_tau, dt)
 
     def step(self, m: LatMeasurement, y_c: float, beta_c: float = 0.0):
         """One tick: returns (delta_a command, delta_r command [rad], phi command [rad], any limit active)."""
@@ -61,7 +90,8 @@ class LateralAutopilot:
         r_y = g["K_y_pid_i"] * (self.x_y + g["K_y_pid_p"] * e_y - g["K_y_pid_d"] * m.ydot) if self.pid else y_c
         ydot_c = g["K_y"] * (r_y - m.y)
         phi_c, sat_phi = clamp(g["K_ydot"] * (ydot_c - m.ydot), -self.phi_max, self.phi_max)
-        x = (m.beta - self.trim.beta, m.p, m.r, m.phi - self.trim.phi)
+        beta = self.sideslip.step(m.beta, m.beta_inertial)
+        x = (beta - self.trim.beta, m.p, m.r, m.phi - self.trim.phi)
         da = self.trim.delta_a + M[0, 0] * phi_c + M[0, 1] * beta_c - (
             K[0, 0] * x[0] + K[0, 1] * x[1] + K[0, 2] * x[2] + K[0, 3] * x[3])
         dr = self.trim.delta_r + M[1, 0] * phi_c + M[1, 1] * beta_c - (

@@ -1,0 +1,139 @@
+"""Table 5.2 (thesis §5.4, L1714-L1727): the conventional controllers 15 minutes in light,
+moderate and severe turbulence, seeds 1-3, every entry of the table.
+
+An entry is within a factor of two of the thesis' (three in severe turbulence, where the thesis'
+own controllers "struggled", L1741), or it is one of KNOWN_DEVIATIONS, asserted at its measured
+ratio so that a change is noticed; docs/controller-design.md "Known deviations" gives each one's
+cause and the measurement that shows it.
+"""
+import math
+import shutil
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from fflight_ros.sim.components import LOSS_OF_CONTROL_BANK_DEG
+from fflight_ros.sim.report import read_topics
+
+from runs import record_all, summary
+
+ROOT = Path(__file__).resolve().parents[1]
+SEEDS = (1, 2, 3)
+LEVELS = ("light", "moderate", "severe")
+
+#: Table 5.2 as printed (L1716-L1723), by `fflight report` key
+TABLE_5_2 = {
+    "leader_altitude_std_b": {"light": 0.003, "moderate": 0.073, "severe": 0.239},
+    "leader_airspeed_std_b_s": {"light": 0.001, "moderate": 0.022, "severe": 0.092},
+    "leader_cross_track_std_b": {"light": 0.005, "moderate": 0.101, "severe": 0.462},
+    "leader_aileron_std_deg": {"light": 0.380, "moderate": 8.622, "severe": 17.1024},
+    "leader_rudder_std_deg": {"light": 0.023, "moderate": 1.675, "severe": 18.925},
+    "leader_elevator_std_deg": {"light": 0.017, "moderate": 0.405, "severe": 1.363},
+    "leader_thrust_std_kN": {"light": 1.540, "moderate": 31.991, "severe": 83.326},
+}
+FACTOR = {"light": 2.0, "moderate": 2.0, "severe": 3.0}
+
+#: (key, level) -> (lowest, highest) ratio to the thesis over seeds 1-3, as measured
+#: (`fflight run conventional_LEVEL --in-process --seed N`) with a margin of about 10 %.
+#: Altitude, aileron and elevator: the thesis' rate feedback sees the gust rates (L916, gust_injection
+#: 'states'); rudder in moderate and severe turbulence: the sideslip blend (K17).
+KNOWN_DEVIATIONS = {
+    ("leader_altitude_std_b", "light"): (0.43, 0.56),          # measured 0.48-0.51
+    ("leader_altitude_std_b", "moderate"): (0.42, 0.55),       # 0.47-0.50
+    ("leader_aileron_std_deg", "light"): (0.27, 0.37),         # 0.30-0.33
+    ("leader_aileron_std_deg", "moderate"): (0.25, 0.35),      # 0.28-0.31
+    ("leader_elevator_std_deg", "light"): (0.25, 0.32),        # 0.28-0.29
+    ("leader_elevator_std_deg", "moderate"): (0.25, 0.31),     # 0.28
+    ("leader_elevator_std_deg", "severe"): (0.28, 0.34),       # 0.31
+    ("leader_rudder_std_deg", "moderate"): (0.20, 0.27),       # 0.23-0.24
+    ("leader_rudder_std_deg", "severe"): (0.07, 0.09),         # 0.08
+}
+
+
+#: the runs that show the causes: 5 minutes of seed 1 each
+CAUSE_S = 300.0
+
+
+def _air_data_config(tmp_path):
+    """The shipped config with the sideslip blend off (the DPDR law on air-data sideslip, Eq. 5.21)."""
+    cfg = tmp_path / "config"
+    shutil.copytree(ROOT / "config", cfg)
+    text = (cfg / "autopilot.yaml").read_text()
+    assert "blend_time_constant_s: 5.0" in text
+    (cfg / "autopilot.yaml").write_text(text.replace("blend_time_constant_s: 5.0", "blend_time_constant_s: 0.0"))
+    return str(cfg)
+
+
+@pytest.fixture(scope="module")
+def runs(tmp_path_factory):
+    """key -> (path, stats): (level, seed) for the 15-minute runs, and the cause runs, two at a time."""
+    jobs = {(level, seed): (f"conventional_{level}", {"seed": seed}) for level in LEVELS for seed in SEEDS}
+    short = {"duration_s": CAUSE_S}
+    jobs.update({"light_states": ("conventional_light_states", short),
+                 "moderate_states": ("conventional_moderate_states", short),
+                 "moderate_air_data": ("conventional_moderate", short,
+                                       _air_data_config(tmp_path_factory.mktemp("air_data")))})
+    named = {f"{k[0]}_{k[1]}" if isinstance(k, tuple) else k: job for k, job in jobs.items()}
+    recorded = record_all(named, tmp_path_factory.mktemp("table_5_2"))
+    return lambda *key: recorded["_".join(map(str, key))]
+
+
+@pytest.mark.parametrize("seed", SEEDS)
+@pytest.mark.parametrize("level", LEVELS)
+def test_fifteen_minutes_under_control(runs, level, seed):
+    """Every level is flown the 15 minutes of L1727 with the leader's bank inside the loss-of-control
+    limit at every tick (severe too: the thesis' controllers struggled but kept the aircraft, L1741)."""
+    path, stats = runs(level, seed)
+    assert not stats["stopped"] and stats["ticks"] == 45000
+    _, leader = read_topics(path, ["/leader/state"])["/leader/state"]
+    assert math.degrees(np.abs(leader["phi_rad"]).max()) < LOSS_OF_CONTROL_BANK_DEG
+
+
+@pytest.mark.parametrize("seed", SEEDS)
+@pytest.mark.parametrize("level", LEVELS)
+def test_table_5_2_every_entry(runs, level, seed):
+    path, _ = runs(level, seed)
+    rep = summary(path)
+    for key, row in TABLE_5_2.items():
+        ratio = rep[key] / row[level]
+        lo, hi = KNOWN_DEVIATIONS.get((key, level), (1.0 / FACTOR[level], FACTOR[level]))
+        assert lo <= ratio <= hi, (key, level, seed, rep[key], row[level], round(ratio, 3))
+
+
+def test_deviations_are_deviations():
+    """A listed deviation reaches outside the table's factor: one that came back within it is listed no longer."""
+    for (key, level), (lo, hi) in KNOWN_DEVIATIONS.items():
+        assert lo < 1.0 / FACTOR[level] or hi > FACTOR[level], (key, level)
+
+
+def _ratios(rep, level):
+    return {key: rep[key] / row[level] for key, row in TABLE_5_2.items()}
+
+
+def test_gust_rates_fed_back_give_the_thesis_surfaces(runs):
+    """The cause of the altitude, aileron and elevator deviations: with the gusts superimposed on the
+    fed-back states (L916 read literally, gust_injection 'states') light turbulence gives the thesis'
+    altitude, aileron and elevator (measured 0.74-0.77, 0.72-0.75, 1.08-1.10 over 15 minutes, seeds
+    1-3; 0.79, 0.76, 1.07 over these 5 minutes of seed 1), but the rudder 8x the table's, and
+    moderate turbulence, which the thesis flew, is lost."""
+    path, stats = runs("light_states")
+    assert not stats["stopped"]
+    r = _ratios(summary(path), "light")
+    for key in ("leader_altitude_std_b", "leader_aileron_std_deg", "leader_elevator_std_deg"):
+        assert 0.65 <= r[key] <= 1.25, (key, r[key])
+    assert r["leader_rudder_std_deg"] > 6.0
+    _, lost = runs("moderate_states")
+    assert lost["stopped"]          # seed 1: the formation is lost at 97 s (xi 0.98 b)
+
+
+def test_air_data_sideslip_gives_the_thesis_rudder(runs):
+    """The cause of the rudder deviation in moderate turbulence: with the blend off the rudder answers
+    the gusts' sideslip as the thesis' does (measured 1.13 of Table 5.2 over 15 minutes of seed 1,
+    1.14 over these 5 minutes), and the aileron stays where the blend has it (0.32)."""
+    path, stats = runs("moderate_air_data")
+    assert not stats["stopped"]
+    r = _ratios(summary(path), "moderate")
+    assert 0.8 <= r["leader_rudder_std_deg"] <= 1.5, r["leader_rudder_std_deg"]
+    lo, hi = KNOWN_DEVIATIONS[("leader_aileron_std_deg", "moderate")]
+    assert lo <= r["leader_aileron_std_deg"] <= hi
