@@ -1,7 +1,11 @@
 """Trim: straight cruise of the isolated aircraft and of the follower in the wake (thesis §4.1).
 
 The thesis imposes level flight as Theta = alpha (Eqs. 4.1-4.2, L930-L966) at the
-selected airspeed with P = Q = R = 0 and solves X = Y = Z = L = M = N = 0. Of the
+selected airspeed with P = Q = R = 0 and solves X = Y = Z = L = M = N = 0. Theta = alpha
+is level only without sideslip or bank; with both it is a descent of about phi beta [rad],
+which gravity helps along (m g phi beta of thrust: 2 kN at phi 1.7, beta 1.5 deg). The
+default trim is level, the flight-path angle zero (:func:`level_pitch`); ``level=False``
+is Eqs. 4.1-4.2 as printed (docs/model-choices.md A3). Of the
 eight quantities (alpha, delta_e, T_h, Phi, beta, delta_a, delta_r, delta_T) two
 are fixed by the user (6-DOF; five for the 3-DOF Condition One) and the rest are
 solved for with scipy.optimize.least_squares on the scaled residual. The
@@ -20,7 +24,7 @@ from .dynamics import NO_GUST, Plant, derivatives
 from .thrust import distribute
 from .wake import NO_WAKE
 
-__all__ = ["TRIM_VARIABLES", "TrimResult", "TrimError", "trim", "parse_fixed"]
+__all__ = ["TRIM_VARIABLES", "TrimResult", "TrimError", "level_pitch", "trim", "parse_fixed"]
 
 #: the trim quantities, with the unit the user gives them in and its factor to SI
 TRIM_VARIABLES = {
@@ -59,13 +63,10 @@ class TrimResult:
     delta_a: float
     delta_r: float
     delta_T: float
+    theta: float
     CL: float
     fuel_flow: float
     residual: float
-
-    @property
-    def theta(self) -> float:
-        return self.alpha
 
     def state(self, position=(0.0, 0.0, 0.0), heading: float = 0.0) -> list:
         """Full 12-state vector (dynamics.STATE_NAMES) at this trim."""
@@ -101,10 +102,22 @@ def parse_fixed(fixed_user: dict) -> dict:
     return out
 
 
-def _residual(plant: Plant, V: float, values: dict, wake):
+def level_pitch(alpha: float, beta: float, phi: float) -> float:
+    """Theta [rad] of level flight at alpha, beta, phi [rad]: the flight-path angle
+    sin(gamma) = cos(a) cos(b) sin(theta) - (sin(phi) sin(b) + cos(phi) sin(a) cos(b)) cos(theta)
+    is zero (Stevens and Lewis' rate-of-climb constraint with gamma = 0)."""
+    return math.atan2(math.sin(phi) * math.sin(beta) + math.cos(phi) * math.sin(alpha) * math.cos(beta),
+                      math.cos(alpha) * math.cos(beta))
+
+
+def _pitch(values: dict, level: bool) -> float:
+    return level_pitch(values["alpha"], values["beta"], values["phi"]) if level else values["alpha"]
+
+
+def _residual(plant: Plant, V: float, values: dict, wake, level: bool):
     a, b = values["alpha"], values["beta"]
     x = np.array([V * math.cos(a) * math.cos(b), V * math.sin(b), V * math.sin(a) * math.cos(b),
-                  0.0, 0.0, 0.0, values["phi"], a, 0.0])
+                  0.0, 0.0, 0.0, values["phi"], _pitch(values, level), 0.0])
     u = np.array([values["delta_e"], values["delta_a"], values["delta_r"], values["T_h"], values["delta_T"]])
     xdot, _ = derivatives(plant.c, x, u, NO_GUST, wake)
     m = plant.m
@@ -114,7 +127,7 @@ def _residual(plant: Plant, V: float, values: dict, wake):
 
 
 def trim(plant: Plant, fixed: dict, airspeed: float, wake=NO_WAKE, engine=None,
-         guess: "TrimResult | None" = None) -> TrimResult:
+         guess: "TrimResult | None" = None, level: bool = True) -> TrimResult:
     """Solve a straight-cruise trim.
 
     Parameters
@@ -131,6 +144,8 @@ def trim(plant: Plant, fixed: dict, airspeed: float, wake=NO_WAKE, engine=None,
         For the steady fuel flow.
     guess : TrimResult, optional
         Starting point (e.g. the isolated trim for the follower).
+    level : bool
+        Theta from :func:`level_pitch` (level flight); False: Theta = alpha (Eqs. 4.1-4.2).
     """
     unknown = [n for n in fixed if n not in TRIM_VARIABLES]
     if unknown:
@@ -150,13 +165,13 @@ def trim(plant: Plant, fixed: dict, airspeed: float, wake=NO_WAKE, engine=None,
 
     def fun(z):
         values.update(zip(free, (z * scale).tolist()))
-        return _residual(plant, airspeed, values, wake)
+        return _residual(plant, airspeed, values, wake, level)
 
     from scipy.optimize import least_squares  # here, not at the top: nodes that never trim start faster
     sol = least_squares(fun, np.array([values[n] for n in free]) / scale, xtol=1e-15, ftol=1e-15,
                         gtol=1e-15, max_nfev=2000, method="lm")
     values.update(zip(free, (sol.x * scale).tolist()))
-    res = float(np.max(np.abs(_residual(plant, airspeed, values, wake))))
+    res = float(np.max(np.abs(_residual(plant, airspeed, values, wake, level))))
     if not np.all(np.isfinite(sol.x)) or res > 1e-6:
         raise TrimError(f"no trim found for fixed {_describe(fixed)} (residual {res:.3g})")
     if abs(values["alpha"]) > math.radians(30.0) or abs(values["phi"]) > math.radians(60.0) \
@@ -168,7 +183,7 @@ def trim(plant: Plant, fixed: dict, airspeed: float, wake=NO_WAKE, engine=None,
     fuel = math.nan
     if engine is not None:
         fuel = float(sum(engine.fuel_flow_ss(t) for t in distribute(values["T_h"], values["delta_T"])))
-    return TrimResult(airspeed=airspeed, CL=CL, fuel_flow=fuel, residual=res,
+    return TrimResult(airspeed=airspeed, theta=_pitch(values, level), CL=CL, fuel_flow=fuel, residual=res,
                       **{n: float(values[n]) for n in TRIM_VARIABLES})
 
 

@@ -27,6 +27,7 @@ class TrimConfig:
     """``config/trim.yaml``: the named trim requests (user units)."""
 
     airspeed_m_s: float = field(metadata=field_range(50.0, 340.0))
+    flight_path: str = field(metadata={"choices": ("level", "theta_equals_alpha")})
     conditions: dict[str, dict[str, float]] = field(metadata=field_range())
     formation: dict[str, dict[str, float]] = field(metadata=field_range())
 
@@ -64,6 +65,11 @@ class Models:
     def airspeed(self) -> float:
         return self.trim_config.airspeed_m_s
 
+    @property
+    def level(self) -> bool:
+        """Trims in level flight (flight path 'level'), or with Theta = alpha (Eqs. 4.1-4.2)."""
+        return self.trim_config.flight_path == "level"
+
     def isolated_trim(self, condition: str = "1", fixed: dict | None = None) -> TrimResult:
         """Trim of Table 4.1 ``condition`` (a key of trim.yaml), or of explicit user-unit ``fixed``."""
         if fixed is None:
@@ -71,7 +77,7 @@ class Models:
                 raise FflightError(f"trim condition '{condition}' unknown (choose from "
                                    f"{', '.join(self.trim_config.conditions)})")
             fixed = self.trim_config.conditions[str(condition)]
-        return trim(self.plant, parse_fixed(fixed), self.airspeed, engine=self.engine)
+        return trim(self.plant, parse_fixed(fixed), self.airspeed, engine=self.engine, level=self.level)
 
     @cached_property
     def leader_trim(self) -> TrimResult:
@@ -104,4 +110,4 @@ class Models:
                                    f"{', '.join(self.trim_config.formation)})")
             fixed = self.trim_config.formation[mode]
         return trim(self.plant, parse_fixed(fixed), self.airspeed, wake=self.wake_at(eta, zeta),
-                    engine=self.engine, guess=self.leader_trim)
+                    engine=self.engine, guess=self.leader_trim, level=self.level)
