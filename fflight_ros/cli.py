@@ -291,13 +291,29 @@ def cmd_topic(args) -> int:
     return tools.topic_hz(args.topic, args.duration, args.wait)
 
 
+def _print_table(table: str, rep: dict, meta: dict, as_json: bool) -> None:
+    """The thesis' Table ``table`` entries beside the run's, and their ratio, one row each."""
+    from .sim.thesis_tables import table_rows
+    rows = table_rows(table, rep, meta)
+    if as_json:
+        print(json.dumps(rows, indent=2))
+        return
+    print(f"Table {table}, {meta.get('turbulence')} turbulence, seed {meta.get('seed')}")
+    print(f"{'entry':>24s}  {'thesis':>9s}  {'run':>9s}  {'ratio':>6s}")
+    for r in rows:
+        print(f"{r['entry']:>24s}  {r['thesis']:9.4g}  {r['run']:9.4g}  {r['ratio']:6.2f}")
+
+
 def cmd_report(args) -> int:
     """`fflight report RUN`: summary of a recording (and its plots)."""
-    from .sim.report import plot_run, summarize
+    from .sim.report import plot_run, recording_metadata, summarize
     t_to = math.inf if args.to is None else args.to
     if args.from_ < 0 or t_to <= args.from_:
         raise FflightError(f"--from {args.from_:g} --to {t_to:g}: empty window")
     rep = summarize(args.run, args.from_, t_to)
+    if args.table is not None:
+        _print_table(args.table, rep, recording_metadata(args.run).get("fflight", {}), args.json)
+        return 0
     _print(rep, args.json, width=28)
     if args.plots is not None:
         for f in plot_run(args.run, args.plots, args.from_, t_to):
@@ -434,6 +450,8 @@ def build_parser() -> argparse.ArgumentParser:
     rp.add_argument("--to", type=_finite, default=None, help="window end [s]")
     rp.add_argument("--json", action="store_true")
     rp.add_argument("--plots", type=Path, help="folder for the PNG figures")
+    rp.add_argument("--table", choices=("5.2", "6.1", "6.2"),
+                    help="the thesis' turbulence table's entries beside the run's, with their ratio")
     rp.set_defaults(func=cmd_report)
 
     b = sub.add_parser("bench", help="benchmark: simulated seconds per wall second of both aircraft")

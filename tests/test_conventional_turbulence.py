@@ -6,6 +6,7 @@ own controllers "struggled", L1741), or it is one of KNOWN_DEVIATIONS, asserted 
 ratio so that a change is noticed; docs/controller-design.md "Known deviations" gives each one's
 cause and the measurement that shows it.
 """
+import json
 import math
 import shutil
 from pathlib import Path
@@ -14,7 +15,9 @@ import numpy as np
 import pytest
 
 from fflight_ros.sim.components import LOSS_OF_CONTROL_BANK_DEG
+from fflight_ros.cli import main
 from fflight_ros.sim.report import read_topics
+from fflight_ros.sim.thesis_tables import TABLE_5_2
 
 from runs import record_all, summary
 
@@ -22,16 +25,6 @@ ROOT = Path(__file__).resolve().parents[1]
 SEEDS = (1, 2, 3)
 LEVELS = ("light", "moderate", "severe")
 
-#: Table 5.2 as printed (L1716-L1723), by `fflight report` key
-TABLE_5_2 = {
-    "leader_altitude_std_b": {"light": 0.003, "moderate": 0.073, "severe": 0.239},
-    "leader_airspeed_std_b_s": {"light": 0.001, "moderate": 0.022, "severe": 0.092},
-    "leader_cross_track_std_b": {"light": 0.005, "moderate": 0.101, "severe": 0.462},
-    "leader_aileron_std_deg": {"light": 0.380, "moderate": 8.622, "severe": 17.1024},
-    "leader_rudder_std_deg": {"light": 0.023, "moderate": 1.675, "severe": 18.925},
-    "leader_elevator_std_deg": {"light": 0.017, "moderate": 0.405, "severe": 1.363},
-    "leader_thrust_std_kN": {"light": 1.540, "moderate": 31.991, "severe": 83.326},
-}
 FACTOR = {"light": 2.0, "moderate": 2.0, "severe": 3.0}
 
 #: (key, level) -> (lowest, highest) ratio to the thesis over seeds 1-3, as measured
@@ -137,3 +130,15 @@ def test_air_data_sideslip_gives_the_thesis_rudder(runs):
     assert 0.8 <= r["leader_rudder_std_deg"] <= 1.5, r["leader_rudder_std_deg"]
     lo, hi = KNOWN_DEVIATIONS[("leader_aileron_std_deg", "moderate")]
     assert lo <= r["leader_aileron_std_deg"] <= hi
+
+
+def test_report_table_view(runs, capsys):
+    """`fflight report RUN --table 5.2` prints each entry of the run's level: thesis, run, ratio."""
+    path, _ = runs("severe", 1)
+    assert main(["report", str(path), "--table", "5.2", "--json"]) == 0
+    rows = json.loads(capsys.readouterr().out)
+    rep = summary(path)
+    assert [r["entry"] for r in rows] == list(TABLE_5_2)
+    for r in rows:
+        assert r["thesis"] == TABLE_5_2[r["entry"]]["severe"] and r["run"] == rep[r["entry"]]
+        assert r["ratio"] == pytest.approx(r["run"] / r["thesis"], rel=1e-12)

@@ -54,6 +54,14 @@ def open_recording(path):
     return channels, messages
 
 
+def recording_metadata(path) -> dict:
+    """{name: {key: value}} of an MCAP file's metadata records (through mcap's summary index)."""
+    from mcap.reader import make_reader
+    path = Path(path)
+    with _reading(path), open(path, "rb") as fh:
+        return {m.name: dict(m.metadata) for m in make_reader(fh).iter_metadata()}
+
+
 def read_topics(path, topics=None, t_from: float = 0.0, t_to: float = math.inf) -> dict:
     """{topic: (times [s], {field: ndarray})} for the fflight_msgs topics of an MCAP file, and
     "__metadata__": {name: {key: value}} of its metadata records.
@@ -63,7 +71,6 @@ def read_topics(path, topics=None, t_from: float = 0.0, t_to: float = math.inf) 
     are decoded at once by ``MessageType.unpack_columns`` (-> about 5 s with the reading, most of it
     now); the metadata records through mcap's summary index.
     """
-    from mcap.reader import make_reader
     # rosbags' MCAP storage reader itself: its Reader front end picks the format by file suffix,
     # and a recording may have any name (`fflight run --bag`)
     from rosbags.rosbag2.storage_mcap import McapReader
@@ -74,9 +81,8 @@ def read_topics(path, topics=None, t_from: float = 0.0, t_to: float = math.inf) 
     # a coarse window for the reader [ns, stop exclusive]; the exact one is applied below
     start = max(0, int((t_from - 1e-6) * 1e9)) if t_from > 0.0 else None
     stop = int((t_to + 1e-6) * 1e9) + 1 if math.isfinite(t_to) else None
+    out["__metadata__"] = recording_metadata(path)
     with _reading(path):
-        with open(path, "rb") as fh:
-            out["__metadata__"] = {m.name: dict(m.metadata) for m in make_reader(fh).iter_metadata()}
         reader = McapReader(path)
         reader.open()
         try:

@@ -77,6 +77,7 @@ class Formation:
 def run_metadata(models, scenario, mode: str) -> dict:
     """The "fflight" metadata record of a recording."""
     return {"scenario": scenario.name, "seed": scenario.seed, "turbulence": scenario.turbulence,
+            "complementary_filter": scenario.complementary_filter.mode,
             "span_m": models.span, "exchange_rate_hz": models.integration.exchange_rate_hz, "mode": mode}
 
 
