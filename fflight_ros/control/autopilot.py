@@ -101,7 +101,8 @@ def initialize_bumpless(lon: LongitudinalAutopilot, lat: LateralAutopilot, ml: L
 
 
 class ConventionalAutopilot:
-    """The leader's autopilot: holds its initial altitude, the trim airspeed and its initial track.
+    """The leader's autopilot: holds its initial altitude (the altitude PID, §5.1.4), the trim airspeed
+    and its initial track (Eq. 5.31's P-P cascade).
 
     Track: the straight line through the initial position along the initial heading (no
     waypoints, L1608).
@@ -110,7 +111,8 @@ class ConventionalAutopilot:
     def __init__(self, gains, config: AutopilotConfig, trim, airframe, engine, dt, x0):
         act = airframe.actuators
         self.lon = LongitudinalAutopilot(gains, config.limits, trim, act.elevator, thrust_range(engine), dt)
-        self.lat = LateralAutopilot(gains, config.limits, trim, act.aileron, act.rudder, dt,
+        # Eq. 5.31's cascaded P loops: the cross-track PID is formation-hold's (L1887)
+        self.lat = LateralAutopilot(gains, config.limits, trim, act.aileron, act.rudder, dt, pid=False,
                                     sideslip_tau=config.sideslip.blend_time_constant_s)
         self.trim = trim
         self.D_ref = float(x0[11])
