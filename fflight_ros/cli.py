@@ -155,7 +155,8 @@ def cmd_trim_map(args) -> int:
 
 
 def cmd_design(args) -> int:
-    """`fflight design`: derive every gain from config/design.yaml, write config/gains.yaml, print the loops."""
+    """`fflight design`: derive every gain from config/design.yaml, fly them in moderate and severe
+    turbulence, write config/gains.yaml (refused when a check loses control), print the loops."""
     import warnings
 
     from .control.design import design, write_gains
@@ -166,6 +167,16 @@ def cmd_design(args) -> int:
     for r in reports:
         print(r.line())
     out = args.out or (m.dir / "gains.yaml")
+    if args.check_s > 0.0:
+        from .sim.gain_check import check_in_turbulence
+        print(f"nonlinear check, the actuators' limits on ({args.check_s:g} s each, seed 1):")
+        checks = check_in_turbulence(m, gains, duration_s=args.check_s)
+        for c in checks:
+            print(c.line())
+        for c in checks:
+            if c.lost:
+                raise FflightError(f"the designed gains lose control in {c.level} turbulence ({c.lost}): "
+                                   f"{out} not written")
     write_gains(gains, reports, out)
     print(f"wrote {out}")
     return 0
@@ -357,6 +368,13 @@ def _finite(text):
     return v
 
 
+def _nonnegative(text):
+    v = _finite(text)
+    if v < 0:
+        raise argparse.ArgumentTypeError(f"must be zero or positive, found {text}")
+    return v
+
+
 def build_parser() -> argparse.ArgumentParser:
     """The argument parser of every subcommand."""
     p = _Parser(prog="fflight", description=__doc__.splitlines()[0])
@@ -401,6 +419,8 @@ def build_parser() -> argparse.ArgumentParser:
 
     d = sub.add_parser("design", help="derive the controller gains from the specs (config/design.yaml)")
     d.add_argument("--out", type=Path, default=None, help="gains file (default: config/gains.yaml)")
+    d.add_argument("--check-s", type=_nonnegative, default=300.0,
+                   help="fly conventional_moderate and conventional_severe this long before writing [s]; 0: no check")
     d.set_defaults(func=cmd_design)
 
     r = sub.add_parser("run", help="run a scenario (config/scenarios/NAME.yaml or a path) and record it")

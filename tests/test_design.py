@@ -79,3 +79,36 @@ def test_shipped_gains_are_the_design(designed):
     for key, value in gains.items():
         np.testing.assert_allclose(np.asarray(shipped[key]), np.asarray(value), rtol=1e-6, err_msg=key)
     assert math.isfinite(shipped["K_xi"])
+
+
+def test_turbulence_check_flies_the_shipped_gains(models):
+    """`fflight design`'s nonlinear check: the shipped gains keep both aircraft under control in moderate
+    and severe turbulence, and the check sees the severe run's surfaces on their limits."""
+    from fflight_ros.sim.components import load_gains
+    from fflight_ros.sim.gain_check import check_in_turbulence
+    moderate, severe = check_in_turbulence(models, load_gains(models.dir), duration_s=120.0)
+    assert not moderate.lost and not severe.lost
+    assert moderate.flown_s == severe.flown_s == 120.0
+    assert severe.max_bank_deg > moderate.max_bank_deg and severe.aileron_on_limit_pct > 0.0
+
+
+def test_design_refuses_gains_that_lose_control(tmp_path, capsys):
+    """With the law on air-data sideslip (K17's blend off) severe turbulence is lost at 62 s (seed 1): the
+    design says so in one line, exits 2 and writes no gains file."""
+    import shutil
+    from pathlib import Path
+
+    from fflight_ros.cli import main
+    cfg = tmp_path / "config"
+    shutil.copytree(Path(__file__).resolve().parents[1] / "config", cfg)
+    text = (cfg / "autopilot.yaml").read_text()
+    assert "blend_time_constant_s: 5.0" in text
+    (cfg / "autopilot.yaml").write_text(text.replace("blend_time_constant_s: 5.0", "blend_time_constant_s: 0.0"))
+    out = tmp_path / "gains.yaml"
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        rc = main(["--config-dir", str(cfg), "design", "--out", str(out), "--check-s", "90"])
+    captured = capsys.readouterr()
+    assert rc == 2 and not out.exists()
+    assert "LOST: follower lost the formation" in captured.out
+    assert captured.err.count("\n") == 1 and "lose control in severe turbulence" in captured.err
