@@ -181,6 +181,7 @@ class ExtremumSeeker:
         self._n_track = 0
         self._pinned = 0
         self._pin_zeta = 0.0
+        self._fresh_from = 0    # tick from which the demodulation window holds only the current search
         self._pitch_hold = 0.0
         self._k = 0
 
@@ -314,7 +315,8 @@ class ExtremumSeeker:
             # the optimum inside eta >= 1 sits on the no-fly boundary (digest §4): an estimate
             # pinned there for a full period, with zeta (the coordinate still free) no longer moving,
             # is converged as surely as the 3.9 deg margin
-            pinned = self.eta_hat <= self._eta_floor() + 1e-9 and self.grad[0] > 0.0
+            pinned = (self.eta_hat <= self._eta_floor() + 1e-9 and self.grad[0] > 0.0
+                      and self._k >= self._fresh_from)
             self._pinned = self._pinned + 1 if pinned else 0
             if self._pinned == 1:
                 self._pin_zeta = self.zeta_hat
@@ -336,6 +338,11 @@ class ExtremumSeeker:
             # re-engage if the mean pitch rises past the margin and past where it settled (a moved wake)
             if self._held(mean > max(z.optimum_pitch_deg, self._pitch_hold + p.reengage_margin_deg)):
                 self._set_mode("fine" if mean < z.gain_pitch_deg else "coarse")
+                # the window's products are from before the stop (and before whatever moved the
+                # wake): start it afresh, and let it stop the search on the boundary only once full
+                self._prod[:] = 0.0
+                self._prod_sum[:] = 0.0
+                self._fresh_from = self._k + self.n_period
         if self.mode in ("coarse", "fine", "phase_sync"):
             self.grad = self._demodulate(y_J, y_eta, y_zeta, tp)
             if self.s_K > 0.0:
