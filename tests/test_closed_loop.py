@@ -9,6 +9,7 @@ import pytest
 
 from fflight_ros.sim.report import read_topics, summarize
 from fflight_ros.sim.runner import TOPICS
+from fflight_ros.sim.thesis_tables import TABLE_6_1
 
 from runs import record, record_all
 
@@ -86,6 +87,23 @@ def test_rudder_filter(models, recorded):
     assert abs(rep["eta_mean_b"] - 1.0) < 0.02
 
 
+@pytest.mark.parametrize("name, fixed", [
+    ("maneuver_no_cf", lambda rep: {"delta_a_deg": rep["aileron_mean_deg"], "delta_T_kN": 0.0}),
+    ("maneuver_rudder_cf", lambda rep: {"beta_deg": rep["beta_mean_deg"], "delta_T_kN": 0.0}),
+    ("maneuver_rudder_dt_cf", lambda rep: {"beta_deg": rep["beta_mean_deg"],
+                                           "delta_T_kN": rep["diff_thrust_mean_kN"]}),
+])
+def test_flown_thrust_is_the_level_trims(models, recorded, name, fixed):
+    """Settled in still air (700-900 s) the follower's thrust is the level trim's at the separations,
+    sideslip (or aileron) and differential thrust it flies, within 0.3 kN (measured: within 0.05 kN).
+    The thesis' Theta = alpha trim there is a descent and asks 1-2 kN less (docs/model-choices.md A3)."""
+    path, _ = recorded(name)
+    rep = summarize(path, 700.0, 900.0)
+    level = models.follower_trim(rep["eta_mean_b"], rep["zeta_mean_b"], fixed=fixed(rep))
+    assert rep["follower_thrust_mean_kN"] == pytest.approx(level.T_h / 1e3, abs=0.3)
+    assert rep["follower_thrust_std_kN"] < 0.05          # settled
+
+
 def test_rudder_and_differential_thrust_filter(recorded):
     """L2068-L2079: saving about 26 %, delta_T at its 25 % limit, sideslip below 1.5 deg, aileron ~0."""
     path, stats = recorded("maneuver_rudder_dt_cf")
@@ -104,7 +122,8 @@ def test_filters_relieve_the_aileron(recorded):
 
 #: Table 6.1, light turbulence at (1, 0) (L2094): the entries this model reproduces within a factor of two
 #: (zeta, xi, rudder, elevator and delta_T it does not: docs/controller-design.md)
-TABLE_6_1_LIGHT = {"eta_std_b": 0.002, "aileron_std_deg": 0.413, "follower_thrust_std_kN": 1.628}
+TABLE_6_1_LIGHT = {k: TABLE_6_1["light"][(1.0, 0.0)][k] for k in ("eta_std_b", "aileron_std_deg",
+                                                                   "follower_thrust_std_kN")}
 
 
 def test_hold_light_headline(recorded):
@@ -135,10 +154,11 @@ def test_same_seed_same_run(tmp_path_factory):
 
 
 #: Table 6.1, moderate turbulence at (1, 0), rudder and differential-thrust filters (L2100-L2101)
-TABLE_6_1_MODERATE = {"xi_std_b": 0.075, "aileron_std_deg": 10.095, "follower_thrust_std_kN": 34.407}
-#: its eta (0.072 b) is held tighter here: the sideslip blend's, measured 0.45 of the table (seed 1;
-#: 0.65 with the blend off), docs/controller-design.md Known deviations
-TABLE_6_1_MODERATE_ETA_B, ETA_RATIO_MEASURED = 0.072, (0.40, 0.50)
+TABLE_6_1_MODERATE = {k: TABLE_6_1["moderate"][(1.0, 0.0)][k] for k in ("xi_std_b", "aileron_std_deg",
+                                                                         "follower_thrust_std_kN")}
+#: its eta (0.072 b) is held tighter here: the sideslip blend's, measured 0.38 of the table (seed 1;
+#: 0.51 with the blend off), docs/controller-design.md Known deviations
+TABLE_6_1_MODERATE_ETA_B, ETA_RATIO_MEASURED = TABLE_6_1["moderate"][(1.0, 0.0)]["eta_std_b"], (0.34, 0.43)
 
 
 def test_moderate_turbulence_filter_keeps_control(recorded):

@@ -34,7 +34,7 @@ FACTOR = {"light": 2.0, "moderate": 2.0, "severe": 3.0}
 KNOWN_DEVIATIONS = {
     ("leader_altitude_std_b", "light"): (0.43, 0.56),          # measured 0.48-0.51
     ("leader_altitude_std_b", "moderate"): (0.42, 0.55),       # 0.47-0.50
-    ("leader_aileron_std_deg", "light"): (0.27, 0.37),         # 0.30-0.33
+    ("leader_aileron_std_deg", "light"): (0.26, 0.36),         # 0.29-0.32
     ("leader_aileron_std_deg", "moderate"): (0.25, 0.35),      # 0.28-0.31
     ("leader_elevator_std_deg", "light"): (0.25, 0.32),        # 0.28-0.29
     ("leader_elevator_std_deg", "moderate"): (0.25, 0.31),     # 0.28
@@ -107,8 +107,8 @@ def _ratios(rep, level):
 def test_gust_rates_fed_back_give_the_thesis_surfaces(runs):
     """The cause of the altitude, aileron and elevator deviations: with the gusts superimposed on the
     fed-back states (L916 read literally, gust_injection 'states') light turbulence gives the thesis'
-    altitude, aileron and elevator (measured 0.74-0.77, 0.72-0.75, 1.08-1.10 over 15 minutes, seeds
-    1-3; 0.79, 0.76, 1.07 over these 5 minutes of seed 1), but the rudder 8x the table's, and
+    altitude, aileron and elevator (measured 0.74-0.77, 0.71-0.73, 1.08-1.10 over 15 minutes, seeds
+    1-3; 0.79, 0.75, 1.07 over these 5 minutes of seed 1), but the rudder 8x the table's, and
     moderate turbulence, which the thesis flew, is lost."""
     path, stats = runs("light_states")
     assert not stats["stopped"]
@@ -117,13 +117,13 @@ def test_gust_rates_fed_back_give_the_thesis_surfaces(runs):
         assert 0.65 <= r[key] <= 1.25, (key, r[key])
     assert r["leader_rudder_std_deg"] > 6.0
     _, lost = runs("moderate_states")
-    assert lost["stopped"]          # seed 1: the formation is lost at 97 s (xi 0.98 b)
+    assert lost["stopped"]          # seed 1: the formation is lost at 99 s (xi 0.98 b)
 
 
 def test_air_data_sideslip_gives_the_thesis_rudder(runs):
     """The cause of the rudder deviation in moderate turbulence: with the blend off the rudder answers
     the gusts' sideslip as the thesis' does (measured 1.13 of Table 5.2 over 15 minutes of seed 1,
-    1.14 over these 5 minutes), and the aileron stays where the blend has it (0.32)."""
+    1.14 over these 5 minutes), and the aileron stays where the blend has it (0.29)."""
     path, stats = runs("moderate_air_data")
     assert not stats["stopped"]
     r = _ratios(summary(path), "moderate")
