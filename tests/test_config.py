@@ -7,16 +7,11 @@ import pytest
 from fflight_ros.config import ConfigError
 from fflight_ros.sim.setup import Models
 
+from configs import config_with
+
 ROOT = Path(__file__).resolve().parents[1]
 
 
-def _with(tmp_path, filename, old, new):
-    cfg = tmp_path / "config"
-    shutil.copytree(ROOT / "config", cfg)
-    text = (cfg / filename).read_text()
-    assert old in text
-    (cfg / filename).write_text(text.replace(old, new))
-    return cfg
 
 
 @pytest.mark.parametrize("filename, old, new, needle", [
@@ -33,7 +28,7 @@ def _with(tmp_path, filename, old, new):
     ("trim.yaml", "beta_deg: 1.0", "betta_deg: 1.0", "unknown trim variable 'betta_deg'"),
 ])
 def test_bad_config_is_named(tmp_path, filename, old, new, needle):
-    cfg = _with(tmp_path, filename, old, new)
+    cfg = config_with(tmp_path, filename, old, new)
     with pytest.raises(ConfigError, match=None) as info:
         Models(cfg)
     assert needle in str(info.value)
@@ -49,7 +44,7 @@ def test_missing_file(tmp_path):
 
 
 def test_isa_option(tmp_path):
-    cfg = _with(tmp_path, "atmosphere.yaml", "density_model: calibrated", "density_model: isa")
+    cfg = config_with(tmp_path, "atmosphere.yaml", "density_model: calibrated", "density_model: isa")
     m = Models(cfg)
     assert m.atmosphere.rho == pytest.approx(0.30156, abs=1e-4)  # digest §2
     assert m.leader_trim.alpha > Models().leader_trim.alpha  # thinner air, higher alpha (4.51 deg)

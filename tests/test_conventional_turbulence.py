@@ -8,20 +8,18 @@ cause and the measurement that shows it.
 """
 import json
 import math
-import shutil
-from pathlib import Path
 
 import numpy as np
 import pytest
 
-from fflight_ros.sim.components import LOSS_OF_CONTROL_BANK_DEG
 from fflight_ros.cli import main
+from fflight_ros.sim.components import LOSS_OF_CONTROL_BANK_DEG
 from fflight_ros.sim.report import read_topics
 from fflight_ros.sim.thesis_tables import TABLE_5_2
 
+from configs import air_data_sideslip_config
 from runs import record_all, summary
 
-ROOT = Path(__file__).resolve().parents[1]
 SEEDS = (1, 2, 3)
 LEVELS = ("light", "moderate", "severe")
 
@@ -48,16 +46,6 @@ KNOWN_DEVIATIONS = {
 CAUSE_S = 300.0
 
 
-def _air_data_config(tmp_path):
-    """The shipped config with the sideslip blend off (the DPDR law on air-data sideslip, Eq. 5.21)."""
-    cfg = tmp_path / "config"
-    shutil.copytree(ROOT / "config", cfg)
-    text = (cfg / "autopilot.yaml").read_text()
-    assert "blend_time_constant_s: 5.0" in text
-    (cfg / "autopilot.yaml").write_text(text.replace("blend_time_constant_s: 5.0", "blend_time_constant_s: 0.0"))
-    return str(cfg)
-
-
 @pytest.fixture(scope="module")
 def runs(tmp_path_factory):
     """key -> (path, stats): (level, seed) for the 15-minute runs, and the cause runs, two at a time."""
@@ -66,7 +54,7 @@ def runs(tmp_path_factory):
     jobs.update({"light_states": ("conventional_light_states", short),
                  "moderate_states": ("conventional_moderate_states", short),
                  "moderate_air_data": ("conventional_moderate", short,
-                                       _air_data_config(tmp_path_factory.mktemp("air_data")))})
+                                       str(air_data_sideslip_config(tmp_path_factory.mktemp("air_data"))))})
     named = {f"{k[0]}_{k[1]}" if isinstance(k, tuple) else k: job for k, job in jobs.items()}
     recorded = record_all(named, tmp_path_factory.mktemp("table_5_2"))
     return lambda *key: recorded["_".join(map(str, key))]

@@ -95,15 +95,10 @@ def test_turbulence_check_flies_the_shipped_gains(models):
 def test_design_refuses_gains_that_lose_control(tmp_path, capsys):
     """With the law on air-data sideslip (K17's blend off) severe turbulence is lost at 62 s (seed 1): the
     design says so in one line, exits 2 and writes no gains file."""
-    import shutil
-    from pathlib import Path
-
     from fflight_ros.cli import main
-    cfg = tmp_path / "config"
-    shutil.copytree(Path(__file__).resolve().parents[1] / "config", cfg)
-    text = (cfg / "autopilot.yaml").read_text()
-    assert "blend_time_constant_s: 5.0" in text
-    (cfg / "autopilot.yaml").write_text(text.replace("blend_time_constant_s: 5.0", "blend_time_constant_s: 0.0"))
+
+    from configs import air_data_sideslip_config
+    cfg = air_data_sideslip_config(tmp_path)
     out = tmp_path / "gains.yaml"
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")

@@ -1,7 +1,5 @@
 """Trim: Table 4.1 (thesis L966-L974) and the follower in the wake (§4.1.2, L994-L1027)."""
 import math
-import shutil
-from pathlib import Path
 
 import numpy as np
 import pytest
@@ -10,19 +8,16 @@ from fflight_ros.models.dynamics import NO_GUST, NO_WAKE_VECTOR, derivatives
 from fflight_ros.models.trim import TrimError, parse_fixed, trim
 from fflight_ros.sim.setup import Models
 
+from configs import config_with
+
 deg = math.degrees
-ROOT = Path(__file__).resolve().parents[1]
 
 
 @pytest.fixture(scope="module")
 def thesis_models(tmp_path_factory):
     """The shipped config with the thesis' Theta = alpha trims (Eqs. 4.1-4.2, docs/model-choices.md A3)."""
-    cfg = tmp_path_factory.mktemp("theta_equals_alpha") / "config"
-    shutil.copytree(ROOT / "config", cfg)
-    text = (cfg / "trim.yaml").read_text()
-    assert "flight_path: level" in text
-    (cfg / "trim.yaml").write_text(text.replace("flight_path: level", "flight_path: theta_equals_alpha"))
-    return Models(cfg)
+    return Models(config_with(tmp_path_factory.mktemp("theta_equals_alpha"), "trim.yaml",
+                              "flight_path: level", "flight_path: theta_equals_alpha"))
 
 
 def _rounds_to(value, printed, decimals):
