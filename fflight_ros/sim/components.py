@@ -102,7 +102,8 @@ class Setup:
                                             cross_track_rate_from=scenario.cross_track_rate_from)
             self.autopilot_config = dataclasses.replace(self.autopilot_config, formation=formation)
         self.link_config = load_link(models.dir)
-        self.gust_injection = scenario.gust_injection or models.turbulence.gust_injection
+        # the sensors report the gusts with the states (L916) or the rigid body alone
+        self.sensed_gusts = (scenario.gust_injection or models.turbulence.gust_injection) == "states"
 
     @property
     def leader_trim(self):
@@ -116,13 +117,13 @@ class Setup:
     def leader_aircraft(self) -> Aircraft:
         m = self.m
         return Aircraft(m.plant, m.airframe, m.engine, self.leader_trim, self.dt, m.integration.rk4_substeps,
-                        sensed_gusts=self.gust_injection == "states")
+                        sensed_gusts=self.sensed_gusts)
 
     def follower_aircraft(self) -> Aircraft:
         m, init, b = self.m, self.scenario.initial, self.m.span
         return Aircraft(m.plant, m.airframe, m.engine, self.follower_trim, self.dt, m.integration.rk4_substeps,
                         position=(-init.xi_b * b, init.eta_b * b, init.zeta_b * b),
-                        sensed_gusts=self.gust_injection == "states")
+                        sensed_gusts=self.sensed_gusts)
 
     @cached_property
     def initial_reports(self) -> tuple[State, State]:
