@@ -11,6 +11,7 @@ formation:
   eta_command_rate_m_s: 1.0
   zeta_command_rate_m_s: 1.0
   cross_track_rate_from: course    # y-dot from the ground course (G11) or the heading (Eq. 5.32 as printed); docs K15
+  roll_observer: true              # roll-axis disturbance observer: cancels its fast part with aileron (K18)
 complementary_filter:              # §6.2 (L1994-L2085); mode chosen per scenario
   aileron_to_rudder_time_constant_s: 60.0     # tau_1 (G6)
   rudder_to_thrust_time_constant_s: 120.0     # tau_2

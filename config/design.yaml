@@ -19,6 +19,8 @@ dpdr:                            # §5.2.1 (L1563-L1600): LQR weights, mixing ta
   max_input_deg: 10.0            # R = 1/max^2 on aileron, rudder
   roll_per_sideslip: -5.0        # steady roll [deg] per deg of sideslip command
   dutch_roll_decay_rate_1_s: 1.4 # L1584 "damping ... 1.4", the pair's -Re(p) on Fig. 5.23a's pole map (docs K16)
+  roll_observer_time_constant_s: 0.5  # the follower's roll disturbance observer: 7 aileron lags, fast against the
+  roll_observer_washout_s: 20.0       # wake's step; washed out so the steady trim stays the law's (K18)
 cross_track:                     # §5.2.2 (L1660-L1669) and the lateral PID (§6.1.3, L1919)
   velocity_settling_time_s: 10.0
   settling_time_s: 30.0

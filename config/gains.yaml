@@ -1,7 +1,8 @@
 # Controller gains derived by `fflight design` from config/design.yaml on the linearized
 # Condition One model (thesis Ch. 5-6 print no gains). SI units and radians:
 # K_v_p [N/(m/s)]; K_v_i, K_zdot, K_z, K_y, K_xi [1/s]; K_ydot [rad/(m/s)];
-# K_dpdr [rad/rad, rad/(rad/s)].
+# K_dpdr [rad/rad, rad/(rad/s)]; T_roll_observer, T_roll_observer_washout [s];
+# roll_model: L_beta, L_p, L_r [1/s^2, 1/s], L_da, L_dr [1/s^2] (the p-dot row of the model).
 # Achieved (linear design model):
 #   DQ (pole placement)    t_s     nan s  OS   nan %  zeta  0.90  ok   spec: poles -0.899+0.442j, -0.125  poles: -0.899+0.442j, -0.899-0.442j, -0.125+0.000j
 #   climb rate             t_s    14.6 s  OS   4.0 %  zeta  0.82  ok   spec: t_s 15 s, OS < 4 %  poles: -0.758+0.155j, -0.758-0.155j, -0.281+0.000j, -0.032+0.022j
@@ -9,6 +10,7 @@
 #   altitude P             t_s    30.0 s  OS   3.1 %  zeta  1.00  ok   spec: t_s 30 s, OS < 5 %  poles: -0.791+0.206j, -0.791-0.206j, -0.127+0.052j, -0.127-0.052j
 #   altitude PID           t_s    30.0 s  OS   0.1 %  zeta  0.92  ok   spec: t_s 30 s, OS < 5 %  poles: -1.076+0.000j, -0.288+0.305j, -0.288-0.305j, -0.140+0.000j
 #   DPDR (LQR)             t_s     3.5 s  OS   0.0 %  zeta  0.84  ok   spec: Q 1/1 deg^2, R 1/10 deg^2; roll step t_s about 4 s, no overshoot; Dutch roll -Re p 1.53 1/s (about 1.4, L1584)  poles: -4.525+0.000j, -1.532+1.000j, -1.532-1.000j, -1.017+0.000j
+#   roll observer          t_s     3.5 s  OS   0.0 %  zeta  2.37  ok   spec: T 0.5 s, wash-out 20 s: bank 5 s after a unit roll-acceleration step 0.094 rad (the law alone 0.622); roll step as DPDR  poles: -4.525+0.000j, -1.532+1.000j, -1.532-1.000j, -1.017+0.000j
 #   cross-track velocity   t_s    10.0 s  OS   0.0 %  zeta  0.94  ok   spec: t_s 10 s, OS < 0.5 %  poles: -4.522+0.000j, -1.612+0.938j, -1.612-0.938j, -0.430+0.159j
 #   cross-track P          t_s    30.0 s  OS   0.0 %  zeta  0.97  ok   spec: t_s 30 s, OS < 0.5 %  poles: -4.522+0.000j, -1.610+0.941j, -1.610-0.941j, -0.543+0.000j
 #   cross-track PID        t_s    30.0 s  OS   1.1 %  zeta  0.89  ok   spec: t_s 30 s, OS < 5 %  poles: -4.522+0.000j, -1.619+0.937j, -1.619-0.937j, -0.485+0.000j
@@ -50,3 +52,11 @@ M_dpdr:
   - -35.56664036849572
 - - -4.385823047884502
   - 41.82012463926415
+T_roll_observer: 0.5
+T_roll_observer_washout: 20.0
+roll_model:
+- -2.9086449807082757
+- -0.4435981703659585
+- 0.39844147038858546
+- 0.14385717052600494
+- 0.07350366377241128

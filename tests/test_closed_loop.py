@@ -156,9 +156,9 @@ def test_same_seed_same_run(tmp_path_factory):
 #: Table 6.1, moderate turbulence at (1, 0), rudder and differential-thrust filters (L2100-L2101)
 TABLE_6_1_MODERATE = {k: TABLE_6_1["moderate"][(1.0, 0.0)][k] for k in ("xi_std_b", "aileron_std_deg",
                                                                          "follower_thrust_std_kN")}
-#: its eta (0.072 b) is held tighter here: the sideslip blend's, measured 0.38 of the table (seed 1;
-#: 0.51 with the blend off), docs/controller-design.md Known deviations
-TABLE_6_1_MODERATE_ETA_B, ETA_RATIO_MEASURED = TABLE_6_1["moderate"][(1.0, 0.0)]["eta_std_b"], (0.34, 0.43)
+#: its eta (0.072 b) is held tighter here: the sideslip blend's and the roll observer's, measured 0.33 of
+#: the table (seed 1), docs/controller-design.md Known deviations
+TABLE_6_1_MODERATE_ETA_B, ETA_RATIO_MEASURED = TABLE_6_1["moderate"][(1.0, 0.0)]["eta_std_b"], (0.30, 0.37)
 
 
 def test_moderate_turbulence_filter_keeps_control(recorded):
@@ -176,7 +176,10 @@ def test_moderate_turbulence_filter_keeps_control(recorded):
     assert rep_without["aileron_saturated_pct"] > 25.0
     assert not with_cf["stopped"] and with_cf["ticks"] == 45000
     rep = summarize(path_with)
-    assert rep["eta_min_b"] > 0.8 and rep["aileron_saturated_pct"] < 5.0
+    assert rep["eta_min_b"] > 0.8
+    # on its limit 7.9 % of the time: the roll observer's gust work (docs/controller-design.md K18); Table
+    # 6.1's own 10.1 deg standard deviation puts about 5 % of a Gaussian aileron beyond the 20 deg limit
+    assert 6.0 <= rep["aileron_saturated_pct"] <= 10.0
     _within_factor_two(rep, TABLE_6_1_MODERATE)
     lo, hi = ETA_RATIO_MEASURED
     assert lo <= rep["eta_std_b"] / TABLE_6_1_MODERATE_ETA_B <= hi
@@ -193,9 +196,24 @@ def test_extremum_seeking_nominal(recorded):
     rep = summarize(path)
     assert not stats["stopped"] and rep["es_converged"]
     assert 0.98 <= rep["final_eta_b"] <= 1.15 and abs(rep["final_zeta_b"]) <= 0.15
-    assert rep["eta_min_b"] >= 0.98 and rep["aileron_saturated_pct"] == 0.0
+    assert rep["eta_min_b"] >= 1.0 and rep["aileron_saturated_pct"] == 0.0
     assert rep["diff_thrust_mean_kN"] <= 0.10 * rep["follower_thrust_mean_kN"] + 1e-6
     assert 21.5 <= rep["es_thrust_saving_pct"] <= 28.5
     # stopped: once the dither is off the one-period mean pitch is below Table 7.1's 3.9 deg margin
     _, E = read_topics(path, ["/follower/es_status"], rep["duration_s"] - 30.0)["/follower/es_status"]
     assert set(E["mode"]) == {"optimum_hold"} and E["pitch_mean_deg"][-1] < 3.9
+
+
+def test_roll_observer_against_the_wake_step_at_the_boundary(tmp_path_factory):
+    """K18's limit: held at (1.02, 0) without ES (hold_wake_shift: light turbulence, seed 1, the follower
+    flying 1.027 b before the step), the wake's 0.2 b step at 300 s still carries the follower into the
+    inner wake, to 0.954 b with the roll observer and 0.935 b without it (docs/controller-design.md Known
+    deviations). Both at their measured values, so that a change is noticed; back out within two minutes."""
+    from configs import config_with
+    no_observer = config_with(tmp_path_factory.mktemp("no_observer"), "autopilot.yaml",
+                              "roll_observer: true", "roll_observer: false")
+    jobs = {"with": ("hold_wake_shift", None), "without": ("hold_wake_shift", None, str(no_observer))}
+    runs = record_all(jobs, tmp_path_factory.mktemp("hold_wake_shift"))
+    dip = {k: summarize(path, 300.0)["eta_min_b"] for k, (path, _) in runs.items()}
+    assert dip["with"] == pytest.approx(0.954, abs=0.003) and dip["without"] == pytest.approx(0.935, abs=0.003)
+    assert summarize(runs["with"][0], 400.0)["eta_min_b"] >= 1.0

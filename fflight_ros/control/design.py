@@ -24,7 +24,7 @@ from ..config import FflightError, field_range, load
 from ..models.linearize import dutch_roll_index, linearize
 
 __all__ = ["DesignSpecs", "LoopReport", "design", "load_specs", "longitudinal_loop", "lateral_loop",
-           "write_gains"]
+           "roll_disturbance_loop", "write_gains"]
 
 _T_LONG = np.linspace(0.0, 600.0, 3001)
 _T_MID = np.linspace(0.0, 300.0, 3001)
@@ -50,6 +50,8 @@ class _DPDRSpec:
     max_input_deg: float = field(metadata=field_range(0.0, None, lo_open=True))
     roll_per_sideslip: float = field(metadata=field_range(-30.0, 30.0))
     dutch_roll_decay_rate_1_s: float = field(metadata=field_range(0.0, None, lo_open=True))
+    roll_observer_time_constant_s: float = field(metadata=field_range(0.0, None, lo_open=True))
+    roll_observer_washout_s: float = field(metadata=field_range(0.0, None, lo_open=True))
 
 
 @dataclass(frozen=True)
@@ -337,6 +339,61 @@ def _design_dpdr(lin, spec):
                          ts_roll <= 4.4 and os_roll <= 0.5 and abs(decay - target) <= 0.1 * target)
 
 
+def roll_disturbance_loop(lin, g: dict, observer: bool = True):
+    """The DPDR loop (linear) with the roll-axis disturbance observer if ``observer``: inputs
+    (phi_c, a p-dot disturbance [rad/s^2], a rolling moment per roll inertia), output phi. States:
+    beta, p, r, phi and the observer's two low-passes and wash-out (control.lateral.RollObserver)."""
+    A, B = lin.A_lat, lin.B_lat[:, :2]
+    K, M0 = np.array(g["K_dpdr"]), np.array(g["M_dpdr"])[:, 0]
+    n = 7 if observer else 4
+    F = np.zeros((2, n))            # u = F x + M0 phi_c: the law, less the observer's estimate
+    F[:, :4] = -K
+    if observer:
+        To, Tw = g["T_roll_observer"], g["T_roll_observer_washout"]
+        row = np.asarray(g["roll_model"], dtype=float)     # L_beta, L_p, L_r, L_da, L_dr
+        d = np.zeros(n)                                     # d = (p - lp_p) / T_o - lp_m
+        d[1], d[4], d[5] = 1.0 / To, -1.0 / To, -1.0
+        F[0] -= (d - np.eye(n)[6]) / row[3]
+    Aa = np.zeros((n, n))
+    Ba = np.zeros((n, 2))
+    Aa[:4, :4] = A
+    Aa[:4] += B @ F
+    Ba[:4, 0] = B @ M0
+    Ba[1, 1] = 1.0
+    if observer:
+        Aa[4, 1], Aa[4, 4] = 1.0 / To, -1.0 / To                       # lp_p
+        model = np.zeros(n)
+        model[:3] = row[:3]
+        Aa[5] = (model + row[3] * F[0] + row[4] * F[1]) / To
+        Aa[5, 5] -= 1.0 / To                                           # lp_m
+        Ba[5, 0] = (row[3] * M0[0] + row[4] * M0[1]) / To
+        Aa[6] = d / Tw
+        Aa[6, 6] -= 1.0 / Tw                                           # wash-out
+    C = np.zeros((1, n))
+    C[0, 3] = 1.0
+    return ct.ss(Aa, Ba, C, np.zeros((1, 2)), inputs=["phi_c", "pdot_d"], outputs=["phi"])
+
+
+def _design_roll_observer(lin, g, spec):
+    """Roll-axis disturbance observer (docs/controller-design.md K18): its model is the design
+    model's p-dot row, its time constant and wash-out the spec's; reported against the law alone
+    by the bank a rolling-moment step leaves."""
+    row = [*lin.A_lat[1, :3], *lin.B_lat[1, :2]]
+    g = dict(g, roll_model=[float(v) for v in row], T_roll_observer=spec.roll_observer_time_constant_s,
+             T_roll_observer_washout=spec.roll_observer_washout_s)
+    # the bank a unit step of roll acceleration has built 5 s on (the law alone: its steady 0.63 rad)
+    T = np.linspace(0.0, 5.0, 501)
+    bank = {o: float(ct.step_response(roll_disturbance_loop(lin, g, o)[0, 1], T)[1][-1]) for o in (False, True)}
+    sys = roll_disturbance_loop(lin, g)
+    ts, os_ = _info(sys[0, 0], _T_FAST)
+    poles = list(sys.poles())
+    return g, LoopReport("roll observer", f"T {spec.roll_observer_time_constant_s:g} s, wash-out "
+                         f"{spec.roll_observer_washout_s:g} s: bank 5 s after a unit roll-acceleration step "
+                         f"{bank[True]:.3f} rad (the law alone {bank[False]:.3f}); roll step as DPDR",
+                         poles, _damping(poles), ts, os_,
+                         abs(bank[True]) < 0.5 * abs(bank[False]) and os_ <= 0.5 and all(p.real < 0 for p in poles))
+
+
 def _design_cross_track(lin, g, spec):
     Kyd = _scalar_design(lambda k: lateral_loop(lin, dict(g, K_ydot=k), "velocity")[0, 0],
                          spec.velocity_settling_time_s, 0.5, _T_MID, 1e-4, 1.0)
@@ -407,6 +464,8 @@ def design(models, specs: DesignSpecs | None = None):
     reports += reps
     gl, rep = _design_dpdr(lin, specs.dpdr)
     reports.append(rep)
+    gl, rep = _design_roll_observer(lin, gl, specs.dpdr)
+    reports.append(rep)
     gl, reps = _design_cross_track(lin, gl, specs.cross_track)
     reports += reps
     g, rep = _design_xi(lin, V, g, models.span, specs.formation)
@@ -425,7 +484,8 @@ def write_gains(gains: dict, reports, path) -> None:
     lines = ["# Controller gains derived by `fflight design` from config/design.yaml on the linearized",
              "# Condition One model (thesis Ch. 5-6 print no gains). SI units and radians:",
              "# K_v_p [N/(m/s)]; K_v_i, K_zdot, K_z, K_y, K_xi [1/s]; K_ydot [rad/(m/s)];",
-             "# K_dpdr [rad/rad, rad/(rad/s)].",
+             "# K_dpdr [rad/rad, rad/(rad/s)]; T_roll_observer, T_roll_observer_washout [s];",
+             "# roll_model: L_beta, L_p, L_r [1/s^2, 1/s], L_da, L_dr [1/s^2] (the p-dot row of the model).",
              "# Achieved (linear design model):"]
     lines += ["#   " + r.line() for r in reports]
     clean = {k: (np.asarray(v).tolist() if isinstance(v, (list, np.ndarray)) else float(v)) for k, v in gains.items()}

@@ -38,7 +38,8 @@ class FormationHold:
         act = airframe.actuators
         self.lon = LongitudinalAutopilot(gains, config.limits, trim, act.elevator, thrust_range(engine), dt)
         self.lat = LateralAutopilot(gains, config.limits, trim, act.aileron, act.rudder, dt,
-                                    sideslip_tau=config.sideslip.blend_time_constant_s)
+                                    sideslip_tau=config.sideslip.blend_time_constant_s,
+                                    roll_observer=config.formation.roll_observer)
         f = config.formation
         self.course = f.cross_track_rate_from == "course"
         self.track = track

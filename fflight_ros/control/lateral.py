@@ -11,6 +11,11 @@ The law's sideslip is a complementary blend (:class:`SideslipBlend`): the inerti
 of the velocity over the ground, plus the low-passed difference of the air-data sideslip from
 it, so the steady air-relative sideslip is kept and the gusts' fast part does not reach the
 rudder (docs/controller-design.md K17).
+
+In formation a roll-axis disturbance observer (:class:`RollObserver`) cancels with aileron the
+roll acceleration the isolated model does not explain: a step of the wake's rolling moment is
+otherwise a bank error the proportional law leaves to the 30 s cross-track loop, after the
+follower has drifted (K18).
 """
 from __future__ import annotations
 
@@ -21,7 +26,7 @@ import numpy as np
 
 from .blocks import LowPass, clamp
 
-__all__ = ["LatMeasurement", "SideslipBlend", "LateralAutopilot"]
+__all__ = ["LatMeasurement", "SideslipBlend", "RollObserver", "LateralAutopilot"]
 
 
 class LatMeasurement(NamedTuple):
@@ -59,6 +64,39 @@ class SideslipBlend:
         return beta_inertial + self.lp.step(beta_air - beta_inertial)
 
 
+class RollObserver:
+    """Roll-axis disturbance observer: d = Q(s) [s p - (L_beta beta + L_p p + L_r r + L_da da + L_dr dr)],
+    Q = 1 / (T s + 1), the roll acceleration [rad/s^2] the isolated linear model does not explain.
+
+    The model row is the design model's p-dot row (deviations from the isolated trim; da, dr the
+    surfaces' actual positions); s p is taken through Q as (p - Q p) / T, so nothing is
+    differentiated. The law cancels d with aileron, d / L_da.
+    """
+
+    __slots__ = ("row", "T", "lp_p", "lp_m", "wo")
+
+    def __init__(self, row, T: float, T_washout: float, dt: float):
+        self.row = tuple(float(v) for v in row)     # L_beta, L_p, L_r, L_da, L_dr
+        self.T = T
+        self.lp_p = LowPass(T, dt)
+        self.lp_m = LowPass(T, dt)
+        self.wo = LowPass(T_washout, dt)
+
+    def step(self, beta: float, p: float, r: float, da: float, dr: float) -> float:
+        """The disturbance estimate [rad/s^2] from this tick's deviations."""
+        Lb, Lp, Lr, Lda, Ldr = self.row
+        model = Lb * beta + Lp * p + Lr * r + Lda * da + Ldr * dr
+        d = (p - self.lp_p.step(p)) / self.T - self.lp_m.step(model)
+        return d - self.wo.step(d)
+
+    def start(self, beta: float, p: float, r: float, da: float, dr: float) -> None:
+        """At rest: the estimate starts at the steady residual, washed out."""
+        Lb, Lp, Lr, Lda, Ldr = self.row
+        self.lp_p.value = p
+        self.lp_m.value = Lb * beta + Lp * p + Lr * r + Lda * da + Ldr * dr
+        self.wo.value = -self.lp_m.value
+
+
 class LateralAutopilot:
     """Aileron and rudder commands from a cross-track command (and an optional sideslip command).
 
@@ -67,10 +105,12 @@ class LateralAutopilot:
     gains : dict (config/gains.yaml); limits : autopilot limits (bank command)
     trim : TrimResult; aileron, rudder : ActuatorLimits; dt : tick [s]; pid : cross-track PID on
     sideslip_tau : the sideslip blend's time constant [s] (:class:`SideslipBlend`; 0: air data)
+    roll_observer : the aileron also cancels :class:`RollObserver`'s estimate (gains roll_model,
+        T_roll_observer, T_roll_observer_washout)
     """
 
     def __init__(self, gains: dict, limits, trim, aileron, rudder, dt: float, pid: bool = True,
-                 sideslip_tau: float = 0.0):
+                 sideslip_tau: float = 0.0, roll_observer: bool = False):
         self.g = gains
         self.K = np.asarray(gains["K_dpdr"], dtype=float)
         self.M = np.asarray(gains["M_dpdr"], dtype=float)
@@ -82,6 +122,8 @@ class LateralAutopilot:
         self.trim = trim
         self.x_y = 0.0
         self.sideslip = SideslipBlend(sideslip_tau, dt)
+        self.roll_obs = RollObserver(gains["roll_model"], gains["T_roll_observer"],
+                                     gains["T_roll_observer_washout"], dt) if roll_observer else None
 
     def step(self, m: LatMeasurement, y_c: float, beta_c: float = 0.0):
         """One tick: returns (delta_a command, delta_r command [rad], phi command [rad], any limit active)."""
@@ -96,6 +138,12 @@ class LateralAutopilot:
             K[0, 0] * x[0] + K[0, 1] * x[1] + K[0, 2] * x[2] + K[0, 3] * x[3])
         dr = self.trim.delta_r + M[1, 0] * phi_c + M[1, 1] * beta_c - (
             K[1, 0] * x[0] + K[1, 1] * x[1] + K[1, 2] * x[2] + K[1, 3] * x[3])
+        if self.roll_obs is not None:
+            # the model's sideslip is the air data: the rolling moment is the air-relative sideslip's,
+            # so a gust's is explained, and only what the model lacks (the wake) is cancelled
+            d = self.roll_obs.step(m.beta - self.trim.beta, m.p, m.r, m.aileron - self.trim.delta_a,
+                                   m.rudder - self.trim.delta_r)
+            da -= d / self.roll_obs.row[3]
         # anti-windup on the surfaces' actual positions: the raw demand may exceed a limit that the
         # complementary filter then relieves, which is not a saturation of this loop (digest §4)
         sat_a = not (self.da_lim[0] < m.aileron < self.da_lim[1])
