@@ -19,6 +19,9 @@ fine_dither_scale: 1.0            # ... amplitudes kept (L2358 halves them: 0.5;
 hold_margin_eta_b: 0.02           # an optimum on the no-fly boundary is held this far outside it, dither off
 estimate_rate_max_b_s: 0.003      # the optimum estimate moves at most this fast (0.18 m/s): ES stays slow
 reengage_margin_deg: 0.05         # after stopping, re-engage once the mean pitch rose this much (and above 3.9 deg)
+shift_rise_deg: 0.1               # the objective this far above its last period's mean: the wake moved (S13) ...
+shift_guard_eta_b: 0.0            # ... or the follower within this of the no-fly boundary:
+shift_widen_eta_b: 0.1            # the estimate steps this far out and the search restarts with the phase sync
 zones:                            # Table 7.1 (L2362-L2369)
   no_fly_eta_b: 1.0               # gray: eta < 1
   green_eta_max_b: 1.5            # green: 1 < eta < 1.5, |zeta| < 0.5

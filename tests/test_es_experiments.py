@@ -13,6 +13,7 @@ from runs import record_all, summary
 E4_SEEDS = (1, 2, 3)
 DIFF_THRUST_LIMIT = 0.10        # delta_T limit of the ES runs (L2410)
 SHIFT_AT_S = 700.0              # es_wake_shift's wake step (L2449)
+SYNC_S = 90.0                   # the phase synchronisation: three 30 s periods (config/extremum_seeking.yaml)
 #: starts the ES was not tuned on, in light turbulence, on seeds no tuning run used
 HELD_OUT = ("es_heldout_c", "es_heldout_d")
 
@@ -39,7 +40,7 @@ def test_light_turbulence_converges_on_every_seed(runs, seed):
     assert rep["controlled"] and rep["es_converged"]
     assert 0.98 <= rep["final_eta_b"] <= 1.15 and abs(rep["final_zeta_b"]) <= 0.15
     assert 21.0 <= rep["es_thrust_saving_pct"] <= 29.0
-    assert rep["eta_min_b"] >= 0.98 and rep["aileron_saturated_pct"] == 0.0
+    assert rep["eta_min_b"] >= 1.0 and rep["aileron_saturated_pct"] == 0.0
     assert rep["diff_thrust_mean_kN"] <= DIFF_THRUST_LIMIT * rep["follower_thrust_mean_kN"]
 
 
@@ -51,36 +52,40 @@ def test_held_out_starts_reach_the_same_optimum(runs, name):
     assert rep["controlled"] and rep["es_converged"]
     assert 0.98 <= rep["final_eta_b"] <= 1.15 and abs(rep["final_zeta_b"]) <= 0.15
     assert 21.0 <= rep["es_thrust_saving_pct"] <= 29.0
-    assert rep["eta_min_b"] >= 0.98 and rep["aileron_saturated_pct"] == 0.0
+    assert rep["eta_min_b"] >= 1.0 and rep["aileron_saturated_pct"] == 0.0
 
 
 @pytest.mark.parametrize("seed", E4_SEEDS)
 def test_wake_shift_is_followed_to_the_new_optimum(runs, seed):
-    """E5 (V18, L2447-L2454): stopped at the optimum, the ES re-engages when the mean pitch rises after the
-    wake moves 0.2 b down at 700 s, relocates and stops again at zeta in [0.1, 0.3], and the saving from
-    that stop on is back in E4's band. V18's saving of at least 23 % is not met: 22.4 %, the model's at
-    the 1.02 b hold with delta_T <= 10 % (docs/extremum-seeking.md, Open). The first stops come at
-    716 / 699 / 712 s, the first and third after the step: a re-engaged search refills its demodulation
-    window before the boundary rule may stop it again (seed 3 stopped on the old optimum without that)."""
+    """E5 (V18, L2447-L2454): the wake moves 0.2 b down at 700 s, while the ES seeks (seeds 1, 3) or holds
+    (seed 2); it restarts from 0.1 b out, learns the phases again (S13), relocates and stops at zeta in
+    [0.1, 0.3], the moved optimum's 0.2, and the saving from that stop on is back in E4's band. V18's
+    saving of at least 23 % is not met: the model's at the 1.02 b hold with delta_T <= 10 %
+    (docs/extremum-seeking.md, Open)."""
     path = runs[f"es_wake_shift_seed{seed}"]
     rep = summary(path)
     assert rep["controlled"] and rep["es_converged"] and rep["es_final_mode"] == "optimum_hold"
-    assert rep["es_converged_at_s"] < SHIFT_AT_S + 60.0
     assert 0.98 <= rep["final_eta_b"] <= 1.15 and 0.1 <= rep["final_zeta_b"] <= 0.3
     t, E = read_topics(path, ["/follower/es_status"], SHIFT_AT_S)["/follower/es_status"]
     held = E["mode"] == "optimum_hold"
-    reengaged = np.flatnonzero(held[:-1] & ~held[1:])
-    assert len(reengaged), "the ES never re-engaged after the shift"
     restopped = float(t[np.flatnonzero(~held)[-1] + 1])
-    assert restopped > t[reengaged[0] + 1] > rep["es_converged_at_s"]
+    assert restopped > SHIFT_AT_S + SYNC_S
     assert 21.0 <= summary(path, restopped)["thrust_saving_pct"] <= 29.0
 
 
-@pytest.mark.xfail(strict=True, reason="the wake's 0.2 b step pushes the follower to eta 0.936 on seed 2 "
-                   "(docs/extremum-seeking.md, Open)")
-def test_wake_shift_keeps_the_follower_out_of_the_inner_wake(runs):
-    """E5: the step in the wake's rolling moment does not push the follower into eta < 0.98 on any seed."""
-    assert min(summary(runs[f"es_wake_shift_seed{s}"])["eta_min_b"] for s in E4_SEEDS) >= 0.98
+@pytest.mark.parametrize("seed", E4_SEEDS)
+def test_wake_shift_keeps_the_follower_out_of_the_inner_wake(runs, seed):
+    """E5, Table 7.1's hard rule: the 0.2 b step in the wake's rolling moment does not carry the follower
+    into eta < 1 on any tick (the lateral loop's roll disturbance observer, docs/controller-design.md
+    K18). The ES sees the objective jump at the step, steps its estimate 0.1 b outward and learns the
+    phases in the new wake before seeking again (docs/extremum-seeking.md S13)."""
+    path = runs[f"es_wake_shift_seed{seed}"]
+    assert summary(path)["eta_min_b"] >= 1.0
+    t, E = read_topics(path, ["/follower/es_status"], SHIFT_AT_S - 1.0, SHIFT_AT_S + 1.0)["/follower/es_status"]
+    before, after = t < SHIFT_AT_S, t >= SHIFT_AT_S + 0.1
+    assert len(set(E["mode"][before])) == 1 and E["mode"][before][0] in ("coarse", "fine", "optimum_hold")
+    assert set(E["mode"][after]) == {"phase_sync"}
+    assert E["eta_hat_b"][after][0] - E["eta_hat_b"][before][-1] >= 0.1 - 1e-9
 
 
 def test_moderate_turbulence_is_reported_as_not_converged(runs):

@@ -15,7 +15,9 @@ estimate of the optimum (eta_hat, zeta_hat), to which the dither is added again 
 (Table 7.1, Fig. 7.9 as reconstructed in the ES digest §8.4) engages it in the green zone, learns
 the phases over two dither periods, halves gains and amplitude when the mean pitch falls below
 4.1 deg, stops at 3.9 deg and re-engages if the mean pitch rises again; it never commands the
-inner wake (eta < 1).
+inner wake (eta < 1). A sudden rise of the objective (the wake has moved) or the follower drifting
+to the no-fly boundary steps the estimate outward and restarts the search with the phase
+synchronisation (docs/extremum-seeking.md S13).
 
 Separations in wingspans, the objective in degrees, time in seconds.
 """
@@ -31,7 +33,8 @@ import numpy as np
 from ..config import field_range, load
 from .blocks import DiscreteFilter, LowPass
 
-__all__ = ["Zones", "ESParams", "load_es", "PitchObserver", "EsStatus", "ExtremumSeeker", "eta_floor", "MODES"]
+__all__ = ["Zones", "ESParams", "load_es", "PitchObserver", "EsStatus", "ExtremumSeeker", "band_pass", "eta_floor",
+           "MODES"]
 
 #: the approach counts as settled once eta and zeta moved less than this over a dither period [b]
 SETTLED_B = 0.01
@@ -71,6 +74,9 @@ class ESParams:
     hold_margin_eta_b: float = field(metadata=field_range(0.0, 0.5))
     estimate_rate_max_b_s: float = field(metadata=field_range(0.0, 1.0, lo_open=True))
     reengage_margin_deg: float = field(metadata=field_range(0.0, 5.0))
+    shift_rise_deg: float = field(metadata=field_range(0.0, 10.0, lo_open=True))
+    shift_guard_eta_b: float = field(metadata=field_range(0.0, 0.5))
+    shift_widen_eta_b: float = field(metadata=field_range(0.0, 1.0))
     zones: Zones
 
 
@@ -139,6 +145,30 @@ def _butter_ss(order: int, band, btype: str):
     return tf2ss(b, a)
 
 
+def band_pass(period_s: float, dt: float) -> DiscreteFilter:
+    """The objective's and the separations' band-pass: 3rd-order Butterworth from 0.5 w to 2 w,
+    w = 2 pi / period_s [rad/s], discretised for the tick dt [s]."""
+    w = 2.0 * math.pi / period_s
+    return DiscreteFilter(*_butter_ss(3, [0.5 * w, 2.0 * w], "bandpass"), dt)
+
+
+class _PeriodMean:
+    """Mean of the last ``n`` samples (fewer at the start), a ring and its running sum."""
+
+    __slots__ = ("ring", "sum")
+
+    def __init__(self, n: int):
+        self.ring = deque(maxlen=n)
+        self.sum = 0.0
+
+    def step(self, x: float) -> float:
+        if len(self.ring) == self.ring.maxlen:
+            self.sum -= self.ring[0]
+        self.ring.append(x)
+        self.sum += x
+        return self.sum / len(self.ring)
+
+
 class ExtremumSeeker:
     """The ES loop and its logic controller; ``step`` once per tick.
 
@@ -153,11 +183,8 @@ class ExtremumSeeker:
         self.dt = dt
         self.w = 2.0 * math.pi / p.period_s
         self.n_period = int(round(p.period_s / dt))
-        bpf = _butter_ss(3, [0.5 * self.w, 2.0 * self.w], "bandpass")
         lpf = _butter_ss(3, self.w, "lowpass")
-        self.bpf_J = DiscreteFilter(*bpf, dt)
-        self.bpf_eta = DiscreteFilter(*bpf, dt)
-        self.bpf_zeta = DiscreteFilter(*bpf, dt)
+        self.bpf_J, self.bpf_eta, self.bpf_zeta = (band_pass(p.period_s, dt) for _ in range(3))
         self.lpf = [DiscreteFilter(*lpf, dt), DiscreteFilter(*lpf, dt)]
         # separation-referenced demodulation: the last period's products of the objective and both
         # separations with sin wt and cos wt, a ring and its running sum (a one-period mean is
@@ -173,8 +200,8 @@ class ExtremumSeeker:
         self.phase = [0.0, 0.0]
         self.grad = [0.0, 0.0]
         self.s_a = self.s_K = 0.0
-        self._pitch = deque(maxlen=self.n_period)
-        self._pitch_sum = 0.0
+        self._pitch = _PeriodMean(self.n_period)
+        self._objective = _PeriodMean(self.n_period)
         self._hold = 0          # ticks a pitch condition has held
         self._sync: list = []
         self._track = np.zeros((2, self.n_period))   # last period's (eta, zeta), a ring (rows: fast reductions)
@@ -186,13 +213,6 @@ class ExtremumSeeker:
         self._k = 0
 
     # ------------------------------------------------------------------ helpers
-    def _mean_pitch(self, theta: float) -> float:
-        if len(self._pitch) == self._pitch.maxlen:
-            self._pitch_sum -= self._pitch[0]
-        self._pitch.append(theta)
-        self._pitch_sum += theta
-        return self._pitch_sum / len(self._pitch)
-
     def _held(self, condition: bool) -> bool:
         """True once ``condition`` has held for a full dither period (soft boundaries, L2341)."""
         self._hold = self._hold + 1 if condition else 0
@@ -209,6 +229,22 @@ class ExtremumSeeker:
         p = self.p
         self.s_a, self.s_K = {"coarse": (1.0, 1.0), "fine": (p.fine_dither_scale, p.fine_scale),
                               "phase_sync": (1.0, 0.0)}.get(mode, (0, 0))
+
+    def _restart_window(self) -> None:
+        """The demodulation window's products are from before a stop or a wake shift: start it
+        afresh, and let it stop the search on the boundary only once full."""
+        self._prod[:] = 0.0
+        self._prod_sum[:] = 0.0
+        self._fresh_from = self._k + self.n_period
+
+    def _widen(self, eta: float) -> None:
+        """The wake moved (the objective jumped) or the follower is at the boundary: step the
+        estimate outward, then learn the phases in the new wake before seeking again."""
+        z = self.p.zones
+        self.eta_hat = min(max(self.eta_hat, eta) + self.p.shift_widen_eta_b, z.green_eta_max_b)
+        self._sync = []
+        self._restart_window()
+        self._set_mode("phase_sync")
 
     def _eta_floor(self) -> float:
         return eta_floor(self.p, self.s_a)
@@ -289,7 +325,8 @@ class ExtremumSeeker:
         else:
             theta_z = self.observer.step(command_e, command_T) if self.observer else self.theta_trim
             J = math.degrees(theta - theta_z)
-        mean = math.degrees(self._mean_pitch(theta))
+        mean = math.degrees(self._pitch.step(theta))
+        J_mean = self._objective.step(J)
         green = z.no_fly_eta_b < sep.eta < z.green_eta_max_b and abs(sep.zeta) < z.green_zeta_max_b
         self._track[:, self._n_track % self.n_period] = (sep.eta, sep.zeta)
         self._n_track += 1
@@ -334,15 +371,18 @@ class ExtremumSeeker:
                 elif self._held(mean < z.optimum_pitch_deg):
                     self._set_mode("optimum_hold")
                     self._pitch_hold = mean
+        # after this tick's transitions: a moved wake (the objective jumped above its period mean) or
+        # the follower inside the boundary widens and re-learns (S13); else a stopped search may re-engage
+        if self.mode in ("coarse", "fine", "optimum_hold") and (
+                J > J_mean + p.shift_rise_deg or sep.eta < z.no_fly_eta_b + p.shift_guard_eta_b):
+            self._widen(sep.eta)
         elif self.mode == "optimum_hold":
             # re-engage if the mean pitch rises past the margin and past where it settled (a moved wake)
             if self._held(mean > max(z.optimum_pitch_deg, self._pitch_hold + p.reengage_margin_deg)):
                 self._set_mode("fine" if mean < z.gain_pitch_deg else "coarse")
                 # the window's products are from before the stop (and before whatever moved the
                 # wake): start it afresh, and let it stop the search on the boundary only once full
-                self._prod[:] = 0.0
-                self._prod_sum[:] = 0.0
-                self._fresh_from = self._k + self.n_period
+                self._restart_window()
         if self.mode in ("coarse", "fine", "phase_sync"):
             self.grad = self._demodulate(y_J, y_eta, y_zeta, tp)
             if self.s_K > 0.0:
