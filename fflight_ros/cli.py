@@ -327,7 +327,7 @@ def cmd_report(args) -> int:
         return 0
     _print(rep, args.json, width=28)
     if args.plots is not None:
-        for f in plot_run(args.run, args.plots, args.from_, t_to):
+        for f in plot_run(args.run, args.plots, args.from_, t_to, _models(args)):
             print(f"wrote {f}", file=sys.stderr)
     return 0
 

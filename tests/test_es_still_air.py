@@ -38,7 +38,7 @@ def _assert_stopped_in_box(path):
     rep = summary(path)
     assert rep["controlled"] and rep["es_converged"] and rep["es_final_mode"] == "optimum_hold"
     assert 0.98 <= rep["final_eta_b"] <= 1.15 and abs(rep["final_zeta_b"]) <= 0.15
-    assert rep["eta_min_b"] >= 0.98 and rep["aileron_saturated_pct"] == 0.0
+    assert rep["eta_min_b"] >= 1.0 and rep["aileron_saturated_pct"] == 0.0
     assert rep["diff_thrust_mean_kN"] <= DIFF_THRUST_LIMIT * rep["follower_thrust_mean_kN"] + 1e-6
     return rep
 
@@ -83,3 +83,36 @@ def test_faster_dither_converges_sooner_with_more_surface_work(runs):
     seek2, seek3 = summary(runs["es_dither20"], on2, at2), summary(runs["es_below"], on3, at3)
     assert seek2["aileron_std_deg"] > seek3["aileron_std_deg"]
     assert seek2["elevator_std_deg"] > seek3["elevator_std_deg"]
+
+
+def test_report_draws_the_search(runs, tmp_path, capsys):
+    """`fflight report RUN --plots DIR` adds the ES's path and signals for a run with ES (Figs. 7.11-7.17):
+    the path drawn is the recorded separations tick for tick, with the start, the stop and the band-pass
+    redrawn from the recorded objective (zero before the ES engaged, then the dither's wave)."""
+    from matplotlib.image import imread
+
+    from fflight_ros.cli import main
+    from fflight_ros.sim.report import es_figures
+
+    path = runs["es_below"]
+    assert main(["report", str(path), "--plots", str(tmp_path)]) == 0
+    for name in ("es_path.png", "es_signals.png"):
+        image = imread(tmp_path / name)
+        assert image.shape[0] >= 600 and image.shape[1] >= 800
+        assert len(np.unique(image[..., :3].reshape(-1, 3), axis=0)) > 16     # drawn, not blank
+    assert "es_path.png" in capsys.readouterr().err
+
+    data = read_topics(path)
+    _, S = data["/follower/separation"]
+    figures = dict(es_figures(data, grid=(np.array([1.0, 1.5]), np.array([-0.5, 0.5]))))
+    lines = {ln.get_label(): ln.get_xydata() for ln in figures["es_path.png"].axes[0].lines}
+    np.testing.assert_array_equal(lines["flown path"], np.column_stack([S["eta_b"], S["zeta_b"]]))
+    np.testing.assert_array_equal(lines["start"], [[S["eta_b"][0], S["zeta_b"][0]]])
+    stop = lines["ES stop"][0]
+    assert 1.0 <= stop[0] <= 1.15 and abs(stop[1]) <= 0.15
+    te, E = data["/follower/es_status"]
+    band, = [ln.get_ydata() for a in figures["es_signals.png"].axes for ln in a.lines
+             if ln.get_label().startswith("band-passed")]
+    engaged = E["mode"] != "approach"
+    assert np.isnan(band[~engaged]).all() and np.isfinite(band[engaged]).all()
+    assert 0.005 < np.max(np.abs(band[engaged])) < 0.1

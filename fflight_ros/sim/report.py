@@ -10,7 +10,7 @@ import numpy as np
 from ..config import FflightError
 from .messages import PACKAGE, message_type
 
-__all__ = ["open_recording", "read_topics", "summarize", "plot_run"]
+__all__ = ["open_recording", "read_topics", "summarize", "plot_run", "es_figures"]
 
 _NEEDED = ("/leader/state", "/follower/state", "/follower/separation", "/follower/command")
 _ES = "/follower/es_status"
@@ -213,8 +213,10 @@ def _span(data) -> float:
         raise FflightError("recording has no 'fflight' metadata with span_m") from None
 
 
-def plot_run(path, out_dir, t_from: float = 0.0, t_to: float = math.inf) -> list:
-    """PNG figures of a run like the thesis' Figs. 6.x: separations, attitude, surfaces, thrust."""
+def plot_run(path, out_dir, t_from: float = 0.0, t_to: float = math.inf, models=None) -> list:
+    """PNG figures of a run like the thesis' Figs. 6.x: separations, attitude, surfaces, thrust; the
+    link's when it was recorded; and for a run with ES, its path over the trim saving (``models``'
+    trims, the shipped configuration's when None) and its signals (Figs. 7.11-7.17)."""
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
@@ -286,4 +288,36 @@ def plot_run(path, out_dir, t_from: float = 0.0, t_to: float = math.inf) -> list
         for a in ax:
             a.grid(True, lw=0.3)
         save(fig, "link.png")
+    if _ES in data:
+        for name, fig in es_figures(data, models):
+            save(fig, name)
     return files
+
+
+def es_figures(data, models=None, grid=None):
+    """(file name, figure) of the ES path (over ``models``' trims on ``grid``, plots.es_path's by
+    default) and the ES signals, from a run's ``read_topics`` data."""
+    from .. import plots
+    from ..control.extremum_seeking import band_pass
+    te, E = data[_ES]
+    ts, S = data["/follower/separation"]
+    meta = data["__metadata__"].get("fflight", {})
+    tf, F = data["/follower/state"]
+    held = np.flatnonzero(E["mode"] == "optimum_hold")
+    stop = (float(np.interp(te[held[0]], ts, S["eta_b"])), float(np.interp(te[held[0]], ts, S["zeta_b"]))) \
+        if len(held) else None
+    tail = tf >= tf[-1] - 60.0
+    fixed = plots.es_trim_request(meta.get("complementary_filter", "off"), float(F["diff_thrust_n"][tail].mean() / 1e3))
+    if models is None:
+        from .setup import Models
+        models = Models()
+    yield "es_path.png", plots.es_path(models, S["eta_b"], S["zeta_b"], stop, fixed, *([grid] if grid else []))
+    # the ES's band-pass of the objective, again: settled at the window's first engaged tick, as the ES is
+    y = np.full(len(te), np.nan)
+    engaged = np.flatnonzero(E["mode"] != "approach")
+    if len(engaged) and "es_period_s" in meta and len(te) > 1:
+        f = band_pass(float(meta["es_period_s"]), float(np.median(np.diff(te))))
+        k0 = engaged[0]
+        f.settle(float(E["objective_deg"][k0]))
+        y[k0:] = [f.step(float(J)) for J in E["objective_deg"][k0:]]
+    yield "es_signals.png", plots.es_signals(te, E, ts, S, y)

@@ -76,9 +76,12 @@ class Formation:
 
 def run_metadata(models, scenario, mode: str) -> dict:
     """The "fflight" metadata record of a recording."""
-    return {"scenario": scenario.name, "seed": scenario.seed, "turbulence": scenario.turbulence,
+    meta = {"scenario": scenario.name, "seed": scenario.seed, "turbulence": scenario.turbulence,
             "complementary_filter": scenario.complementary_filter.mode,
             "span_m": models.span, "exchange_rate_hz": models.integration.exchange_rate_hz, "mode": mode}
+    if scenario.es is not None:      # `fflight report --plots` redraws the ES band-pass
+        meta["es_period_s"] = scenario.es.period_s
+    return meta
 
 
 def run(models, scenario, recorder=None, duration_s: float | None = None, progress: bool = True) -> dict:
