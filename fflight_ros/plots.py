@@ -77,7 +77,6 @@ def trim_grid(models, eta, zeta, mode: str = "aileron", fixed: dict | None = Non
 
 def trim_map(models, points: int = 23, mode: str = "aileron", progress: bool = True):
     """Figure: follower trim thrust saving [%] over (eta, zeta), and the aileron it needs."""
-
     plt = _pyplot()
     eta = np.linspace(*ETA_RANGE, points)
     zeta = np.linspace(*ZETA_RANGE, points)
@@ -102,12 +101,14 @@ def trim_map(models, points: int = 23, mode: str = "aileron", progress: bool = T
     return fig
 
 
-def es_trim_request(filter_mode: str, diff_thrust_kN: float) -> dict:
-    """The trim that matches a run's complementary filter: the aileron's roll (off), the rudder's
-    (rudder), the rudder's with the differential thrust it flew (rudder_thrust) [user units]."""
-    if filter_mode == "off":
-        return {"beta_deg": 0.0, "delta_T_kN": 0.0}
-    return {"delta_a_deg": 0.0, "delta_T_kN": diff_thrust_kN if filter_mode == "rudder_thrust" else 0.0}
+def es_trim_request(models, filter_mode: str, diff_thrust_kN: float) -> dict:
+    """The trim that matches a run's complementary filter [user units]: config/trim.yaml's formation
+    entry for the aileron's roll (filter off) or the rudder's (rudder), the rudder's with the
+    differential thrust it flew (rudder_thrust)."""
+    fixed = dict(models.trim_config.formation["aileron" if filter_mode == "off" else "rudder"])
+    if filter_mode == "rudder_thrust":
+        fixed["delta_T_kN"] = diff_thrust_kN
+    return fixed
 
 
 #: the ES path plot's trim grid [b]: Table 7.1's green box and the boundary
@@ -147,10 +148,11 @@ def es_path(models, eta, zeta, stop, fixed: dict, grid=(ES_ETA, ES_ZETA), progre
     return fig
 
 
-def es_signals(t, E, ts, S, band_passed):
+def es_signals(t, E, ts, S, band_passed, zones):
     """Figure: the ES's signals over time [s] (EsStatus fields ``E`` at ``t``; separations ``S`` at
     ``ts``): the objective and its band-pass [deg], the demodulated gradients [deg], the estimate
-    against the flown separations [b], the mean pitch with Table 7.1's thresholds, and the mode."""
+    against the flown separations [b], the mean pitch with Table 7.1's thresholds (``zones``, the ES's
+    Zones), and the mode."""
     plt = _pyplot()
     fig, ax = plt.subplots(5, 1, figsize=(11, 13), sharex=True, constrained_layout=True)
     ax[0].plot(t, E["objective_deg"], label="objective")
@@ -171,7 +173,8 @@ def es_signals(t, E, ts, S, band_passed):
     ax[2].set_ylabel("separation [b]")
     ax[2].legend(loc="upper right", ncol=2)
     ax[3].plot(t, E["pitch_mean_deg"], label="one-period mean pitch")
-    for level, name in ((4.1, "fine below 4.1 deg"), (3.9, "stop below 3.9 deg")):
+    for level, name in ((zones.gain_pitch_deg, f"fine below {zones.gain_pitch_deg:g} deg"),
+                        (zones.optimum_pitch_deg, f"stop below {zones.optimum_pitch_deg:g} deg")):
         ax[3].axhline(level, ls="--", lw=0.8, color="0.3")
         ax[3].annotate(name, (t[0], level), xytext=(4, 2), textcoords="offset points", fontsize=8)
     ax[3].set_ylabel("pitch [deg]")

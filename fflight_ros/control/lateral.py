@@ -82,18 +82,20 @@ class RollObserver:
         self.lp_m = LowPass(T, dt)
         self.wo = LowPass(T_washout, dt)
 
+    def _model(self, beta: float, p: float, r: float, da: float, dr: float) -> float:
+        """The model's roll acceleration [rad/s^2] for these deviations."""
+        Lb, Lp, Lr, Lda, Ldr = self.row
+        return Lb * beta + Lp * p + Lr * r + Lda * da + Ldr * dr
+
     def step(self, beta: float, p: float, r: float, da: float, dr: float) -> float:
         """The disturbance estimate [rad/s^2] from this tick's deviations."""
-        Lb, Lp, Lr, Lda, Ldr = self.row
-        model = Lb * beta + Lp * p + Lr * r + Lda * da + Ldr * dr
-        d = (p - self.lp_p.step(p)) / self.T - self.lp_m.step(model)
+        d = (p - self.lp_p.step(p)) / self.T - self.lp_m.step(self._model(beta, p, r, da, dr))
         return d - self.wo.step(d)
 
     def start(self, beta: float, p: float, r: float, da: float, dr: float) -> None:
         """At rest: the estimate starts at the steady residual, washed out."""
-        Lb, Lp, Lr, Lda, Ldr = self.row
         self.lp_p.value = p
-        self.lp_m.value = Lb * beta + Lp * p + Lr * r + Lda * da + Ldr * dr
+        self.lp_m.value = self._model(beta, p, r, da, dr)
         self.wo.value = -self.lp_m.value
 
 

@@ -298,7 +298,7 @@ def es_figures(data, models=None, grid=None):
     """(file name, figure) of the ES path (over ``models``' trims on ``grid``, plots.es_path's by
     default) and the ES signals, from a run's ``read_topics`` data."""
     from .. import plots
-    from ..control.extremum_seeking import band_pass
+    from ..control.extremum_seeking import band_pass, load_es
     te, E = data[_ES]
     ts, S = data["/follower/separation"]
     meta = data["__metadata__"].get("fflight", {})
@@ -306,11 +306,12 @@ def es_figures(data, models=None, grid=None):
     held = np.flatnonzero(E["mode"] == "optimum_hold")
     stop = (float(np.interp(te[held[0]], ts, S["eta_b"])), float(np.interp(te[held[0]], ts, S["zeta_b"]))) \
         if len(held) else None
-    tail = tf >= tf[-1] - 60.0
-    fixed = plots.es_trim_request(meta.get("complementary_filter", "off"), float(F["diff_thrust_n"][tail].mean() / 1e3))
     if models is None:
         from .setup import Models
         models = Models()
+    tail = tf >= tf[-1] - 60.0
+    fixed = plots.es_trim_request(models, meta.get("complementary_filter", "off"),
+                                  float(F["diff_thrust_n"][tail].mean() / 1e3))
     yield "es_path.png", plots.es_path(models, S["eta_b"], S["zeta_b"], stop, fixed, *([grid] if grid else []))
     # the ES's band-pass of the objective, again: settled at the window's first engaged tick, as the ES is
     y = np.full(len(te), np.nan)
@@ -320,4 +321,4 @@ def es_figures(data, models=None, grid=None):
         k0 = engaged[0]
         f.settle(float(E["objective_deg"][k0]))
         y[k0:] = [f.step(float(J)) for J in E["objective_deg"][k0:]]
-    yield "es_signals.png", plots.es_signals(te, E, ts, S, y)
+    yield "es_signals.png", plots.es_signals(te, E, ts, S, y, load_es(models.dir).zones)
