@@ -29,3 +29,4 @@ cross_track:                     # §5.2.2 (L1660-L1669) and the lateral PID (§
 formation:                       # §6.1.1 (L1799-L1818); the thesis' gain was 0.125 x the ultimate gain
   xi_settling_time_s: 120.0
   xi_max_overshoot_pct: 5.0
+  xi_rate_time_s: 25.0           # relative-speed term of the xi loop (0: Eq. 5.15's P law, 166 s; docs K19)

@@ -1,7 +1,7 @@
 # Controller gains derived by `fflight design` from config/design.yaml on the linearized
 # Condition One model (thesis Ch. 5-6 print no gains). SI units and radians:
 # K_v_p [N/(m/s)]; K_v_i, K_zdot, K_z, K_y, K_xi [1/s]; K_ydot [rad/(m/s)];
-# K_dpdr [rad/rad, rad/(rad/s)]; T_roll_observer, T_roll_observer_washout [s];
+# K_dpdr [rad/rad, rad/(rad/s)]; T_roll_observer, T_roll_observer_washout, T_xi_d [s];
 # roll_model: L_beta, L_p, L_r [1/s^2, 1/s], L_da, L_dr [1/s^2] (the p-dot row of the model).
 # Achieved (linear design model):
 #   DQ (pole placement)    t_s     nan s  OS   nan %  zeta  0.90  ok   spec: poles -0.899+0.442j, -0.125  poles: -0.899+0.442j, -0.899-0.442j, -0.125+0.000j
@@ -14,7 +14,7 @@
 #   cross-track velocity   t_s    10.0 s  OS   0.0 %  zeta  0.94  ok   spec: t_s 10 s, OS < 0.5 %  poles: -4.522+0.000j, -1.612+0.938j, -1.612-0.938j, -0.430+0.159j
 #   cross-track P          t_s    30.0 s  OS   0.0 %  zeta  0.97  ok   spec: t_s 30 s, OS < 0.5 %  poles: -4.522+0.000j, -1.610+0.941j, -1.610-0.941j, -0.543+0.000j
 #   cross-track PID        t_s    30.0 s  OS   1.1 %  zeta  0.89  ok   spec: t_s 30 s, OS < 5 %  poles: -4.522+0.000j, -1.619+0.937j, -1.619-0.937j, -0.485+0.000j
-#   xi-hold                t_s   165.8 s  OS   5.0 %  zeta  0.65  MISS  spec: t_s 120 s, OS < 5 %; K_xi = 0.186 x ultimate gain 0.05927 1/s (thesis 0.125)  poles: -0.758+0.155j, -0.758-0.155j, -0.281+0.000j, -0.014+0.016j
+#   xi-hold                t_s   120.0 s  OS   2.4 %  zeta  1.38  ok   spec: t_s 120 s, OS < 5 %; K_xi = 0.376 x the P law's ultimate gain 0.05927 1/s (thesis 0.125), relative-speed term T_xi_d 25 s  poles: -0.758+0.155j, -0.758-0.155j, -0.279+0.000j, -0.018+0.031j
 G0_dpdr:
 - - 0.09030101668361966
   - -0.04276161848224548
@@ -33,7 +33,7 @@ K_dpdr:
 K_q: -1.0205571257956398
 K_v_i: 0.02184351342241979
 K_v_p: 21534.72408958272
-K_xi: 0.01101475904917274
+K_xi: 0.022255209652554883
 K_xi_ultimate: 0.05926553721381446
 K_y: 0.07081878141968263
 K_y_pid_d: 25.294092462707017
@@ -54,6 +54,7 @@ M_dpdr:
   - 41.82012463926415
 T_roll_observer: 0.5
 T_roll_observer_washout: 20.0
+T_xi_d: 25.0
 roll_model:
 - -2.9086449807082757
 - -0.4435981703659585

@@ -217,3 +217,25 @@ def test_roll_observer_against_the_wake_step_at_the_boundary(tmp_path_factory):
     dip = {k: summarize(path, 300.0)["eta_min_b"] for k, (path, _) in runs.items()}
     assert dip["with"] == pytest.approx(0.954, abs=0.003) and dip["without"] == pytest.approx(0.935, abs=0.003)
     assert summarize(runs["with"][0], 400.0)["eta_min_b"] >= 1.0
+
+
+def test_xi_hold_settles_in_120_s(tmp_path_factory):
+    """L1818 (Fig. 6.6): a unit step of xi at (1, 0) settles in 120 s with less than 5 % overshoot.
+
+    Eq. 5.15's P law settles in 166 s at best here; with the relative-speed term (K19, T_xi_d 25 s)
+    the linear design model settles in 120 s (OS 2.4 %), the nonlinear follower (xi_step, the
+    command's rate limiter opened so the loop sees the step) in 126.9 s (OS 1.0 %): within 10 %."""
+    import control as ct
+
+    from configs import config_with
+    cfg = config_with(tmp_path_factory.mktemp("xi_open"), "autopilot.yaml",
+                      "xi_command_rate_m_s: 1.0 ", "xi_command_rate_m_s: 1000.0 ")
+    path, stats = record("xi_step", str(tmp_path_factory.mktemp("xi_step") / "xi_step.mcap"), config=str(cfg))
+    assert not stats["stopped"]
+    t, S = read_topics(path, ["/follower/separation"])["/follower/separation"]
+    step_at = 320.0                                      # config/scenarios/xi_step.yaml
+    xi0 = S["xi_b"][t <= step_at][-1]
+    after = t >= step_at
+    info = ct.step_info((S["xi_b"][after] - xi0) / (11.0 - xi0), t[after] - step_at, final_output=1.0,
+                        SettlingTimeThreshold=0.05)
+    assert abs(info["SettlingTime"] - 120.0) <= 12.0 and info["Overshoot"] < 5.0

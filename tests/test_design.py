@@ -36,10 +36,11 @@ def test_dq_poles(designed):
     ("cross-track velocity", 10.0, 0.5),  # L1660, no overshoot
     ("cross-track P", 30.0, 0.5),         # L1669
     ("cross-track PID", 30.0, 5.0),       # L1919
+    ("xi-hold", 120.0, 5.0),              # L1818, with the relative-speed term (controller-design K19)
 ])
 def test_loop_settling(designed, loop, ts, os_max):
     r = designed[1][loop]
-    assert abs(r.settling_time_s - ts) <= 0.1 * ts, r.line()  # digest §14: +/- 10 % on settling
+    assert abs(r.settling_time_s - ts) <= 0.1 * ts, r.line()  # +/- 10 % on settling
     assert r.overshoot_pct <= os_max, r.line()
     assert all(p.real < 0 for p in r.poles)
 
@@ -65,11 +66,6 @@ def test_dutch_roll_decay_rate(designed):
     poles = designed[1]["DPDR (LQR)"].poles
     assert abs(-poles[dutch_roll_index(poles)].real - 1.4) <= 0.14, poles
     assert designed[1]["DPDR (LQR)"].ok
-
-
-def test_xi_hold_within_overshoot(designed):
-    r = designed[1]["xi-hold"]
-    assert r.overshoot_pct <= 5.0 and all(p.real < 0 for p in r.poles)  # L1818: OS < 5 %
 
 
 def test_shipped_gains_are_the_design(designed):

@@ -93,7 +93,7 @@ def test_permanent_loss_holds_a_safe_separation(runs):
     rep = summary(runs["link_loss"], 540.0, 600.0)      # two minutes after the loss, on dead reckoning alone
     # outside the strong wake, steady (the cross-track loop's own offset is about 0.02 b)
     assert SAFE_ETA_B - 0.05 < rep["eta_mean_b"] < SAFE_ETA_B + 0.05 and rep["eta_std_b"] < 0.01
-    # xi: out of the wake the follower needs 20 kN more thrust; the slow xi-hold (166 s settling,
-    # docs/controller-design.md) lets it fall back about 0.5 b (30 m) before it recovers
-    assert abs(rep["xi_mean_b"] - 10.0) < 0.6
+    # xi: out of the wake the follower needs 20 kN more thrust; xi-hold (120 s, docs/controller-design.md K19)
+    # lets it fall back 0.13 b (8 m) before it recovers
+    assert abs(rep["xi_mean_b"] - 10.0) < 0.2
     assert rep["controlled"] and rep["link_final_status"] == "lost"

@@ -66,6 +66,7 @@ class _CrossTrackSpec:
 class _FormationSpec:
     xi_settling_time_s: float = field(metadata=field_range(0.0, None, lo_open=True))
     xi_max_overshoot_pct: float = field(metadata=field_range(0.0, 100.0))
+    xi_rate_time_s: float = field(metadata=field_range(0.0, None))
 
 
 @dataclass(frozen=True)
@@ -425,26 +426,39 @@ def _design_cross_track(lin, g, spec):
 
 
 def _design_xi(lin, V, g, span, spec):
-    """xi-hold: v_c = K_xi b (xi - xi_c), xi' = -v / b (L1799-L1818).
+    """xi-hold: v_c = K_xi (xi b - xi_c) + K_xi T_xi_d xi' b, xi' b = -(v - v_leader) (L1799-L1818).
 
+    Eq. 5.15 is the P law (T_xi_d = 0); the relative-speed term (T_xi_d = ``spec.xi_rate_time_s``,
+    docs/controller-design.md K19) lets the loop settle in the thesis' 120 s within its overshoot.
     The thesis takes 0.125 of the experimentally found ultimate gain (Ziegler-Nichols, Eq. 6.1).
-    Here the ultimate gain is the linear loop's gain margin, and K_xi is chosen for the
-    specified settling and overshoot; the report gives its fraction of the ultimate gain.
+    Here the ultimate gain is the P law's linear gain margin, and K_xi is chosen for the
+    specified settling and overshoot of xi; the report gives its fraction of the ultimate gain.
     """
-    loop = longitudinal_loop(lin, V, g, "climb")
-    L = loop[0, 1] * ct.tf([1.0], [1.0, 0.0])       # K_xi * L is the loop gain (v_c -> v -> xi)
-    gm, _, wcg, _ = ct.margin(L)
+    G_v = longitudinal_loop(lin, V, g, "climb")[0, 1]   # v_c -> v (strictly proper)
+    A, B, C = (np.asarray(m) for m in (G_v.A, G_v.B, G_v.C))
+    n = A.shape[0]
+    # states (loop, e) with e' = v, e = -(xi b) as a perturbation; the P law feeds back e,
+    # the rate term T_d e' = T_d v (the measured relative speed: no derivative is taken)
+    A_e = np.block([[A, np.zeros((n, 1))], [C, np.zeros((1, 1))]])
+    B_e = np.vstack([B, np.zeros((1, 1))])
+    C_e = np.hstack([np.zeros((1, n)), [[1.0]]])
+    gm, _, _, _ = ct.margin(ct.ss(A_e, B_e, C_e, 0.0))
     if not np.isfinite(gm):
         raise FflightError("xi-hold design: the loop has no ultimate gain (infinite gain margin)")
+    T_d = spec.xi_rate_time_s
+    C_fb = np.hstack([T_d * C, [[1.0]]])
+
+    def closed(k):                                  # xi_c -> xi
+        return ct.ss(A_e - k * B_e @ C_fb, k * B_e, C_e, 0.0)
+
     T = np.linspace(0.0, 1200.0, 6001)
-    K_xi = _scalar_design(lambda k: ct.feedback(k * L, 1.0), spec.xi_settling_time_s,
-                          spec.xi_max_overshoot_pct, T, 1e-3 * gm, 0.5 * gm)
-    g = dict(g, K_xi=float(K_xi), K_xi_ultimate=float(gm))
-    closed = ct.feedback(K_xi * L, 1.0)             # xi_c -> xi
-    ts, os_ = _info(closed, T)
-    poles = list(closed.poles())
+    K_xi = _scalar_design(closed, spec.xi_settling_time_s, spec.xi_max_overshoot_pct, T, 1e-3 * gm, 2.0 * gm)
+    g = dict(g, K_xi=float(K_xi), K_xi_ultimate=float(gm), T_xi_d=float(T_d))
+    ts, os_ = _info(closed(K_xi), T)
+    poles = list(closed(K_xi).poles())
     return g, LoopReport("xi-hold", f"t_s {spec.xi_settling_time_s:g} s, OS < {spec.xi_max_overshoot_pct:g} %; "
-                         f"K_xi = {K_xi / gm:.3f} x ultimate gain {gm:.4g} 1/s (thesis 0.125)",
+                         f"K_xi = {K_xi / gm:.3f} x the P law's ultimate gain {gm:.4g} 1/s (thesis 0.125), "
+                         f"relative-speed term T_xi_d {T_d:g} s",
                          poles, _damping(poles), ts, os_,
                          abs(ts - spec.xi_settling_time_s) <= 0.1 * spec.xi_settling_time_s
                          and os_ <= spec.xi_max_overshoot_pct)
@@ -484,7 +498,7 @@ def write_gains(gains: dict, reports, path) -> None:
     lines = ["# Controller gains derived by `fflight design` from config/design.yaml on the linearized",
              "# Condition One model (thesis Ch. 5-6 print no gains). SI units and radians:",
              "# K_v_p [N/(m/s)]; K_v_i, K_zdot, K_z, K_y, K_xi [1/s]; K_ydot [rad/(m/s)];",
-             "# K_dpdr [rad/rad, rad/(rad/s)]; T_roll_observer, T_roll_observer_washout [s];",
+             "# K_dpdr [rad/rad, rad/(rad/s)]; T_roll_observer, T_roll_observer_washout, T_xi_d [s];",
              "# roll_model: L_beta, L_p, L_r [1/s^2, 1/s], L_da, L_dr [1/s^2] (the p-dot row of the model).",
              "# Achieved (linear design model):"]
     lines += ["#   " + r.line() for r in reports]

@@ -1,6 +1,7 @@
 """Formation-hold: the conventional loops remapped to the separations (thesis §6.1).
 
-xi through auto-thrust (a P loop on xi makes the airspeed command, L1799), zeta through
+xi through auto-thrust (a P loop on xi makes the airspeed command, L1799, with a relative-speed
+term: docs/controller-design.md K19), zeta through
 the altitude loops (z -> zeta b, L1844), eta through the cross-track loops and their
 PID (y -> eta b, L1887). The separation commands pass rate limiters outside the loops
 (1 m/s, L1864, L1933). The follower uses its own states and only what the air-to-air
@@ -14,7 +15,7 @@ from __future__ import annotations
 import math
 
 from ..models.aircraft import Commands
-from ..models.separation import leader_track, separation, state_course
+from ..models.separation import leader_track, separation, separation_rate, state_course, state_ned_velocity
 from .autopilot import AutopilotConfig, inertial_sideslip, initialize_bumpless, thrust_range
 from .blocks import RateLimiter
 from .lateral import LateralAutopilot, LatMeasurement
@@ -44,38 +45,40 @@ class FormationHold:
         self.course = f.cross_track_rate_from == "course"
         self.track = track
         self.b = span
-        self.K_xi = gains["K_xi"]
+        self.K_xi, self.T_xi_d = gains["K_xi"], gains["T_xi_d"]
         self.trim = trim
         self.rl_xi = RateLimiter(f.xi_command_rate_m_s, dt, initial.xi_b * span)
         self.rl_eta = RateLimiter(f.eta_command_rate_m_s, dt, initial.eta_b * span)
         self.rl_zeta = RateLimiter(f.zeta_command_rate_m_s, dt, initial.zeta_b * span)
 
     def measure(self, own, leader):
-        """(separation, longitudinal and lateral measurements) from the follower's and the linked leader's states."""
+        """(separation, its rate, longitudinal and lateral measurements) from the follower's and the
+        linked leader's states."""
         track = leader_track(leader, self.track)
         sep = separation((leader.north_m, leader.east_m, leader.down_m), track,
                          (own.north_m, own.east_m, own.down_m), self.b)
+        rate = separation_rate(state_ned_velocity(leader), track, state_ned_velocity(own), self.b)
         heading = state_course(own) if self.course else own.psi_rad
         ml = LongMeasurement(sep.zeta * self.b, own.down_rate_m_s - leader.down_rate_m_s, own.down_accel_m_s2,
                              own.airspeed_m_s, own.alpha_rad, own.q_rad_s, own.elevator_rad)
         mt = LatMeasurement(sep.eta * self.b, own.airspeed_m_s * math.sin(heading - track), own.beta_rad,
                             own.p_rad_s, own.r_rad_s, own.phi_rad, own.aileron_rad, own.rudder_rad,
                             inertial_sideslip(own))
-        return sep, ml, mt
+        return sep, rate, ml, mt
 
     def initialize(self, own, leader, trim) -> None:
         """Start the integrators at the follower's trim (bumpless)."""
-        _, ml, mt = self.measure(own, leader)
+        _, _, ml, mt = self.measure(own, leader)
         initialize_bumpless(self.lon, self.lat, ml, mt, trim)
 
     def step(self, own, leader, command) -> Commands:
         """Demand for this tick; ``command`` has xi_b, eta_b, zeta_b."""
-        sep, ml, mt = self.measure(own, leader)
+        sep, rate, ml, mt = self.measure(own, leader)
         xi_c = self.rl_xi.step(command.xi_b * self.b)
         eta_c = self.rl_eta.step(command.eta_b * self.b)
         zeta_c = self.rl_zeta.step(command.zeta_b * self.b)
-        # follower too far behind (xi > xi_c) -> fly faster
-        airspeed_c = self.trim.airspeed + self.K_xi * (sep.xi * self.b - xi_c)
+        # follower too far behind (xi > xi_c) or falling back (xi' > 0) -> fly faster
+        airspeed_c = self.trim.airspeed + self.K_xi * (sep.xi * self.b - xi_c + self.T_xi_d * rate.xi * self.b)
         de, T, _ = self.lon.step(ml, zeta_c, airspeed_c)
         da, dr, _, _ = self.lat.step(mt, eta_c)
         return Commands(de, da, dr, T, 0.0)

@@ -17,7 +17,7 @@ import math
 from typing import NamedTuple
 
 __all__ = ["Separation", "ned_velocity", "state_ned_velocity", "course", "state_course", "leader_track", "separation",
-           "effective", "time_separation"]
+           "separation_rate", "effective", "time_separation"]
 
 
 class Separation(NamedTuple):
@@ -80,6 +80,16 @@ def separation(leader_ned, leader_track: float, follower_ned, span: float) -> Se
     c, s = math.cos(leader_track), math.sin(leader_track)
     return Separation(-(c * dn + s * de) / span, (-s * dn + c * de) / span,
                       (follower_ned[2] - leader_ned[2]) / span)
+
+
+def separation_rate(leader_vel_ned, leader_track: float, follower_vel_ned, span: float) -> Separation:
+    """(xi', eta', zeta') [b/s]: Eq. 3.14 differentiated at a constant track angle Psi* [rad].
+
+    leader_vel_ned, follower_vel_ned : velocities over the ground (N, E, D) [m/s] (`state_ned_velocity`).
+    The frame's own turn (Psi*' times the separation) is left out: at xi = 10 b it is 0.6 m/s of
+    eta' b per mrad/s of the leader's turn rate, and none of xi'.
+    """
+    return separation(leader_vel_ned, leader_track, follower_vel_ned, span)
 
 
 def effective(sep: Separation, v_gust: float, w_gust: float, airspeed: float) -> Separation:
