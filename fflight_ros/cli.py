@@ -210,7 +210,7 @@ def _scenario(args, m):
 
 def _finish_run(path, stats, args) -> int:
     """Print where the run went and its report; exit status 1 if it stopped."""
-    from .sim.report import summarize
+    from .sim.report import SUMMARY_TOPICS, summarize
     where = f" on ROS domain {stats['domain']}" if "domain" in stats else ""
     print(f"recorded {path} ({stats['ticks']} ticks, real-time factor {stats['real_time_factor']:.1f}x){where}",
           file=sys.stderr if args.json else sys.stdout)
@@ -219,28 +219,33 @@ def _finish_run(path, stats, args) -> int:
         return 1
     if stats["stopped"]:
         print(f"fflight: run stopped: {stats['stopped']}", file=sys.stderr)
-    if stats["ticks"] and path.is_file():
+    missing = [t for t in SUMMARY_TOPICS if t not in (getattr(args, "topics", None) or SUMMARY_TOPICS)]
+    if missing:
+        print(f"no report: it needs {', '.join(missing)} recorded", file=sys.stderr)
+    elif stats["ticks"] and path.is_file():
         _print(summarize(path), args.json, width=28)
     return 1 if stats["stopped"] else 0
 
 
 def cmd_run(args) -> int:
-    """`fflight run SCENARIO --in-process`: run a scenario, record every topic to MCAP, print the report."""
+    """`fflight run SCENARIO --in-process`: run a scenario, record its topics (--topics, default every one)
+    to MCAP, print the report."""
     from .sim.recorder import McapRecorder
     from .sim.runner import run
     if not args.in_process:
         raise FflightError("`fflight run` runs in-process only (say --in-process); the distributed run is "
                            "`fflight launch`")
     from .sim.components import Setup
-    from .sim.topics import check_definitions
+    from .sim.topics import check_definitions, check_topics
     m = _models(args)
     scen = _scenario(args, m)
     Setup(m, scen)                  # bad separations, gains or link parameters: refused before the file exists
     check_definitions()             # ... and unreadable message definitions
+    topics = None if args.topics is None else check_topics(args.topics)   # ... and unknown topics
     path = _bag_path(args, scen.name)
     rec = McapRecorder(path)
     try:
-        stats = run(m, scen, rec, progress=not args.quiet)
+        stats = run(m, scen, rec, progress=not args.quiet, topics=topics)
     finally:
         rec.close()
     return _finish_run(path, stats, args)
@@ -429,6 +434,9 @@ def build_parser() -> argparse.ArgumentParser:
     r.add_argument("--duration", type=_positive, help="simulated seconds (default: the scenario's)")
     r.add_argument("--seed", type=int, help="turbulence seed (default: the scenario's)")
     r.add_argument("--bag", type=Path, help="MCAP file to write (default: bags/<scenario>-<time>.mcap)")
+    r.add_argument("--topics", nargs="+", metavar="TOPIC",
+                   help="record only these topics and /clock (default: every topic; the report needs "
+                        "/leader/state /follower/state /follower/separation /follower/command)")
     r.add_argument("--json", action="store_true")
     r.add_argument("--quiet", action="store_true", help="no progress bar")
     r.set_defaults(func=cmd_run)

@@ -4,9 +4,10 @@ from functools import cache
 from pathlib import Path
 
 
-def record(name: str, path: str, changes: dict | None = None, models=None, config=None):
+def record(name: str, path: str, changes: dict | None = None, models=None, config=None, topics=None):
     """Run scenario ``name`` (a name or a YAML path; with dataclass ``changes``) in-process into ``path``
-    with ``models`` (default: those of the ``config`` folder, or of the shipped config); (path, run stats)."""
+    with ``models`` (default: those of the ``config`` folder, or of the shipped config), recording
+    ``topics`` (default: every one); (path, run stats)."""
     import dataclasses
 
     from fflight_ros.sim.recorder import McapRecorder
@@ -15,17 +16,18 @@ def record(name: str, path: str, changes: dict | None = None, models=None, confi
     from fflight_ros.sim.setup import Models
     scen = dataclasses.replace(load_scenario(name), **(changes or {}))
     with McapRecorder(path) as rec:
-        stats = run(models or Models(config), scen, rec, progress=False)
+        stats = run(models or Models(config), scen, rec, progress=False, topics=topics)
     return Path(path), stats
 
 
-def record_all(names, directory: Path, workers: int = 2) -> dict:
+def record_all(names, directory: Path, workers: int = 2, topics=None) -> dict:
     """{key: (path, stats)}: ``names`` are scenario names (each its own key), or a mapping
     {key: (name, changes)} or {key: (name, changes, config folder)} for variants of a scenario;
-    recorded under ``directory`` as KEY.mcap."""
+    recorded under ``directory`` as KEY.mcap, each with ``topics`` (default: every one)."""
     jobs = names if isinstance(names, dict) else {n: (n, None) for n in names}
     with ProcessPoolExecutor(workers) as pool:
-        futures = {k: pool.submit(record, job[0], str(directory / f"{k}.mcap"), job[1], None, *job[2:])
+        futures = {k: pool.submit(record, job[0], str(directory / f"{k}.mcap"), job[1], None,
+                                  job[2] if len(job) > 2 else None, topics)
                    for k, job in jobs.items()}
         return {k: f.result() for k, f in futures.items()}
 

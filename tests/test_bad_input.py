@@ -121,6 +121,8 @@ RECORDING_CASES = [
     ("missing scenario", ["run", "no_such_scenario", "--in-process", "--bag", "{dir}/x.mcap"],
      "scenario 'no_such_scenario' not found"),
     ("launch missing scenario", ["launch", "no_such_scenario", "--bag", "{dir}/x.mcap"], "not found"),
+    ("run unknown topic", ["run", "hold_light", "--in-process", "--bag", "{dir}/x.mcap", "--topics", "/leader/state",
+                           "/leader/stat"], "unknown topic '/leader/stat'"),
 ]
 
 

@@ -93,3 +93,25 @@ def test_trim_map_png(tmp_path, capsys):
     out = tmp_path / "t.png"
     rc, _, _ = _run(capsys, "trim-map", "--out", str(out), "--points", "7", "--quiet")
     assert rc == 0 and out.read_bytes()[:4] == b"\x89PNG"
+
+
+def test_run_records_only_the_topics_named(tmp_path, capsys):
+    """`fflight run --topics`: those topics and /clock, message for message the full recording's, with
+    the report; the rosbag2 metadata lists what is in the file."""
+    import yaml
+
+    from fflight_ros.sim.report import SUMMARY_TOPICS, read_topics, recording_metadata
+    full, some = tmp_path / "full.mcap", tmp_path / "some.mcap"
+    args = ["run", "maneuver_rudder_cf", "--in-process", "--duration", "4", "--quiet", "--json"]
+    assert main([*args, "--bag", str(full)]) == 0
+    capsys.readouterr()
+    assert main([*args, "--bag", str(some), "--topics", *reversed(SUMMARY_TOPICS)]) == 0
+    assert json.loads(capsys.readouterr().out)["duration_s"] > 3.9
+    a, b = read_topics(full), read_topics(some)
+    assert set(b) - {"__metadata__"} == set(SUMMARY_TOPICS)
+    for topic in SUMMARY_TOPICS:
+        for key, values in a[topic][1].items():
+            assert (values == b[topic][1][key]).all(), (topic, key)
+    info = yaml.safe_load(recording_metadata(some)["rosbag2"]["serialized_metadata"])
+    listed = [t["topic_metadata"]["name"] for t in info["rosbag2_bagfile_information"]["topics_with_message_count"]]
+    assert listed == ["/clock", *SUMMARY_TOPICS]

@@ -14,7 +14,7 @@ import pytest
 
 from fflight_ros.cli import main
 from fflight_ros.sim.components import LOSS_OF_CONTROL_BANK_DEG
-from fflight_ros.sim.report import read_topics
+from fflight_ros.sim.report import SUMMARY_TOPICS, read_topics
 from fflight_ros.sim.thesis_tables import TABLE_5_2
 
 from configs import air_data_sideslip_config
@@ -56,7 +56,7 @@ def runs(tmp_path_factory):
                  "moderate_air_data": ("conventional_moderate", short,
                                        str(air_data_sideslip_config(tmp_path_factory.mktemp("air_data"))))})
     named = {f"{k[0]}_{k[1]}" if isinstance(k, tuple) else k: job for k, job in jobs.items()}
-    recorded = record_all(named, tmp_path_factory.mktemp("table_5_2"))
+    recorded = record_all(named, tmp_path_factory.mktemp("table_5_2"), topics=SUMMARY_TOPICS)
     return lambda *key: recorded["_".join(map(str, key))]
 
 

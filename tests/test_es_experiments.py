@@ -6,7 +6,7 @@ The runs are recorded once, two at a time, and checked from their recordings wit
 import numpy as np
 import pytest
 
-from fflight_ros.sim.report import read_topics
+from fflight_ros.sim.report import SUMMARY_TOPICS, read_topics
 
 from runs import record_all, summary
 
@@ -17,6 +17,8 @@ SYNC_S = 90.0                   # the phase synchronisation: three 30 s periods 
 #: starts the ES was not tuned on, in light turbulence, on seeds no tuning run used
 HELD_OUT = ("es_heldout_c", "es_heldout_d")
 
+#: what these tests read: the report's topics and the ES status
+ES_TOPICS = (*SUMMARY_TOPICS, "/follower/es_status")
 
 @pytest.fixture(scope="module")
 def runs(tmp_path_factory):
@@ -29,7 +31,8 @@ def runs(tmp_path_factory):
     # the held-out light-turbulence starts stop by 814 / 907 s
     for name in HELD_OUT:
         jobs[name] = (name, {"duration_s": 1200.0})
-    return {k: path for k, (path, _) in record_all(jobs, tmp_path_factory.mktemp("es_experiments")).items()}
+    recorded = record_all(jobs, tmp_path_factory.mktemp("es_experiments"), topics=ES_TOPICS)
+    return {k: path for k, (path, _) in recorded.items()}
 
 
 @pytest.mark.parametrize("seed", E4_SEEDS)

@@ -8,13 +8,15 @@ recordings with `fflight report` logic.
 import numpy as np
 import pytest
 
-from fflight_ros.sim.report import read_topics
+from fflight_ros.sim.report import SUMMARY_TOPICS, read_topics
 
 from runs import record_all, summary
 
 TUNING = ("es_tuning_a", "es_tuning_b", "es_tuning_c")
 DIFF_THRUST_LIMIT = 0.10        # delta_T limit of the ES runs (L2410)
 
+#: what these tests read: the report's topics and the ES status
+ES_TOPICS = (*SUMMARY_TOPICS, "/follower/es_status")
 
 @pytest.fixture(scope="module")
 def runs(tmp_path_factory):
@@ -23,7 +25,8 @@ def runs(tmp_path_factory):
     durations = {"es_tuning_a": 700.0, "es_tuning_b": 700.0, "es_tuning_c": 600.0, "es_dither20": 700.0,
                  "es_below": 900.0}
     jobs = {name: (name, {"duration_s": d}) for name, d in durations.items()}
-    return {k: path for k, (path, _) in record_all(jobs, tmp_path_factory.mktemp("es_still_air")).items()}
+    recorded = record_all(jobs, tmp_path_factory.mktemp("es_still_air"), topics=ES_TOPICS)
+    return {k: path for k, (path, _) in recorded.items()}
 
 
 def _distance_from_optimum(path):

@@ -6,7 +6,7 @@ The four scenarios run once each, two at a time, in-process and recorded; the ch
 import numpy as np
 import pytest
 
-from fflight_ros.sim.report import read_topics
+from fflight_ros.sim.report import SUMMARY_TOPICS, read_topics
 
 from runs import record_all, summary
 
@@ -14,6 +14,9 @@ SCENARIOS = ("link_latency", "link_dropouts", "link_blackout", "link_loss")
 SAFE_ETA_B = 1.5       # config/link.yaml retreat.safe_eta_b
 LOST_AFTER_S = 1.0     # config/link.yaml receiver.lost_after_s
 RECOVERED_AFTER_S = 3.0
+#: what the link tests read besides the report's topics
+LINK_TOPICS = ("/follower/separation_command", "/follower/es_status", "/follower/link_diagnostics",
+               "/link/leader_state")
 FAULT_AT_S = 420.0     # link_blackout (5 s) and link_loss: after the ES stopped at the optimum (316 s)
 
 
@@ -21,12 +24,12 @@ FAULT_AT_S = 420.0     # link_blackout (5 s) and link_loss: after the ES stopped
 def runs(tmp_path_factory):
     # the two light-turbulence runs stop by 588 / 632 s: 1000 s of their 1500 s show it and cost less
     jobs = {n: (n, {"duration_s": 1000.0} if n in ("link_latency", "link_dropouts") else None) for n in SCENARIOS}
-    return {n: path for n, (path, _) in record_all(jobs, tmp_path_factory.mktemp("faults")).items()}
+    topics = (*SUMMARY_TOPICS, *LINK_TOPICS)
+    return {n: path for n, (path, _) in record_all(jobs, tmp_path_factory.mktemp("faults"), topics=topics).items()}
 
 
 def _topics(path):
-    return read_topics(path, ["/follower/separation", "/follower/separation_command", "/follower/es_status",
-                              "/follower/link_diagnostics", "/link/leader_state"])
+    return read_topics(path, ["/follower/separation", *LINK_TOPICS])
 
 
 @pytest.mark.parametrize("name", SCENARIOS)

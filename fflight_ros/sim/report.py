@@ -10,9 +10,10 @@ import numpy as np
 from ..config import FflightError
 from .messages import PACKAGE, message_type
 
-__all__ = ["open_recording", "read_topics", "summarize", "plot_run", "es_figures"]
+__all__ = ["SUMMARY_TOPICS", "open_recording", "read_topics", "summarize", "plot_run", "es_figures"]
 
-_NEEDED = ("/leader/state", "/follower/state", "/follower/separation", "/follower/command")
+#: the topics `summarize` needs (it also reads the ES status and the link diagnostics when recorded)
+SUMMARY_TOPICS = _NEEDED = ("/leader/state", "/follower/state", "/follower/separation", "/follower/command")
 _ES = "/follower/es_status"
 _LINK = "/follower/link_diagnostics"
 #: control.link_receiver.LOST_STATUSES, not imported: that import would pull the numba kernels into

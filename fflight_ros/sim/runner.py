@@ -18,7 +18,7 @@ from dataclasses import dataclass
 
 from .components import (EsSide, FollowerSide, HoldSide, LeaderSide, Link, RunStopped, Setup, TurbulenceSource,
                          complementary_filter, stop_reason)
-from .topics import CLOCK_TOPIC, TOPICS, encode_clock, stamp_ns, tick_messages, topic_type
+from .topics import CLOCK_TOPIC, TOPICS, check_topics, encode_clock, stamp_ns, tick_messages, topic_type
 
 __all__ = ["Formation", "run", "run_metadata"]
 
@@ -84,15 +84,20 @@ def run_metadata(models, scenario, mode: str) -> dict:
     return meta
 
 
-def run(models, scenario, recorder=None, duration_s: float | None = None, progress: bool = True) -> dict:
-    """Run ``scenario`` in-process; returns {'ticks', 'sim_s', 'wall_s', 'real_time_factor'}."""
+def run(models, scenario, recorder=None, duration_s: float | None = None, progress: bool = True,
+        topics=None) -> dict:
+    """Run ``scenario`` in-process; returns {'ticks', 'sim_s', 'wall_s', 'real_time_factor'}.
+
+    ``recorder`` gets /clock and the data ``topics`` (default: every one, `topics.TOPICS`).
+    """
     from tqdm import tqdm
 
     f = Formation(models, scenario)
     n = f.setup.run_ticks if duration_s is None else int(round(duration_s / f.dt))
     warmup = f.setup.warmup_ticks
+    recorded = TOPICS if topics is None else check_topics(topics)
     if recorder is not None:
-        for topic in (CLOCK_TOPIC, *TOPICS):
+        for topic in (CLOCK_TOPIC, *recorded):
             recorder.add_topic(topic, topic_type(topic))
         recorder.add_metadata("fflight", run_metadata(models, scenario, "in-process"))
     t0 = time.perf_counter()
@@ -108,7 +113,7 @@ def run(models, scenario, recorder=None, duration_s: float | None = None, progre
         if recorder is not None and i >= warmup:
             ns = stamp_ns(out.tick, f.dt_ns)
             recorder.write(CLOCK_TOPIC, ns, encode_clock(out.tick, f.dt_ns))
-            for topic, data in tick_messages(out.tick, f.dt_ns, out):
+            for topic, data in tick_messages(out.tick, f.dt_ns, out, recorded):
                 recorder.write(topic, ns, data)
         if (i + 1) % every == 0 and progress:
             wall = time.perf_counter() - t0

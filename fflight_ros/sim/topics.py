@@ -10,6 +10,7 @@ import struct
 
 import numpy as np
 
+from ..config import FflightError
 from ..control.extremum_seeking import EsStatus
 from ..control.link_receiver import LinkDiagnostics
 from ..models.aircraft import Commands, State
@@ -20,8 +21,8 @@ from .messages import message_type, schema
 from .scenario import SeparationPoint
 
 __all__ = ["TOPICS", "FRAMES", "CLOCK_TOPIC", "EVENTS_TOPIC", "RECORDED_PROGRESS_TOPIC", "CLOCK_TYPE", "EVENT_TYPE",
-           "topic_type", "check_definitions", "stamp", "stamp_ns", "header_ns", "encode", "decode", "encode_clock",
-           "encode_event", "decode_event", "tick_messages"]
+           "topic_type", "check_topics", "check_definitions", "stamp", "stamp_ns", "header_ns", "encode", "decode",
+           "encode_clock", "encode_event", "decode_event", "tick_messages"]
 
 #: every data topic and its fflight_msgs type, in the order a tick produces them
 TOPICS = {
@@ -173,8 +174,8 @@ def decode(topic: str, data: bytes):
     return k, tuple(v[1:])
 
 
-def tick_messages(k: int, dt_ns: int, out) -> list[tuple[str, bytes]]:
-    """(topic, bytes) of every data topic of one in-process tick (a runner.TickOutput)."""
+def tick_messages(k: int, dt_ns: int, out, topics=TOPICS) -> list[tuple[str, bytes]]:
+    """(topic, bytes) of the data ``topics`` (default: every one) of one in-process tick (a runner.TickOutput)."""
     f = out.follower
     objs = {
         "/leader/gust": out.gust_leader, "/follower/gust": f.gust, "/leader/state": out.leader,
@@ -183,4 +184,12 @@ def tick_messages(k: int, dt_ns: int, out) -> list[tuple[str, bytes]]:
         "/follower/separation_command": out.sep_cmd, "/follower/demand": out.demand, "/follower/command": out.cmd,
         "/follower/es_status": out.es, "/follower/link_diagnostics": out.link_diagnostics,
     }
-    return [(t, encode(t, k, dt_ns, objs[t])) for t in TOPICS]
+    return [(t, encode(t, k, dt_ns, objs[t])) for t in topics]
+
+
+def check_topics(names) -> tuple:
+    """``names`` as a tuple of data topics in the graph's order; FflightError naming the first unknown one."""
+    unknown = [n for n in names if n not in TOPICS]
+    if unknown:
+        raise FflightError(f"unknown topic '{unknown[0]}': the recorded topics are {', '.join(TOPICS)}")
+    return tuple(t for t in TOPICS if t in names)
