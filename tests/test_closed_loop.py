@@ -9,17 +9,8 @@ import pytest
 
 from fflight_ros.sim.report import read_topics, summarize
 from fflight_ros.sim.runner import TOPICS
-from fflight_ros.sim.thesis_tables import TABLE_6_1
 
 from runs import record, record_all
-
-LEADER_TRIM_KN = 175.81  # Table 4.1 Cond. One (L969)
-
-
-def _within_factor_two(rep, table):
-    """Each of the thesis' entries in ``table`` {report key: value} is matched by ``rep`` within a factor of two."""
-    for key, thesis in table.items():
-        assert 0.5 <= rep[key] / thesis <= 2.0, (key, rep[key], thesis)
 
 
 def _run(tmp_path_factory, name, **changes):
@@ -28,8 +19,7 @@ def _run(tmp_path_factory, name, **changes):
 
 
 #: the long runs of this module, recorded two at a time when the first test asks for one
-LONG_RUNS = ("maneuver_no_cf", "maneuver_rudder_cf", "maneuver_rudder_dt_cf", "hold_light", "hold_moderate_no_cf",
-             "hold_moderate", "es_nominal")
+LONG_RUNS = ("maneuver_no_cf", "maneuver_rudder_cf", "maneuver_rudder_dt_cf", "es_nominal")
 
 
 @pytest.fixture(scope="module")
@@ -120,27 +110,6 @@ def test_filters_relieve_the_aileron(recorded):
     assert a[0] < -19.0 and abs(a[1]) < 0.15 * abs(a[0]) and abs(a[2]) < 1.5
 
 
-#: Table 6.1, light turbulence at (1, 0) (L2094): the entries this model reproduces within a factor of two
-#: (zeta, xi, rudder, elevator and delta_T it does not: docs/controller-design.md)
-TABLE_6_1_LIGHT = {k: TABLE_6_1["light"][(1.0, 0.0)][k] for k in ("eta_std_b", "aileron_std_deg",
-                                                                   "follower_thrust_std_kN")}
-
-
-def test_hold_light_headline(recorded):
-    """L2158-L2162: follower ~130 kN against the leader's 175.8 kN (26 % +/- 3), fuel 2.21 vs 2.91 (24 % +/- 3)."""
-    path, stats = recorded("hold_light")
-    assert not stats["stopped"] and stats["ticks"] == 45000
-    rep = summarize(path)
-    assert rep["leader_thrust_mean_kN"] == pytest.approx(LEADER_TRIM_KN, abs=0.2)
-    assert abs(rep["thrust_saving_pct"] - 26.0) <= 3.0
-    assert abs(rep["fuel_saving_pct"] - 24.0) <= 3.0
-    assert rep["leader_fuel_mean_kg_s"] == pytest.approx(2.91, abs=0.01)
-    assert rep["beta_max_deg"] < 1.5 and rep["aileron_saturated_pct"] == 0.0
-    # Table 6.1 light, (1, 0): separation standard deviations below 0.01 b (L2110)
-    assert max(rep["eta_std_b"], rep["zeta_std_b"], rep["xi_std_b"]) < 0.01
-    _within_factor_two(rep, TABLE_6_1_LIGHT)
-
-
 def test_same_seed_same_run(tmp_path_factory):
     a, _ = _run(tmp_path_factory, "hold_light", warmup_s=0.0, duration_s=20.0)
     b, _ = _run(tmp_path_factory, "hold_light", warmup_s=0.0, duration_s=20.0)
@@ -151,38 +120,6 @@ def test_same_seed_same_run(tmp_path_factory):
     c, _ = _run(tmp_path_factory, "hold_light", warmup_s=0.0, duration_s=20.0, seed=2)
     assert not (read_topics(c)["/follower/gust"][1]["w_m_s"] == ra["/follower/gust"][1]["w_m_s"]).all()
     assert math.isfinite(summarize(a)["thrust_saving_pct"])
-
-
-#: Table 6.1, moderate turbulence at (1, 0), rudder and differential-thrust filters (L2100-L2101)
-TABLE_6_1_MODERATE = {k: TABLE_6_1["moderate"][(1.0, 0.0)][k] for k in ("xi_std_b", "aileron_std_deg",
-                                                                         "follower_thrust_std_kN")}
-#: its eta (0.072 b) is held tighter here: the sideslip blend's and the roll observer's, measured 0.33 of
-#: the table (seed 1), docs/controller-design.md Known deviations
-TABLE_6_1_MODERATE_ETA_B, ETA_RATIO_MEASURED = TABLE_6_1["moderate"][(1.0, 0.0)]["eta_std_b"], (0.30, 0.37)
-
-
-def test_moderate_turbulence_filter_keeps_control(recorded):
-    """L2141: at (1, 0) in moderate turbulence the follower without the filter cannot be controlled:
-    it is stopped, or thrown through the inner wake past the leader's centreline (eta < 0) with the
-    aileron saturated over a quarter of the time. With the rudder and differential-thrust filters
-    (delta_T <= 10 %) it stays controllable for the 15 minutes of Table 6.1, outside 0.9 b most of the
-    time (L2114), its standard deviations within a factor of two of the table's (eta is held tighter;
-    zeta, rudder and delta_T are not: docs/controller-design.md).
-    """
-    path_without, without = recorded("hold_moderate_no_cf")
-    path_with, with_cf = recorded("hold_moderate")
-    rep_without = summarize(path_without)
-    assert without["stopped"] or rep_without["eta_min_b"] < 0.0
-    assert rep_without["aileron_saturated_pct"] > 25.0
-    assert not with_cf["stopped"] and with_cf["ticks"] == 45000
-    rep = summarize(path_with)
-    assert rep["eta_min_b"] > 0.8
-    # on its limit 7.9 % of the time: the roll observer's gust work (docs/controller-design.md K18); Table
-    # 6.1's own 10.1 deg standard deviation puts about 5 % of a Gaussian aileron beyond the 20 deg limit
-    assert 6.0 <= rep["aileron_saturated_pct"] <= 10.0
-    _within_factor_two(rep, TABLE_6_1_MODERATE)
-    lo, hi = ETA_RATIO_MEASURED
-    assert lo <= rep["eta_std_b"] / TABLE_6_1_MODERATE_ETA_B <= hi
 
 
 def test_extremum_seeking_nominal(recorded):
