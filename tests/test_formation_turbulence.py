@@ -41,7 +41,7 @@ KNOWN_DEVIATIONS = {
     ("6.2", "hold_moderate_eta125_no_cf", "zeta_std_b"): (0.44, 0.58),  # 0.497-0.526
     ("6.2", "hold_moderate_eta125_rudder", "zeta_std_b"): (0.44, 0.58),  # 0.496-0.525
     ("6.2", "hold_moderate_eta125", "zeta_std_b"): (0.44, 0.58),  # 0.490-0.520
-    # xi in light turbulence: the thesis' entry does not scale with its own moderate one (docs)
+    # xi in light turbulence: the thesis' entry does not scale with its own moderate one; cause not established
     ("6.1", "hold_light", "xi_std_b"): (0.21, 0.30),  # 0.244-0.269
     # aileron away from the inner wake: the thesis' roll-rate feedback answers the gust rates (2.4x with them
     # fed back)
@@ -59,8 +59,8 @@ KNOWN_DEVIATIONS = {
     ("6.2", "hold_moderate_eta200_no_cf", "rudder_std_deg"): (0.06, 0.09),  # 0.075-0.076
     ("6.2", "hold_moderate_eta200_rudder", "rudder_std_deg"): (0.05, 0.07),  # 0.059-0.060
     ("6.2", "hold_moderate_eta200", "rudder_std_deg"): (0.05, 0.07),  # 0.059-0.060
-    # delta_T: on its limit at (1, 0), a fraction of the thrust command, it follows the thrust; at (2, 0) the
-    # cause is not established
+    # delta_T: on its limit at (1, 0), a fraction of the thrust command, it follows the thrust; at (2, 0),
+    # inside it, it does not, and the thesis' follows its thrust at every row
     ("6.1", "hold_light", "diff_thrust_std_kN"): (3.69, 4.94),  # 4.105-4.485
     ("6.1", "hold_moderate", "diff_thrust_std_kN"): (2.05, 2.85),  # 2.281-2.582
     ("6.2", "hold_moderate_eta200", "diff_thrust_std_kN"): (0.10, 0.15),  # 0.120-0.129
@@ -172,3 +172,21 @@ def test_differential_thrust_on_its_limit_follows_the_thrust(runs, name, fractio
     rep = summary(runs[f"{name}_{seed}"][0])
     assert rep["diff_thrust_mean_kN"] == pytest.approx(fraction * rep["follower_thrust_mean_kN"], rel=0.01)
     assert rep["diff_thrust_std_kN"] == pytest.approx(fraction * rep["follower_thrust_std_kN"], rel=0.05)
+
+
+@pytest.mark.parametrize("seed", SEEDS)
+def test_differential_thrust_off_its_limit_does_not_follow_the_thrust(runs, seed):
+    """The delta_T deviation at (2, 0): inside its limit delta_T is the filter's low-passed roll demand and
+    does not move with the thrust (correlation 0.04, seed 1); the thesis' delta_T moves with its thrust at
+    every row, its standard deviation 0.029-0.043 of the thrust's at (1, 0) and (2, 0) in light and
+    moderate turbulence alike, though their thrust's differ 20x (Table 6.1)."""
+    import numpy as np
+
+    from fflight_ros.sim.report import read_topics
+    from fflight_ros.sim.thesis_tables import TABLE_6_1
+    shares = [row["diff_thrust_std_kN"] / row["follower_thrust_std_kN"]
+              for level in ("light", "moderate") for point, row in TABLE_6_1[level].items() if point[1] == 0.0
+              and point[0] in (1.0, 2.0)]
+    assert all(0.025 <= s <= 0.045 for s in shares), shares
+    _, F = read_topics(runs[f"hold_moderate_eta200_{seed}"][0], ["/follower/state"])["/follower/state"]
+    assert abs(np.corrcoef(F["thrust_n"], F["diff_thrust_n"])[0, 1]) < 0.2
