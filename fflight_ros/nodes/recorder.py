@@ -40,6 +40,15 @@ class RecorderNode(FlightNode):
         mode = self.declare_parameter("mode", "lockstep").value
         self.path = Path(bag)
         self.rec = McapRecorder(self.path)
+        try:
+            self._start(mode)
+        except BaseException:
+            # a Ctrl-C while the node starts: the process's clean-up never sees this node, so the
+            # file it opened is finished here (a valid, empty recording)
+            self.rec.close()
+            raise
+
+    def _start(self, mode: str) -> None:
         self.warmup_ns = self.setup.warmup_ticks * self.dt_ns
         self.counts = {t: 0 for t in RECORDED_TOPICS}
         self.complete = -1

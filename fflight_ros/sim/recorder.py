@@ -43,8 +43,13 @@ class McapRecorder:
             self._file = open(self.path, "wb")
         except OSError as exc:
             raise FflightError(f"{self.path}: cannot write ({exc.strerror})") from None
-        self._writer = Writer(self._file, chunk_size=chunk_size, compression=CompressionType.ZSTD)
-        self._writer.start(profile="ros2", library="fflight_ros")
+        try:
+            self._writer = Writer(self._file, chunk_size=chunk_size, compression=CompressionType.ZSTD)
+            self._writer.start(profile="ros2", library="fflight_ros")
+        except BaseException:       # interrupted before the file is an MCAP: leave none
+            self._file.close()
+            self.path.unlink(missing_ok=True)
+            raise
         self._schemas: dict[str, int] = {}
         self._channels: dict[str, int] = {}
         self._types: dict[str, str] = {}
