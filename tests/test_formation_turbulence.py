@@ -41,7 +41,7 @@ KNOWN_DEVIATIONS = {
     ("6.2", "hold_moderate_eta125_no_cf", "zeta_std_b"): (0.44, 0.58),  # 0.497-0.526
     ("6.2", "hold_moderate_eta125_rudder", "zeta_std_b"): (0.44, 0.58),  # 0.496-0.525
     ("6.2", "hold_moderate_eta125", "zeta_std_b"): (0.44, 0.58),  # 0.490-0.520
-    # xi in light turbulence: the thesis' entry does not scale with its own moderate one; cause not established
+    # xi in light turbulence: the thesis' light xi grows 4x toward the wake, this model's 1.2x (at (2, 0) 0.82)
     ("6.1", "hold_light", "xi_std_b"): (0.21, 0.30),  # 0.244-0.269
     # aileron away from the inner wake: the thesis' roll-rate feedback answers the gust rates (2.4x with them
     # fed back)
@@ -79,6 +79,7 @@ def runs(tmp_path_factory):
     jobs["eta200_air_data"] = ("hold_moderate_eta200", {"duration_s": CAUSE_S},
                                str(air_data_sideslip_config(tmp_path_factory.mktemp("air_data"))))
     jobs["light_states"] = ("hold_light", {"duration_s": CAUSE_S, "gust_injection": "states"})
+    jobs["light_eta200"] = ("hold_light_eta200", None)
     return record_all(jobs, tmp_path_factory.mktemp("tables_6"), topics=SUMMARY_TOPICS)
 
 
@@ -161,6 +162,24 @@ def test_gust_rates_fed_back_give_the_thesis_rudder_and_zeta(runs):
     r = _ratios("6.1", path)
     assert 0.5 <= r["rudder_std_deg"] <= 2.0 and 0.5 <= r["zeta_std_b"] <= 2.0, r
     assert 2.5 <= r["aileron_std_deg"] <= 3.8, r
+
+
+def test_light_xi_deviation_is_the_thesis_growth_toward_the_wake(runs):
+    """The cause of the light xi deviation at (1, 0): the thesis' light xi grows 4x from (2, 0) to (1, 0)
+    (Table 6.1: 0.002 -> 0.008 b) with its eta, zeta and thrust the same at both, where its moderate
+    xi grows 1.32x (0.057 -> 0.075). This model's light xi is the thesis' at (2, 0) (measured 0.82,
+    seed 1, 15 minutes) and grows as the thesis' moderate one does (measured 1.25x): the deviation is
+    a component of the thesis' light xi that grows toward the wake and not with the turbulence."""
+    from fflight_ros.sim.thesis_tables import TABLE_6_1
+
+    def growth(level):
+        return TABLE_6_1[level][(1.0, 0.0)]["xi_std_b"] / TABLE_6_1[level][(2.0, 0.0)]["xi_std_b"]
+    assert growth("light") >= 3.5 and growth("moderate") <= 1.4
+    path, stats = runs["light_eta200"]
+    assert not stats["stopped"]
+    assert 0.5 <= _ratios("6.1", path)["xi_std_b"] <= 2.0
+    ours = summary(runs["hold_light_1"][0])["xi_std_b"] / summary(path)["xi_std_b"]
+    assert 1.1 <= ours <= 1.45, ours
 
 
 @pytest.mark.parametrize("seed", SEEDS)
