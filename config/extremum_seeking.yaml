@@ -16,7 +16,10 @@ observer: model                   # objective pitch: model (isolated linear mode
 observer_washout_ratio: 0.1       # observer input wash-out at this fraction of the dither frequency (digest §7.3)
 fine_scale: 0.5                   # yellow zone: gains halved (L2358) ...
 fine_dither_scale: 1.0            # ... amplitudes kept (L2358 halves them: 0.5; docs/extremum-seeking.md S10)
-hold_margin_eta_b: 0.02           # an optimum on the no-fly boundary is held this far outside it, dither off
+hold_margin_start_eta_b: 0.02     # an optimum on the no-fly boundary is held, dither off, this far outside it ...
+hold_margin_sigmas: 3.0           # ... then (after one period) where the flown eta's mean is this many of its
+hold_margin_min_eta_b: 0.005      # standard deviations outside it, and at least this far (docs/extremum-seeking.md S9);
+hold_sigma_periods: 10            # the deviation: within a period, pooled over the last this many periods
 estimate_rate_max_b_s: 0.003      # the optimum estimate moves at most this fast (0.18 m/s): ES stays slow
 reengage_margin_deg: 0.05         # after stopping, re-engage once the mean pitch rose this much (and above 3.9 deg)
 shift_rise_deg: 0.1               # the objective this far above its last period's mean: the wake moved (S13) ...

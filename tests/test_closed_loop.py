@@ -136,6 +136,11 @@ def test_extremum_seeking_nominal(recorded):
     assert rep["eta_min_b"] >= 1.0 and rep["aileron_saturated_pct"] == 0.0
     assert rep["diff_thrust_mean_kN"] <= 0.10 * rep["follower_thrust_mean_kN"] + 1e-6
     assert 21.5 <= rep["es_thrust_saving_pct"] <= 28.5
+    # the hold on the boundary (docs/extremum-seeking.md S9): the flown eta brought to 1 + max(3 sigma,
+    # 0.005 b), measured 1.005; its saving 23.17 %, the trim's at that point (23.2 %), under V8's 24 %:
+    # with delta_T <= 10 % this model's trim saves 23.47 % at eta = 1 itself (docs, Open)
+    assert abs(rep["final_eta_b"] - 1.005) <= 0.001
+    assert 23.0 <= rep["es_thrust_saving_pct"] <= 23.47
     # stopped: once the dither is off the one-period mean pitch is below Table 7.1's 3.9 deg margin
     _, E = read_topics(path, ["/follower/es_status"], rep["duration_s"] - 30.0)["/follower/es_status"]
     assert set(E["mode"]) == {"optimum_hold"} and E["pitch_mean_deg"][-1] < 3.9

@@ -45,6 +45,16 @@ def test_light_turbulence_converges_on_every_seed(runs, seed):
     assert 21.0 <= rep["es_thrust_saving_pct"] <= 29.0
     assert rep["eta_min_b"] >= 1.0 and rep["aileron_saturated_pct"] == 0.0
     assert rep["diff_thrust_mean_kN"] <= DIFF_THRUST_LIMIT * rep["follower_thrust_mean_kN"]
+    _assert_held_at_the_boundary(rep)
+
+
+def _assert_held_at_the_boundary(rep):
+    """The hold on the boundary (docs/extremum-seeking.md S9): the flown eta brought to 1 + max(3 sigma,
+    0.005 b), measured 1.0046-1.0049 b in light turbulence (sigma within a period 0.0016-0.0019 b over the hold);
+    the saving 22.9-23.2 %, under V17's 23.5 %: the trim at eta = 1 itself saves 23.47 % with
+    delta_T <= 10 % (docs/extremum-seeking.md, Open)."""
+    assert 1.004 <= rep["final_eta_b"] <= 1.006
+    assert 22.8 <= rep["es_thrust_saving_pct"] <= 23.47
 
 
 @pytest.mark.parametrize("name", HELD_OUT)
@@ -54,17 +64,16 @@ def test_held_out_starts_reach_the_same_optimum(runs, name):
     rep = summary(runs[name])
     assert rep["controlled"] and rep["es_converged"]
     assert 0.98 <= rep["final_eta_b"] <= 1.15 and abs(rep["final_zeta_b"]) <= 0.15
-    assert 21.0 <= rep["es_thrust_saving_pct"] <= 29.0
     assert rep["eta_min_b"] >= 1.0 and rep["aileron_saturated_pct"] == 0.0
+    _assert_held_at_the_boundary(rep)
 
 
 @pytest.mark.parametrize("seed", E4_SEEDS)
 def test_wake_shift_is_followed_to_the_new_optimum(runs, seed):
     """E5 (V18, L2447-L2454): the wake moves 0.2 b down at 700 s, while the ES seeks (seeds 1, 3) or holds
     (seed 2); it restarts from 0.1 b out, learns the phases again (S13), relocates and stops at zeta in
-    [0.1, 0.3], the moved optimum's 0.2, and the saving from that stop on is back in E4's band. V18's
-    saving of at least 23 % is not met: the model's at the 1.02 b hold with delta_T <= 10 %
-    (docs/extremum-seeking.md, Open)."""
+    [0.1, 0.3], the moved optimum's 0.2, and from that stop on saves V18's 23 % (measured 23.05-23.07 %,
+    held at 1.004-1.005 b: docs/extremum-seeking.md S9)."""
     path = runs[f"es_wake_shift_seed{seed}"]
     rep = summary(path)
     assert rep["controlled"] and rep["es_converged"] and rep["es_final_mode"] == "optimum_hold"
@@ -73,7 +82,7 @@ def test_wake_shift_is_followed_to_the_new_optimum(runs, seed):
     held = E["mode"] == "optimum_hold"
     restopped = float(t[np.flatnonzero(~held)[-1] + 1])
     assert restopped > SHIFT_AT_S + SYNC_S
-    assert 21.0 <= summary(path, restopped)["thrust_saving_pct"] <= 29.0
+    assert 23.0 <= summary(path, restopped)["thrust_saving_pct"] <= 23.47
 
 
 @pytest.mark.parametrize("seed", E4_SEEDS)

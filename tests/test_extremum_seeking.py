@@ -61,15 +61,40 @@ def test_learns_each_axis_lag():
 
 def test_never_commands_the_inner_wake():
     """An optimum inside eta < 1 (the wake's real one is at 0.78): the estimate dithers one amplitude
-    outside the boundary, so the dithered path never crosses it, and, stopped there, is held the hold
-    margin outside it with the dither off."""
+    outside the boundary, so the dithered path never crosses it, and, stopped there, is held with the
+    dither off, first the start margin outside it, then (no spread in this plant) the least margin."""
     statuses = []
     es, status, (eta, _), _ = _run((0.78, 0.0), (1.3, 0.2), statuses=statuses)
     assert status.mode == "optimum_hold"          # pinned on the boundary = converged
     dithering = [s for s in statuses if s.mode in ("coarse", "fine")]
     assert min(s.eta_hat_b - s.dither_scale * es.p.amplitude_eta_b for s in dithering) >= 1.0 - 1e-12
-    assert status.eta_hat_b == pytest.approx(es.p.zones.no_fly_eta_b + es.p.hold_margin_eta_b)
-    assert status.dither_scale == 0.0 and eta >= 1.0
+    first = next(s for s in statuses if s.mode == "optimum_hold")
+    assert first.eta_hat_b == pytest.approx(es.p.zones.no_fly_eta_b + es.p.hold_margin_start_eta_b)
+    assert status.dither_scale == 0.0
+    assert eta == pytest.approx(es.p.zones.no_fly_eta_b + es.p.hold_margin_min_eta_b, abs=1e-4)
+
+
+@pytest.mark.parametrize("sigma_b", [0.0005, 0.004])
+def test_boundary_hold_keeps_the_flown_mean_sigmas_outside(sigma_b):
+    """The hold on the boundary brings the flown eta's mean to 1 + max(3 sigma, 0.005) [b], sigma its
+    spread within a period, whatever offset the flown eta keeps from the command (here 0.003 b inward
+    and a 12 s lag)."""
+    import numpy as np
+
+    from fflight_ros.control.extremum_seeking import BoundaryHold
+    p = load_es()
+    n = int(round(p.period_s / DT))
+    hold = BoundaryHold(p, n)
+    eta_hat = hold.start()
+    eta, rng, flown = eta_hat, np.random.default_rng(1), []
+    for _ in range(40 * n):
+        eta += DT / 12.0 * (eta_hat - 0.003 - eta)
+        sample = eta + sigma_b * rng.standard_normal()
+        eta_hat = hold.step(sample, eta_hat)
+        flown.append(sample)
+    assert hold.sigma_b == pytest.approx(sigma_b, rel=0.05)
+    target = 1.0 + max(p.hold_margin_sigmas * sigma_b, p.hold_margin_min_eta_b)
+    assert np.mean(flown[-10 * n:]) == pytest.approx(target, abs=0.1 * sigma_b + 1e-4)
 
 
 def test_per_axis_demodulation_leaks_between_axes():

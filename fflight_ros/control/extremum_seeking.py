@@ -71,7 +71,10 @@ class ESParams:
     observer_washout_ratio: float = field(metadata=field_range(0.0, 1.0))
     fine_scale: float = field(metadata=field_range(0.0, 1.0, lo_open=True))
     fine_dither_scale: float = field(metadata=field_range(0.0, 1.0, lo_open=True))
-    hold_margin_eta_b: float = field(metadata=field_range(0.0, 0.5))
+    hold_margin_start_eta_b: float = field(metadata=field_range(0.0, 0.5))
+    hold_margin_sigmas: float = field(metadata=field_range(0.0, 10.0))
+    hold_margin_min_eta_b: float = field(metadata=field_range(0.0, 0.5))
+    hold_sigma_periods: int = field(metadata=field_range(1, 1000))
     estimate_rate_max_b_s: float = field(metadata=field_range(0.0, 1.0, lo_open=True))
     reengage_margin_deg: float = field(metadata=field_range(0.0, 5.0))
     shift_rise_deg: float = field(metadata=field_range(0.0, 10.0, lo_open=True))
@@ -169,6 +172,53 @@ class _PeriodMean:
         return self.sum / len(self.ring)
 
 
+class BoundaryHold:
+    """An optimum held on the no-fly boundary, dither off (S9): first at 1 + ``hold_margin_start_eta_b``,
+    then, once per dither period, the command moved half the way that brings the flown eta's period
+    mean to 1 + max(``hold_margin_sigmas`` sigma, ``hold_margin_min_eta_b``) [b]. sigma is the flown
+    eta's standard deviation within a period, pooled over the last ``hold_sigma_periods`` periods after
+    the first (the dither's decay): the slow settling the hold itself corrects is not spread, and the
+    steps of the hold's first periods are forgotten."""
+
+    __slots__ = ("p", "n", "k", "variances", "s1", "s2")
+
+    def __init__(self, params: ESParams, n_period: int):
+        self.p, self.n = params, n_period
+        self.start()
+
+    def start(self) -> float:
+        """Reset the statistics; the estimate [b] to hold first."""
+        self.k = 0
+        self.s1 = self.s2 = 0.0
+        self.variances = deque(maxlen=self.p.hold_sigma_periods)
+        return self.p.zones.no_fly_eta_b + self.p.hold_margin_start_eta_b
+
+    @property
+    def sigma_b(self) -> float:
+        return math.sqrt(sum(self.variances) / len(self.variances)) if self.variances else 0.0
+
+    def margin_b(self) -> float:
+        """The margin the flown eta is brought to [b]."""
+        return max(self.p.hold_margin_sigmas * self.sigma_b, self.p.hold_margin_min_eta_b)
+
+    def step(self, eta: float, eta_hat: float) -> float:
+        """The held estimate [b] after this tick's flown ``eta`` [b]."""
+        self.k += 1
+        if self.k <= self.n:
+            return eta_hat
+        d = eta - eta_hat                # about the command: sums of small numbers keep their digits
+        self.s1 += d
+        self.s2 += d * d
+        if self.k % self.n:
+            return eta_hat
+        mean = self.s1 / self.n
+        self.variances.append(max(self.s2 / self.n - mean * mean, 0.0))
+        self.s1 = self.s2 = 0.0
+        z = self.p.zones
+        target = z.no_fly_eta_b + self.margin_b()
+        return min(max(eta_hat + 0.5 * (target - (eta_hat + mean)), z.no_fly_eta_b), z.green_eta_max_b)
+
+
 class ExtremumSeeker:
     """The ES loop and its logic controller; ``step`` once per tick.
 
@@ -191,6 +241,8 @@ class ExtremumSeeker:
         # free of the 2w ripple a low-pass leaves, which the ratio of two estimates would amplify)
         self._prod = np.zeros((self.n_period, 6))
         self._prod_sum = np.zeros(6)
+        self.hold = BoundaryHold(p, self.n_period)
+        self._boundary_hold = False
         self.observer = PitchObserver(lin, trim, dt, p.observer_washout_ratio * self.w) \
             if p.objective == "pitch" and p.observer == "model" else None
         self.theta_trim = trim.theta
@@ -219,10 +271,11 @@ class ExtremumSeeker:
         return self._hold >= self.n_period
 
     def _set_mode(self, mode: str) -> None:
-        if mode == "optimum_hold" and self.eta_hat <= self._eta_floor() + 1e-9:
-            # an optimum on the no-fly boundary: without the dither it is held at the margin, not
-            # one dither amplitude out
-            self.eta_hat = self.p.zones.no_fly_eta_b + self.p.hold_margin_eta_b
+        # an optimum on the no-fly boundary: without the dither it is held at a margin the flown eta's
+        # spread sets, not one dither amplitude out
+        self._boundary_hold = mode == "optimum_hold" and self.eta_hat <= self._eta_floor() + 1e-9
+        if self._boundary_hold:
+            self.eta_hat = self.hold.start()
         self.mode = mode
         self._hold = 0
         self._pinned = 0        # a new mode's boundary stop needs a full pinned period of its own
@@ -377,6 +430,8 @@ class ExtremumSeeker:
                 J > J_mean + p.shift_rise_deg or sep.eta < z.no_fly_eta_b + p.shift_guard_eta_b):
             self._widen(sep.eta)
         elif self.mode == "optimum_hold":
+            if self._boundary_hold:
+                self.eta_hat = self.hold.step(sep.eta, self.eta_hat)
             # re-engage if the mean pitch rises past the margin and past where it settled (a moved wake)
             if self._held(mean > max(z.optimum_pitch_deg, self._pitch_hold + p.reengage_margin_deg)):
                 self._set_mode("fine" if mean < z.gain_pitch_deg else "coarse")
