@@ -1,7 +1,7 @@
 """What every fflight node shares: parameters, QoS, raw topics paired by tick, the ready handshake, run events.
 
-QoS (docs/distributed.md): data topics and the clock are reliable, volatile, keep last
-200; with the clock never more than ``RECORDER_WINDOW_TICKS`` ahead of the recorder, no
+QoS (sim/qos.py, docs/distributed.md): data topics and the clock are reliable, volatile, keep
+last 200; with the clock never more than ``RECORDER_WINDOW_TICKS`` ahead of the recorder, no
 writer ever replaces a sample a reader has not acknowledged, so nothing is dropped in
 lockstep. /fflight/events is reliable and transient-local, so a late joiner still
 sees who is ready.
@@ -24,6 +24,7 @@ from rclpy.task import Future
 
 from ..config import FflightError
 from ..sim.components import RunStopped, Setup, stop_reason
+from ..sim.qos import DATA_DEPTH, RELIABILITY, durability
 from ..sim.topics import (CLOCK_TOPIC, EVENT_TYPE, EVENTS_TOPIC, decode, decode_event, encode, encode_event,
                           header_ns, topic_type)
 from .graph import GRAPH, PREVIOUS_TICK, expected_subscribers
@@ -31,10 +32,17 @@ from .graph import GRAPH, PREVIOUS_TICK, expected_subscribers
 __all__ = ["DATA_QOS", "EVENT_QOS", "RECORDER_WINDOW_TICKS", "msg_class", "FlightNode", "TickNode", "spin_nodes",
            "share_time_source", "main_for", "entry_point"]
 
-DATA_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=200, reliability=ReliabilityPolicy.RELIABLE,
-                      durability=DurabilityPolicy.VOLATILE)
-EVENT_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=200, reliability=ReliabilityPolicy.RELIABLE,
-                       durability=DurabilityPolicy.TRANSIENT_LOCAL)
+
+
+def _qos(topic: str) -> QoSProfile:
+    """The publishers' and subscriptions' QoS of ``topic`` (sim/qos.py, which the recordings state)."""
+    return QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=DATA_DEPTH,
+                      reliability=ReliabilityPolicy[RELIABILITY.upper()],
+                      durability=DurabilityPolicy[durability(topic).upper()])
+
+
+DATA_QOS = _qos(CLOCK_TOPIC)
+EVENT_QOS = _qos(EVENTS_TOPIC)
 
 #: the clock never runs more ticks than this ahead of what the recorder has (< DATA_QOS depth)
 RECORDER_WINDOW_TICKS = 50

@@ -9,6 +9,7 @@ from __future__ import annotations
 
 from pathlib import Path
 
+from ..sim.qos import offered_qos
 from ..sim.recorder import McapRecorder
 from ..sim.runner import run_metadata
 from ..sim.topics import (EVENT_TYPE, EVENTS_TOPIC, RECORDED_PROGRESS_TOPIC, TOPICS, decode_event, encode_event,
@@ -56,7 +57,8 @@ class RecorderNode(FlightNode):
         for topic in RECORDED_TOPICS:
             self.rec.add_topic(topic, topic_type(topic))
             self.raw_subscription(topic, self._writer(topic))
-        self.rec.add_topic(EVENTS_TOPIC, EVENT_TYPE)
+        # every node of the run publishes its events: one offer each
+        self.rec.add_topic(EVENTS_TOPIC, EVENT_TYPE, offered_qos(EVENTS_TOPIC, len(self.graph_nodes)))
         self.raw_subscription(EVENTS_TOPIC, self._on_event, EVENT_QOS)
         self.rec.add_metadata("fflight", run_metadata(self.models, self.scenario, f"distributed-{mode}"))
         self.progress = self.publisher(RECORDED_PROGRESS_TOPIC)

@@ -13,25 +13,25 @@ from pathlib import Path
 import yaml
 from mcap.writer import CompressionType, Writer
 
+from rosbags.rosbag2.metadata import dump_qos_v9
+
 from ..config import FflightError
 from .messages import schema
+from .qos import offered_qos
 
-__all__ = ["QOS_RELIABLE_KEEP_LAST", "McapRecorder"]
+__all__ = ["McapRecorder"]
 
-#: offered QoS written for every topic: reliable, volatile, keep last 10 (rosbag2's YAML form)
-QOS_RELIABLE_KEEP_LAST = (
-    "- history: 1\n  depth: 10\n  reliability: 1\n  durability: 2\n"
-    "  deadline:\n    sec: 9223372036\n    nsec: 854775807\n"
-    "  lifespan:\n    sec: 9223372036\n    nsec: 854775807\n"
-    "  liveliness: 1\n  liveliness_lease_duration:\n    sec: 9223372036\n    nsec: 854775807\n"
-    "  avoid_ros_namespace_conventions: false\n"
-)
+
+def _yaml_qos(profiles) -> str:
+    """The channel metadata's ``offered_qos_profiles``: the YAML text of the metadata record's list."""
+    return yaml.safe_dump(dump_qos_v9(list(profiles)), sort_keys=False)
 
 
 class McapRecorder:
     """Write topics of fflight_msgs types to an MCAP file.
 
-    ``add_topic(topic, type_name)`` before the first message; ``write(topic, t_ns, data)``
+    ``add_topic(topic, type_name[, qos])`` before the first message (``qos``: the publishers' offered
+    profiles, rosbags ``Qos``; default: one publisher of the topic's QoS, sim.qos); ``write(topic, t_ns, data)``
     with CDR bytes; ``close()`` writes the rosbag2 metadata and the summary.
     """
 
@@ -53,19 +53,22 @@ class McapRecorder:
         self._schemas: dict[str, int] = {}
         self._channels: dict[str, int] = {}
         self._types: dict[str, str] = {}
+        self._qos: dict[str, list] = {}
         self._counts: dict[str, int] = {}
         self._first = None
         self._last = 0
         self._seq = 0
 
-    def add_topic(self, topic: str, type_name: str, qos: str = QOS_RELIABLE_KEEP_LAST) -> None:
+    def add_topic(self, topic: str, type_name: str, qos=None) -> None:
         """Register ``topic`` carrying ``fflight_msgs/msg/<type_name>`` (or a full type name, e.g. the clock's)."""
         full, text = schema(type_name)
         if full not in self._schemas:
             self._schemas[full] = self._writer.register_schema(full, "ros2msg", text.encode())
+        qos = list(qos if qos is not None else offered_qos(topic))
         self._channels[topic] = self._writer.register_channel(
-            topic, "cdr", self._schemas[full], {"offered_qos_profiles": qos})
+            topic, "cdr", self._schemas[full], {"offered_qos_profiles": _yaml_qos(qos)})
         self._types[topic] = full
+        self._qos[topic] = qos
         self._counts[topic] = 0
 
     def write(self, topic: str, t_ns: int, data: bytes) -> None:
@@ -97,7 +100,8 @@ class McapRecorder:
             "message_count": sum(self._counts.values()),
             "topics_with_message_count": [
                 {"topic_metadata": {"name": t, "type": self._types[t], "serialization_format": "cdr",
-                                    "offered_qos_profiles": QOS_RELIABLE_KEEP_LAST, "type_description_hash": ""},
+                                    "offered_qos_profiles": dump_qos_v9(self._qos[t]),
+                                    "type_description_hash": ""},
                  "message_count": n} for t, n in self._counts.items()],
             "compression_format": "", "compression_mode": "",
             "relative_file_paths": [self.path.name],
