@@ -33,3 +33,34 @@ def test_components_never_import_rclpy():
         for path in (PKG / sub).rglob("*.py"):
             text = path.read_text()
             assert "import rclpy" not in text and "from rclpy" not in text, path
+
+
+def _calls(tree, names) -> bool:
+    return any(isinstance(n, ast.Call) and getattr(n.func, "attr", getattr(n.func, "id", "")) in names
+               for n in ast.walk(tree))
+
+
+def test_messages_are_read_by_field_name():
+    """Nodes and the simulation read messages by field name (MessageType.unpack_fields, topics.decode):
+    outside the codec (sim/messages.py) nothing in nodes/ or sim/ calls the positional ``unpack``,
+    indexes what a read returns by position, or, where it reads a message, spreads a slice of values
+    into an object."""
+    readers = {"unpack_fields", "decode", "decode_event"}
+    found = []
+    for path in [*(PKG / "nodes").glob("*.py"), *(PKG / "sim").glob("*.py")]:
+        if path.name == "messages.py":
+            continue
+        tree = ast.parse(path.read_text())
+        for node in ast.walk(tree):
+            where = f"{path.relative_to(ROOT)}:{getattr(node, 'lineno', 0)}"
+            if isinstance(node, ast.Call) and isinstance(node.func, ast.Attribute) and node.func.attr == "unpack":
+                found.append(f"{where} unpack()")
+            if (isinstance(node, ast.Subscript) and isinstance(node.value, ast.Call)
+                    and getattr(node.value.func, "attr", getattr(node.value.func, "id", "")) in readers
+                    and isinstance(node.slice, ast.Constant)):
+                found.append(f"{where} a read indexed by position")
+            if isinstance(node, ast.FunctionDef) and _calls(node, readers | {"unpack"}):
+                found += [f"{path.relative_to(ROOT)}:{n.lineno} a slice of read values spread"
+                          for n in ast.walk(node) if isinstance(n, ast.Starred)
+                          and isinstance(n.value, ast.Subscript) and isinstance(n.value.slice, ast.Slice)]
+    assert not found, found

@@ -127,8 +127,8 @@ class FlightNode(Node):
     def listen_for_done(self) -> None:
         """Finish when the clock says the run is done."""
         def on_event(data):
-            _, tick, node, event, detail = decode_event(data)
-            self.on_event(node, event, tick, detail)
+            e = decode_event(data)
+            self.on_event(e.node, e.event, e.tick, e.detail)
         self.raw_subscription(EVENTS_TOPIC, on_event, EVENT_QOS)
 
     def on_event(self, node: str, event: str, tick: int, detail: str) -> None:

@@ -58,20 +58,20 @@ class ClockNode(FlightNode):
         self.start_handshake()
 
     def _on_command(self, data) -> None:
-        self.answered = message_type("ActuatorCommand").unpack(data)[3][0]
+        self.answered = message_type("ActuatorCommand").unpack_fields(data).fields["tick"]
         self._advance()
 
     def _on_recorded(self, data) -> None:
-        self.recorded = decode_event(data)[1]
+        self.recorded = decode_event(data).tick
         self._advance()
 
     def _on_event(self, data) -> None:
-        _, tick, node, event, detail = decode_event(data)
-        if event == "ready":
-            self.waiting_for.discard(node)
+        e = decode_event(data)
+        if e.event == "ready":
+            self.waiting_for.discard(e.node)
             self._advance()
-        elif event in ("stopped", "error") and not self.stopped:
-            self.stopped = f"{node}: {detail}"
+        elif e.event in ("stopped", "error") and not self.stopped:
+            self.stopped = f"{e.node}: {e.detail}"
             self._finish()
 
     def _advance(self) -> None:

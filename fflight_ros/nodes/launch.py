@@ -236,19 +236,19 @@ def _listener(context, launch: Launch):
     node = Node("launcher", context=context)
 
     def on_event(data):
-        _, tick, name, event, detail = decode_event(data)
-        if event == "progress":
-            launch.tick = max(launch.tick, tick)
-        elif event == "stopped" and not launch.stopped:
-            launch.stopped = detail
-        elif event == "error" and not launch.error:
-            launch.error = f"{name}: {detail}"
-        elif event == "started":
+        e = decode_event(data)
+        if e.event == "progress":
+            launch.tick = max(launch.tick, e.tick)
+        elif e.event == "stopped" and not launch.stopped:
+            launch.stopped = e.detail
+        elif e.event == "error" and not launch.error:
+            launch.error = f"{e.node}: {e.detail}"
+        elif e.event == "started":
             launch.t_started = time.monotonic()
-        elif event == "done":
+        elif e.event == "done":
             launch.t_done = time.monotonic()
-            launch.tick = max(launch.tick, tick)
-            launch.done = tick
+            launch.tick = max(launch.tick, e.tick)
+            launch.done = e.tick
     node.create_subscription(msg_class(EVENT_TYPE), EVENTS_TOPIC, on_event, EVENT_QOS, raw=True)
     return node
 

@@ -84,11 +84,11 @@ class RecorderNode(FlightNode):
             self.progress.publish(encode_event(complete, "recorder", "progress"))
 
     def _on_event(self, data) -> None:
-        t, _, node, event, detail = decode_event(data)
-        self.rec.write(EVENTS_TOPIC, t, data)
-        if event == "stopped" and not self.stopped:
-            self.stopped = f"{node}: {detail}"
-        if event == "done" and self._closing is None:
+        e = decode_event(data)
+        self.rec.write(EVENTS_TOPIC, e.stamp_ns, data)
+        if e.event == "stopped" and not self.stopped:
+            self.stopped = f"{e.node}: {e.detail}"
+        if e.event == "done" and self._closing is None:
             self._closing = self.create_timer(DRAIN_S, self._close_after_drain, clock=self._steady)
 
     def _close_after_drain(self) -> None:

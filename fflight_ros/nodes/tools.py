@@ -59,9 +59,9 @@ def _formatter(type_name: str):
         mt = message_type(type_name.rsplit("/", 1)[1])
 
         def fmt(data):
-            sec, nsec, frame, values = mt.unpack(data)
-            lines = [f"header: {{stamp: {sec}.{nsec:09d}, frame_id: '{frame}'}}"]
-            lines += [f"{name}: {value!r}" for name, value in zip(mt.field_names, values)]
+            m = mt.unpack_fields(data)
+            lines = [f"header: {{stamp: {m.sec}.{m.nanosec:09d}, frame_id: '{m.frame_id}'}}"]
+            lines += [f"{name}: {value!r}" for name, value in m.fields.items()]
             return "\n".join(lines)
         return fmt
     if type_name == "rosgraph_msgs/msg/Clock":

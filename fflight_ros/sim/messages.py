@@ -16,6 +16,7 @@ import os
 import struct
 from functools import cache
 from pathlib import Path
+from typing import NamedTuple
 
 from ..config import FflightError, share_dirs
 
@@ -135,12 +136,22 @@ def _pad4(data: bytes) -> bytes:
     return data + b"\0" * pad if pad else data
 
 
+class Fields(NamedTuple):
+    """A message read by :meth:`MessageType.unpack_fields`: its header, and its fields by name."""
+
+    sec: int
+    nanosec: int
+    frame_id: str
+    fields: dict
+
+
 class MessageType:
     """Packs and unpacks one fflight_msgs type (CDR little endian, with its 4-byte encapsulation).
 
-    ``pack(sec, nanosec, frame_id, values)`` takes the primitives after the header in .msg
-    order, a nested type's expanded in place (``field_names`` are dotted: ``leader.north_m``);
-    ``unpack(data)`` returns (sec, nanosec, frame_id, values).
+    ``pack_fields(sec, nanosec, frame_id, fields)`` takes the primitives after the header by name, a
+    nested type's expanded in place (``field_names`` are dotted: ``leader.north_m``), and
+    ``unpack_fields(data)`` returns (sec, nanosec, frame_id, fields). ``pack`` and ``unpack`` are
+    their bulk forms on values in ``field_names`` order, which :meth:`order` derives by name.
     """
 
     def __init__(self, name: str):
@@ -157,6 +168,26 @@ class MessageType:
         self._picks = tuple(5 + i + sum(1 for j in self._string_idx if j <= i) for i in range(len(self.fields)))
         self._runs = self._scalar_runs()
         self._layouts: dict = {}
+
+    def order(self, names) -> tuple[int, ...] | None:
+        """Where each field of this type sits in a sequence of values named ``names``, matched by name
+        (None: the sequence is already in field order); FflightError naming a field ``names`` lacks."""
+        names = tuple(names)
+        missing = [f for f in self.field_names if f not in names]
+        if missing or len(names) != len(self.field_names):
+            raise FflightError(f"{self.name}: values named {names} do not match its fields (first missing: "
+                               f"{missing[0] if missing else 'none'})")
+        idx = tuple(names.index(f) for f in self.field_names)
+        return None if idx == tuple(range(len(idx))) else idx
+
+    def pack_fields(self, sec: int, nanosec: int, frame_id: str, fields) -> bytes:
+        """CDR bytes from a mapping of field name (``field_names``) to value."""
+        return self.pack(sec, nanosec, frame_id, [fields[f] for f in self.field_names])
+
+    def unpack_fields(self, data: bytes) -> Fields:
+        """The header and the {field name: value} of CDR bytes."""
+        sec, nanosec, frame_id, values = self.unpack(data)
+        return Fields(sec, nanosec, frame_id, dict(zip(self.field_names, values)))
 
     def pack(self, sec: int, nanosec: int, frame_id: str, values) -> bytes:
         frame = frame_id.encode()

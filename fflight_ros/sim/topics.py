@@ -7,6 +7,8 @@ never a node's clock reading: that keeps runs reproducible to the bit.
 from __future__ import annotations
 
 import struct
+from functools import cache
+from typing import NamedTuple
 
 import numpy as np
 
@@ -16,13 +18,13 @@ from ..control.link_receiver import LinkDiagnostics
 from ..models.aircraft import Commands, State
 from ..models.link import LinkFrame
 from ..models.separation import Separation
-from ..models.wake import increments
+from ..models.wake import Increments, increments
 from .messages import message_type, schema
 from .scenario import SeparationPoint
 
 __all__ = ["TOPICS", "FRAMES", "CLOCK_TOPIC", "EVENTS_TOPIC", "RECORDED_PROGRESS_TOPIC", "CLOCK_TYPE", "EVENT_TYPE",
            "topic_type", "check_topics", "check_definitions", "stamp", "stamp_ns", "header_ns", "encode", "decode",
-           "encode_clock", "encode_event", "decode_event", "tick_messages"]
+           "encode_clock", "encode_event", "decode_event", "Event", "tick_messages"]
 
 #: every data topic and its fflight_msgs type, in the order a tick produces them
 TOPICS = {
@@ -107,13 +109,61 @@ def header_ns(data: bytes) -> int:
 def encode_event(tick: int, node: str, event: str, detail: str = "", dt_ns: int = 0) -> bytes:
     """RunEvent CDR, stamped with tick x dt_ns."""
     sec, nsec = stamp(tick, dt_ns)
-    return message_type(EVENT_TYPE).pack(sec, nsec, "", [tick, node, event, detail])
+    return message_type(EVENT_TYPE).pack_fields(sec, nsec, "", {"tick": tick, "node": node, "event": event,
+                                                                "detail": detail})
 
 
-def decode_event(data: bytes) -> tuple[int, int, str, str, str]:
-    """(stamp [ns], tick, node, event, detail) of a RunEvent."""
-    sec, nsec, _, (tick, node, event, detail) = message_type(EVENT_TYPE).unpack(data)
-    return sec * 1_000_000_000 + nsec, tick, node, event, detail
+class Event(NamedTuple):
+    """A RunEvent's fields and its stamp [ns]."""
+
+    stamp_ns: int
+    tick: int
+    node: str
+    event: str
+    detail: str
+
+
+def decode_event(data: bytes) -> Event:
+    """The Event of RunEvent CDR bytes."""
+    m = message_type(EVENT_TYPE).unpack_fields(data)
+    f = m.fields
+    return Event(m.sec * 1_000_000_000 + m.nanosec, f["tick"], f["node"], f["event"], f["detail"])
+
+
+#: the message field of each component value, by the component's names: the gust vector
+#: (models.turbulence: u_g, v_g, w_g, p_g, q_g, r_g), Commands, the wake's Increments
+_GUST_FIELDS = ("u_m_s", "v_m_s", "w_m_s", "p_rad_s", "q_rad_s", "r_rad_s")
+_COMMAND_FIELDS = {"delta_e": "elevator_rad", "delta_a": "aileron_rad", "delta_r": "rudder_rad", "T_h": "thrust_n",
+                   "delta_T": "diff_thrust_n"}
+_WAKE_FIELDS = {"dCL": "delta_lift", "dCD": "delta_drag", "dCY": "delta_side_force", "dCl": "delta_rolling_moment",
+                "dCm": "delta_pitching_moment", "dCn": "delta_yawing_moment"}
+_LEADER = "leader."
+_STAMP = (f"{_LEADER}header.stamp.sec", f"{_LEADER}header.stamp.nanosec", f"{_LEADER}header.frame_id")
+
+#: per type, the message field each value of :func:`_values` fills, in the order it lists them
+_VALUE_FIELDS = {
+    "Gust": ("tick", "aircraft", *_GUST_FIELDS),
+    "AircraftState": ("tick", "aircraft", *State._fields),
+    "ActuatorCommand": ("tick", "aircraft", *(_COMMAND_FIELDS[n] for n in Commands._fields)),
+    "LinkFrame": ("tick", "received", "fault", *_STAMP, f"{_LEADER}tick", f"{_LEADER}aircraft",
+                  *(_LEADER + n for n in State._fields)),
+    "Separation": ("tick", *(f"{n}_b" for n in Separation._fields), *(f"{n}_eff_b" for n in Separation._fields),
+                   "time_separation_s"),
+    "WakeLoads": ("tick", *(_WAKE_FIELDS[n] for n in Increments._fields)),
+    "SeparationCommand": ("tick", "xi_b", "eta_b", "zeta_b"),
+    "EsStatus": ("tick", *EsStatus._fields),
+    "LinkDiagnostics": ("tick", *LinkDiagnostics._fields),
+}
+
+
+@cache
+def _order(kind: str):
+    """Where each field of ``kind`` sits among :func:`_values`' list, matched by name (None: in order)."""
+    return message_type(kind).order(_VALUE_FIELDS[kind])
+
+
+def _state(f: dict, prefix: str = "") -> State:
+    return State(**{n: f[prefix + n] for n in State._fields})
 
 
 def _values(topic: str, k: int, dt_ns: int, obj) -> list:
@@ -146,32 +196,38 @@ def encode(topic: str, k: int, dt_ns: int, obj) -> bytes:
     (the carried state keeps the stamp of the tick the leader measured it); LinkDiagnostics - itself.
     """
     sec, nsec = stamp(k, dt_ns)
-    return message_type(TOPICS[topic]).pack(sec, nsec, FRAMES[topic], _values(topic, k, dt_ns, obj))
+    kind = TOPICS[topic]
+    values, order = _values(topic, k, dt_ns, obj), _order(kind)
+    if order is not None:
+        values = [values[i] for i in order]
+    return message_type(kind).pack(sec, nsec, FRAMES[topic], values)
 
 
 def decode(topic: str, data: bytes):
-    """(tick, object) from CDR bytes of ``topic``: the inverse of :func:`encode` (WakeLoads: its values)."""
+    """(tick, object) from CDR bytes of ``topic``: the inverse of :func:`encode` (WakeLoads: Increments)."""
     kind = TOPICS[topic]
-    _, _, _, v = message_type(kind).unpack(data)
-    k = v[0]
+    f = message_type(kind).unpack_fields(data).fields
+    k = f["tick"]
     if kind == "Gust":
-        return k, np.array(v[2:])
+        return k, np.array([f[n] for n in _GUST_FIELDS])
     if kind == "AircraftState":
-        return k, State(*v[2:])
+        return k, _state(f)
     if kind == "ActuatorCommand":
-        return k, Commands(*v[2:])
+        return k, Commands(**{n: f[m] for n, m in _COMMAND_FIELDS.items()})
     if kind == "Separation":
-        return k, (Separation(*v[1:4]), Separation(*v[4:7]), v[7])
+        exact, eff = (Separation(**{n: f[f"{n}{suffix}"] for n in Separation._fields}) for suffix in ("_b", "_eff_b"))
+        return k, (exact, eff, f["time_separation_s"])
     if kind == "SeparationCommand":
-        return k, SeparationPoint(*v[1:4])
+        return k, SeparationPoint(xi_b=f["xi_b"], eta_b=f["eta_b"], zeta_b=f["zeta_b"])
     if kind == "EsStatus":
-        return k, EsStatus(*v[1:])
+        return k, EsStatus(**{n: f[n] for n in EsStatus._fields})
     if kind == "LinkFrame":
-        received = v[1]
-        return k, LinkFrame(received, v[2], v[6], State(*v[8:]) if received else None)
+        received = f["received"]
+        return k, LinkFrame(received=received, fault=f["fault"], sent_tick=f[f"{_LEADER}tick"],
+                            state=_state(f, _LEADER) if received else None)
     if kind == "LinkDiagnostics":
-        return k, LinkDiagnostics(*v[1:])
-    return k, tuple(v[1:])
+        return k, LinkDiagnostics(**{n: f[n] for n in LinkDiagnostics._fields})
+    return k, Increments(**{n: f[m] for n, m in _WAKE_FIELDS.items()})
 
 
 def tick_messages(k: int, dt_ns: int, out, topics=TOPICS) -> list[tuple[str, bytes]]:
