@@ -361,3 +361,31 @@ def test_recording_survives_a_hard_kill_of_the_recorder(tmp_path):
         except Exception:           # the unfinished last chunk ends the stream
             pass
     assert n > 13 * 800              # at least the two chunks written before the kill
+
+
+def test_log_is_recorded_with_the_es_mode_changes(distributed):
+    """/rosout is recorded (rcl_interfaces/msg/Log, readable by rosbags), and the ES supervisor's log
+    names each of its mode changes at the tick the recorded /follower/es_status shows it; the link's
+    status changes likewise, from /follower/link_diagnostics."""
+    from rosbags.rosbag2 import Reader
+    from rosbags.typesys import Stores, get_typestore
+
+    from fflight_ros.sim.topics import decode
+    _, bag = distributed
+    store = get_typestore(Stores.LATEST)
+    with Reader(bag) as r:
+        logs = [store.deserialize_cdr(raw, c.msgtype) for c, _, raw in r.messages()
+                if c.topic == "/rosout"]
+    said = {}
+    for log in logs:
+        m = re.fullmatch(r"tick (\d+): (ES mode|link) \S+ -> (\S+)", log.msg)
+        if m:
+            said.setdefault(m.group(2), set()).add((int(m.group(1)), m.group(3)))
+    got = _messages(bag)
+    for what, topic, field in (("ES mode", "/follower/es_status", "mode"),
+                               ("link", "/follower/link_diagnostics", "status")):
+        values = [decode(topic, d) for _, d in got[topic]]
+        changes = {(k, getattr(v, field)) for i, (k, v) in enumerate(values)
+                   if i == 0 or getattr(values[i - 1][1], field) != getattr(v, field)}
+        assert len(changes) >= 2 and said.get(what) == changes, what
+    assert any(log.name == "clock" and "started" in log.msg for log in logs)

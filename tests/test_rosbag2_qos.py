@@ -25,7 +25,7 @@ from mcap.reader import make_reader
 
 from fflight_ros.nodes.graph import GRAPH, RECORDED_TOPICS
 from fflight_ros.sim.report import SUMMARY_TOPICS, recording_metadata
-from fflight_ros.sim.topics import EVENTS_TOPIC
+from fflight_ros.sim.topics import EVENTS_TOPIC, ROSOUT_TOPIC
 
 from runs import record
 
@@ -102,7 +102,7 @@ def test_in_process_recording_reads_as_rosbag2_reads_it(tmp_path):
 def test_distributed_recording_states_what_the_publishers_offer(tmp_path):
     """A launched graph: each recorded topic's QoS in the recording equals, profile for profile, what
     its publishers offer as the graph reports them (``get_publishers_info_by_topic``), the events'
-    one transient-local offer per node."""
+    one transient-local offer per node, the log's (/rosout) one per logger with rcl's 10 s lifespan."""
     import rclpy
     from rclpy.node import Node
 
@@ -112,8 +112,9 @@ def test_distributed_recording_states_what_the_publishers_offer(tmp_path):
     context = rclpy.Context()
     rclpy.init(context=context)
     probe = Node("qos_probe", context=context)
-    topics = (*RECORDED_TOPICS, EVENTS_TOPIC)
-    want = {t: len(GRAPH) if t == EVENTS_TOPIC else 1 for t in topics}
+    topics = (*RECORDED_TOPICS, EVENTS_TOPIC, ROSOUT_TOPIC)
+    # the log: every node's logger, the launcher's and this probe's
+    want = {t: len(GRAPH) if t == EVENTS_TOPIC else len(GRAPH) + 2 if t == ROSOUT_TOPIC else 1 for t in topics}
     live = {}
     try:
         deadline = time.monotonic() + 120.0
@@ -135,6 +136,7 @@ def test_distributed_recording_states_what_the_publishers_offer(tmp_path):
     for topic in topics:
         assert recorded[topic] == live[topic], topic
     assert recorded[EVENTS_TOPIC][0][3] == "transient_local" and recorded["/clock"][0][3] == "volatile"
+    assert recorded[ROSOUT_TOPIC][0][3] == "transient_local" and recorded[ROSOUT_TOPIC][0][5] == (10, 0)
 
 
 @pytest.mark.parametrize("bad", [1, "RELIABLE"])

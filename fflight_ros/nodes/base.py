@@ -21,6 +21,7 @@ from rclpy.node import Node
 from rclpy.parameter import Parameter
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
 from rclpy.task import Future
+from rosbags.interfaces import Qos, QosDurability, QosHistory, QosLiveliness, QosReliability, QosTime
 
 from ..config import FflightError
 from ..sim.components import RunStopped, Setup, stop_reason
@@ -29,7 +30,8 @@ from ..sim.topics import (CLOCK_TOPIC, EVENT_TYPE, EVENTS_TOPIC, decode, decode_
                           header_ns, topic_type)
 from .graph import GRAPH, PREVIOUS_TICK, expected_subscribers
 
-__all__ = ["DATA_QOS", "EVENT_QOS", "RECORDER_WINDOW_TICKS", "msg_class", "FlightNode", "TickNode", "spin_nodes",
+__all__ = ["DATA_QOS", "EVENT_QOS", "ROSOUT_QOS", "offer",
+           "RECORDER_WINDOW_TICKS", "msg_class", "FlightNode", "TickNode", "spin_nodes",
            "share_time_source", "main_for", "entry_point"]
 
 
@@ -43,6 +45,20 @@ def _qos(topic: str) -> QoSProfile:
 
 DATA_QOS = _qos(CLOCK_TOPIC)
 EVENT_QOS = _qos(EVENTS_TOPIC)
+#: a subscription to /rosout that also gets what the loggers said before it joined (rcl's rosout
+#: publishers are transient-local, keep last 1000)
+ROSOUT_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=1000, reliability=ReliabilityPolicy.RELIABLE,
+                        durability=DurabilityPolicy.TRANSIENT_LOCAL)
+
+
+def offer(profile) -> Qos:
+    """An endpoint's QoS as the graph reports it (rclpy QoSProfile), as a recording states it (rosbags Qos)."""
+    def rmw_time(d):
+        return QosTime(*divmod(d.nanoseconds, 1_000_000_000))
+    return Qos(QosHistory[profile.history.name], profile.depth, QosReliability[profile.reliability.name],
+               QosDurability[profile.durability.name], rmw_time(profile.deadline), rmw_time(profile.lifespan),
+               QosLiveliness[profile.liveliness.name], rmw_time(profile.liveliness_lease_duration),
+               profile.avoid_ros_namespace_conventions)
 
 #: the clock never runs more ticks than this ahead of what the recorder has (< DATA_QOS depth)
 RECORDER_WINDOW_TICKS = 50
@@ -122,7 +138,11 @@ class FlightNode(Node):
         return sub
 
     def event(self, event: str, tick: int = 0, detail: str = "", dt_ns: int = 0) -> None:
+        """Publish a run event; all but the recorder's progress also go to the node's log (/rosout)."""
         self._events.publish(encode_event(tick, self.role, event, detail, dt_ns))
+        if event != "progress":
+            text = f"tick {tick}: {event}" + (f": {detail}" if detail else "")
+            (self.get_logger().error if event in ("stopped", "error") else self.get_logger().info)(text)
 
     def listen_for_done(self) -> None:
         """Finish when the clock says the run is done."""

@@ -16,9 +16,13 @@ class FormationHoldNode(TickNode):
 
     def build(self, setup):
         self.hold = HoldSide(setup)
+        self.link_status = None
 
     def on_tick(self, k, own, frame, previous_command):
         demand, diagnostics = self.hold.step(k, own, frame, previous_command)
+        if diagnostics.status != self.link_status:
+            self.get_logger().info(f"tick {k}: link {self.link_status or 'start'} -> {diagnostics.status}")
+            self.link_status = diagnostics.status
         return [("/follower/demand", demand), ("/follower/link_diagnostics", diagnostics)]
 
 
@@ -42,12 +46,16 @@ class EsSupervisorNode(TickNode):
 
     def build(self, setup):
         self.es = EsSide(setup)
+        self.mode = None
 
     def on_tick(self, k, separation, own, previous_command, previous_link):
         if previous_command is not None:
             self.es.observe(previous_command)
         command, status = self.es.step(k, separation[0], own,
                                        previous_link.status if previous_link is not None else None)
+        if status.mode != self.mode:
+            self.get_logger().info(f"tick {k}: ES mode {self.mode or 'start'} -> {status.mode}")
+            self.mode = status.mode
         return [("/follower/separation_command", command), ("/follower/es_status", status)]
 
 

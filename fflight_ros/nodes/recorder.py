@@ -12,9 +12,9 @@ from pathlib import Path
 from ..sim.qos import offered_qos
 from ..sim.recorder import McapRecorder
 from ..sim.runner import run_metadata
-from ..sim.topics import (EVENT_TYPE, EVENTS_TOPIC, RECORDED_PROGRESS_TOPIC, TOPICS, decode_event, encode_event,
-                          header_ns, topic_type)
-from .base import EVENT_QOS, FlightNode, entry_point
+from ..sim.topics import (CLOCK_TOPIC, EVENT_TYPE, EVENTS_TOPIC, RECORDED_PROGRESS_TOPIC, ROSOUT_TOPIC, ROSOUT_TYPE,
+                          TOPICS, decode_event, encode_event, header_ns, topic_type)
+from .base import EVENT_QOS, ROSOUT_QOS, FlightNode, entry_point, msg_class, offer
 from .graph import RECORDED_TOPICS
 
 __all__ = ["RecorderNode", "recorder_main"]
@@ -60,6 +60,11 @@ class RecorderNode(FlightNode):
         # every node of the run publishes its events: one offer each
         self.rec.add_topic(EVENTS_TOPIC, EVENT_TYPE, offered_qos(EVENTS_TOPIC, len(self.graph_nodes)))
         self.raw_subscription(EVENTS_TOPIC, self._on_event, EVENT_QOS)
+        # the log: held until the run starts, when every node's logger is known to the graph, then
+        # registered with their offers; stamped with the sim time of the last /clock recorded
+        self.sim_ns = 0
+        self._log: list | None = []
+        self.create_subscription(msg_class(ROSOUT_TYPE), ROSOUT_TOPIC, self._on_log, ROSOUT_QOS, raw=True)
         self.rec.add_metadata("fflight", run_metadata(self.models, self.scenario, f"distributed-{mode}"))
         self.progress = self.publisher(RECORDED_PROGRESS_TOPIC)
         self._closing = None
@@ -67,9 +72,12 @@ class RecorderNode(FlightNode):
 
     def _writer(self, topic: str):
         write, counts, warmup_ns, total = self.rec.write, self.counts, self.warmup_ns, self.total_ticks
+        clock = topic == CLOCK_TOPIC
 
         def on_message(data):
             t = header_ns(data)
+            if clock:
+                self.sim_ns = max(self.sim_ns, t)
             if t >= warmup_ns:
                 write(topic, t, data)
             n = counts[topic] = counts[topic] + 1
@@ -83,9 +91,32 @@ class RecorderNode(FlightNode):
             self.complete = complete
             self.progress.publish(encode_event(complete, "recorder", "progress"))
 
+    def _on_log(self, data) -> None:
+        if self.rec is None:
+            return
+        if self._log is None:
+            self.rec.write(ROSOUT_TOPIC, self.sim_ns, data)
+        else:
+            self._log.append((self.sim_ns, data))
+
+    def _register_log(self) -> None:
+        """Register /rosout with its publishers' offers as the graph reports them, write what was held."""
+        if self._log is None:
+            return
+        try:
+            offers = [offer(info.qos_profile) for info in self.get_publishers_info_by_topic(ROSOUT_TOPIC)]
+        except Exception:        # noqa: BLE001 - closing on Ctrl-C, the graph gone: the log without offers
+            offers = []
+        self.rec.add_topic(ROSOUT_TOPIC, ROSOUT_TYPE, offers)
+        for t, data in self._log:
+            self.rec.write(ROSOUT_TOPIC, t, data)
+        self._log = None
+
     def _on_event(self, data) -> None:
         e = decode_event(data)
         self.rec.write(EVENTS_TOPIC, e.stamp_ns, data)
+        if e.event == "started":
+            self._register_log()
         if e.event == "stopped" and not self.stopped:
             self.stopped = f"{e.node}: {e.detail}"
         if e.event == "done" and self._closing is None:
@@ -101,6 +132,7 @@ class RecorderNode(FlightNode):
         """Finalize the file (also on Ctrl-C): outcome metadata, rosbag2 record, summary."""
         if self.rec is None:
             return
+        self._register_log()
         ticks = max(0, min(self.counts[t] for t in TOPICS) - self.setup.warmup_ticks)
         self.rec.add_metadata("fflight_outcome", {"stopped": self.stopped, "ticks": ticks})
         self.rec.close()

@@ -119,6 +119,9 @@ def schema_text(name: str) -> str:
 #: ROS types recorded beside fflight_msgs: full name -> ros2msg schema text
 _EXTERNAL = {
     "rosgraph_msgs/msg/Clock": f"builtin_interfaces/Time clock\n{_SEP}\nMSG: builtin_interfaces/Time\n{TIME_DEF}",
+    "rcl_interfaces/msg/Log": ("uint8 DEBUG=10\nuint8 INFO=20\nuint8 WARN=30\nuint8 ERROR=40\nuint8 FATAL=50\n"
+                               "builtin_interfaces/Time stamp\nuint8 level\nstring name\nstring msg\nstring file\n"
+                               f"string function\nuint32 line\n{_SEP}\nMSG: builtin_interfaces/Time\n{TIME_DEF}"),
 }
 
 

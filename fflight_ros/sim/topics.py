@@ -22,7 +22,8 @@ from ..models.wake import Increments, increments
 from .messages import message_type, schema
 from .scenario import SeparationPoint
 
-__all__ = ["TOPICS", "FRAMES", "CLOCK_TOPIC", "EVENTS_TOPIC", "RECORDED_PROGRESS_TOPIC", "CLOCK_TYPE", "EVENT_TYPE",
+__all__ = ["TOPICS", "FRAMES", "CLOCK_TOPIC", "ROSOUT_TOPIC", "ROSOUT_TYPE",
+           "EVENTS_TOPIC", "RECORDED_PROGRESS_TOPIC", "CLOCK_TYPE", "EVENT_TYPE",
            "topic_type", "check_topics", "check_definitions", "stamp", "stamp_ns", "header_ns", "encode", "decode",
            "encode_clock", "encode_event", "decode_event", "Event", "tick_messages"]
 
@@ -58,6 +59,9 @@ _AIRCRAFT = {"/leader/gust": "leader", "/follower/gust": "follower", "/leader/st
              "/follower/demand": "follower", "/follower/command": "follower"}
 
 CLOCK_TOPIC = "/clock"
+#: the nodes' log (rclpy's rosout), recorded by the recorder node as ros2 bag record does
+ROSOUT_TOPIC = "/rosout"
+ROSOUT_TYPE = "rcl_interfaces/msg/Log"
 CLOCK_TYPE = "rosgraph_msgs/msg/Clock"
 EVENTS_TOPIC = "/fflight/events"
 #: the recorder's "every tick up to N is recorded" (RunEvent "progress"), read by the clock
@@ -71,6 +75,8 @@ def topic_type(topic: str) -> str:
     """Message type of ``topic``: an fflight_msgs name (e.g. "Gust") or the clock's full name."""
     if topic == CLOCK_TOPIC:
         return CLOCK_TYPE
+    if topic == ROSOUT_TOPIC:
+        return ROSOUT_TYPE
     if topic in (EVENTS_TOPIC, RECORDED_PROGRESS_TOPIC):
         return EVENT_TYPE
     return TOPICS[topic]
