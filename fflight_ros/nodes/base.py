@@ -35,7 +35,6 @@ __all__ = ["DATA_QOS", "EVENT_QOS", "ROSOUT_QOS", "offer",
            "share_time_source", "main_for", "entry_point"]
 
 
-
 def _qos(topic: str) -> QoSProfile:
     """The publishers' and subscriptions' QoS of ``topic`` (sim/qos.py, which the recordings state)."""
     return QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=DATA_DEPTH,
