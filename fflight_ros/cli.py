@@ -289,9 +289,11 @@ def cmd_replay(args) -> int:
     from .nodes.base import main_for
     from .nodes.player import PlayerNode
     print(f"replaying {args.bag} ({len(channels)} topics) on ROS domain {os.environ.get('ROS_DOMAIN_ID', '0')}"
-          f"{', as fast as possible' if args.fast else f', rate {rate:g}x'}", file=sys.stderr)
+          f"{', as fast as possible' if args.fast else f', rate {rate:g}x'}{', looping' if args.loop else ''}",
+          file=sys.stderr)
     ros = ["fflight", "--ros-args", "-p", f"bag:={Path(args.bag).resolve()}", "-p", f"rate:={float(rate)!r}",
-           "-p", f"fast:={'true' if args.fast else 'false'}", "-p", f"wait_subscribers:={args.wait_subscribers}"]
+           "-p", f"fast:={'true' if args.fast else 'false'}", "-p", f"loop:={'true' if args.loop else 'false'}",
+           "-p", f"wait_subscribers:={args.wait_subscribers}"]
     return main_for(PlayerNode, args=ros)
 
 
@@ -459,6 +461,7 @@ def build_parser() -> argparse.ArgumentParser:
     pace = rl.add_mutually_exclusive_group()
     pace.add_argument("--rate", type=_positive, help="sim seconds per wall second (default 1)")
     pace.add_argument("--fast", action="store_true", help="as fast as the subscribers take it")
+    rl.add_argument("--loop", action="store_true", help="start again at the end (until Ctrl-C)")
     rl.add_argument("--wait-subscribers", type=int, default=0, metavar="N",
                     help="wait (up to 10 s) until every topic has N subscribers")
     rl.set_defaults(func=cmd_replay)

@@ -182,6 +182,48 @@ def test_replay_republishes_every_message(distributed):
         assert got[t] == [data for _, data in recorded[t]], t
 
 
+def test_replay_loops_and_stops_on_ctrl_c(distributed):
+    """`fflight replay --fast --loop` plays the recording again from its start, pass after pass (the
+    replayed /clock returns to 0), until SIGINT, which it takes at once: the timer gives the executor
+    back between turns."""
+    import rclpy
+    from rclpy.experimental import EventsExecutor
+    from rclpy.node import Node
+
+    from fflight_ros.nodes.base import msg_class
+    from fflight_ros.nodes.player import REPLAY_QOS
+    from fflight_ros.sim.topics import CLOCK_TYPE, header_ns
+    _, bag = distributed
+    context = rclpy.Context()
+    rclpy.init(context=context)
+    node = Node("loop_probe", context=context)
+    ex = EventsExecutor(context=context)
+    ex.add_node(node)
+    stamps = []
+    node.create_subscription(msg_class(CLOCK_TYPE), "/clock", lambda d: stamps.append(header_ns(d)), REPLAY_QOS,
+                             raw=True)
+    player = subprocess.Popen([FFLIGHT, "replay", str(bag), "--fast", "--loop", "--wait-subscribers", "1"],
+                              stderr=subprocess.PIPE, text=True)
+    try:
+        deadline = time.monotonic() + 120.0
+        while len(stamps) < 2 * TICKS + 10 and time.monotonic() < deadline:
+            ex.spin_once(timeout_sec=0.1)
+        player.send_signal(signal.SIGINT)
+        t0 = time.monotonic()
+        player.wait(timeout=30)
+        stopped_in = time.monotonic() - t0
+    finally:
+        if player.poll() is None:
+            player.kill()
+        ex.shutdown()
+        node.destroy_node()
+        rclpy.try_shutdown(context=context)
+    assert len(stamps) >= 2 * TICKS + 10
+    restarts = [i for i in range(1, len(stamps)) if stamps[i] < stamps[i - 1]]
+    assert restarts and stamps[restarts[0]] == 0 and restarts[0] == TICKS
+    assert stopped_in < 5.0
+
+
 @pytest.mark.parametrize("node", ["follower", "clock"])
 def test_killed_node_stops_the_run_naming_it(tmp_path, node):
     """kill -9 of a node mid-run (the follower; the clock, which owns time): the launcher stops everything
