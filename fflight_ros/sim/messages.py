@@ -15,6 +15,7 @@ from __future__ import annotations
 import os
 import struct
 from functools import cache
+from operator import itemgetter
 from pathlib import Path
 from typing import NamedTuple
 
@@ -182,6 +183,21 @@ class MessageType:
                                f"{missing[0] if missing else 'none'})")
         idx = tuple(names.index(f) for f in self.field_names)
         return None if idx == tuple(range(len(idx))) else idx
+
+    def reader(self, *groups):
+        """A function of CDR bytes giving, for each group of field names, the tuple of those fields'
+        values: the fields are found by name once, here (the fast read of the nodes' inputs)."""
+        unknown = [n for g in groups for n in g if n not in self.field_names]
+        if unknown:
+            raise FflightError(f"{self.name} has no field '{unknown[0]}'")
+        picks = [itemgetter(*(self.field_names.index(n) for n in g)) for g in groups]
+        singles = [len(g) == 1 for g in groups]
+        unpack = self.unpack
+
+        def read(data: bytes) -> list:
+            values = unpack(data)[3]
+            return [(p(values),) if one else p(values) for p, one in zip(picks, singles)]
+        return read
 
     def pack_fields(self, sec: int, nanosec: int, frame_id: str, fields) -> bytes:
         """CDR bytes from a mapping of field name (``field_names``) to value."""

@@ -168,10 +168,6 @@ def _order(kind: str):
     return message_type(kind).order(_VALUE_FIELDS[kind])
 
 
-def _state(f: dict, prefix: str = "") -> State:
-    return State(**{n: f[prefix + n] for n in State._fields})
-
-
 def _values(topic: str, k: int, dt_ns: int, obj) -> list:
     kind = TOPICS[topic]
     if kind == "Gust":
@@ -209,31 +205,50 @@ def encode(topic: str, k: int, dt_ns: int, obj) -> bytes:
     return message_type(kind).pack(sec, nsec, FRAMES[topic], values)
 
 
+#: per type, the groups of message fields :func:`decode` reads: the tick, then the object's fields
+#: in the object's order (LinkFrame: received, fault, the sent tick; then the leader's state)
+_READ_FIELDS = {
+    "Gust": (_GUST_FIELDS,),
+    "AircraftState": (State._fields,),
+    "ActuatorCommand": (tuple(_COMMAND_FIELDS[n] for n in Commands._fields),),
+    "Separation": tuple(tuple(f"{n}{suffix}" for n in Separation._fields) for suffix in ("_b", "_eff_b"))
+    + (("time_separation_s",),),
+    "SeparationCommand": (("xi_b", "eta_b", "zeta_b"),),
+    "EsStatus": (EsStatus._fields,),
+    "LinkFrame": (("received", "fault", f"{_LEADER}tick"), tuple(_LEADER + n for n in State._fields)),
+    "LinkDiagnostics": (LinkDiagnostics._fields,),
+    "WakeLoads": (tuple(_WAKE_FIELDS[n] for n in Increments._fields),),
+}
+
+
+@cache
+def _reader(kind: str):
+    return message_type(kind).reader(("tick",), *_READ_FIELDS[kind])
+
+
 def decode(topic: str, data: bytes):
     """(tick, object) from CDR bytes of ``topic``: the inverse of :func:`encode` (WakeLoads: Increments)."""
     kind = TOPICS[topic]
-    f = message_type(kind).unpack_fields(data).fields
-    k = f["tick"]
+    (k,), *groups = _reader(kind)(data)
     if kind == "Gust":
-        return k, np.array([f[n] for n in _GUST_FIELDS])
+        return k, np.array(groups[0])
     if kind == "AircraftState":
-        return k, _state(f)
+        return k, State._make(groups[0])
     if kind == "ActuatorCommand":
-        return k, Commands(**{n: f[m] for n, m in _COMMAND_FIELDS.items()})
+        return k, Commands._make(groups[0])
     if kind == "Separation":
-        exact, eff = (Separation(**{n: f[f"{n}{suffix}"] for n in Separation._fields}) for suffix in ("_b", "_eff_b"))
-        return k, (exact, eff, f["time_separation_s"])
+        exact, eff, (t_star,) = groups
+        return k, (Separation._make(exact), Separation._make(eff), t_star)
     if kind == "SeparationCommand":
-        return k, SeparationPoint(xi_b=f["xi_b"], eta_b=f["eta_b"], zeta_b=f["zeta_b"])
+        return k, SeparationPoint(**dict(zip(("xi_b", "eta_b", "zeta_b"), groups[0])))
     if kind == "EsStatus":
-        return k, EsStatus(**{n: f[n] for n in EsStatus._fields})
+        return k, EsStatus._make(groups[0])
     if kind == "LinkFrame":
-        received = f["received"]
-        return k, LinkFrame(received=received, fault=f["fault"], sent_tick=f[f"{_LEADER}tick"],
-                            state=_state(f, _LEADER) if received else None)
+        (received, fault, sent_tick), state = groups
+        return k, LinkFrame(received, fault, sent_tick, State._make(state) if received else None)
     if kind == "LinkDiagnostics":
-        return k, LinkDiagnostics(**{n: f[n] for n in LinkDiagnostics._fields})
-    return k, Increments(**{n: f[m] for n, m in _WAKE_FIELDS.items()})
+        return k, LinkDiagnostics._make(groups[0])
+    return k, Increments._make(groups[0])
 
 
 def tick_messages(k: int, dt_ns: int, out, topics=TOPICS) -> list[tuple[str, bytes]]:
