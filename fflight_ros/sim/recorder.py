@@ -12,7 +12,6 @@ from pathlib import Path
 
 import yaml
 from mcap.writer import CompressionType, Writer
-
 from rosbags.rosbag2.metadata import dump_qos_v9
 
 from ..config import FflightError

@@ -145,18 +145,23 @@ _WAKE_FIELDS = {"dCL": "delta_lift", "dCD": "delta_drag", "dCY": "delta_side_for
                 "dCm": "delta_pitching_moment", "dCn": "delta_yawing_moment"}
 _LEADER = "leader."
 _STAMP = (f"{_LEADER}header.stamp.sec", f"{_LEADER}header.stamp.nanosec", f"{_LEADER}header.frame_id")
+#: each object's message fields, in the object's own order
+_COMMAND = tuple(_COMMAND_FIELDS[n] for n in Commands._fields)
+_LEADER_STATE = tuple(_LEADER + n for n in State._fields)
+_SEPARATION = tuple(f"{n}_b" for n in Separation._fields)
+_SEPARATION_EFF = tuple(f"{n}_eff_b" for n in Separation._fields)
+_SEPARATION_COMMAND = ("xi_b", "eta_b", "zeta_b")
+_WAKE = tuple(_WAKE_FIELDS[n] for n in Increments._fields)
 
 #: per type, the message field each value of :func:`_values` fills, in the order it lists them
 _VALUE_FIELDS = {
     "Gust": ("tick", "aircraft", *_GUST_FIELDS),
     "AircraftState": ("tick", "aircraft", *State._fields),
-    "ActuatorCommand": ("tick", "aircraft", *(_COMMAND_FIELDS[n] for n in Commands._fields)),
-    "LinkFrame": ("tick", "received", "fault", *_STAMP, f"{_LEADER}tick", f"{_LEADER}aircraft",
-                  *(_LEADER + n for n in State._fields)),
-    "Separation": ("tick", *(f"{n}_b" for n in Separation._fields), *(f"{n}_eff_b" for n in Separation._fields),
-                   "time_separation_s"),
-    "WakeLoads": ("tick", *(_WAKE_FIELDS[n] for n in Increments._fields)),
-    "SeparationCommand": ("tick", "xi_b", "eta_b", "zeta_b"),
+    "ActuatorCommand": ("tick", "aircraft", *_COMMAND),
+    "LinkFrame": ("tick", "received", "fault", *_STAMP, f"{_LEADER}tick", f"{_LEADER}aircraft", *_LEADER_STATE),
+    "Separation": ("tick", *_SEPARATION, *_SEPARATION_EFF, "time_separation_s"),
+    "WakeLoads": ("tick", *_WAKE),
+    "SeparationCommand": ("tick", *_SEPARATION_COMMAND),
     "EsStatus": ("tick", *EsStatus._fields),
     "LinkDiagnostics": ("tick", *LinkDiagnostics._fields),
 }
@@ -210,14 +215,13 @@ def encode(topic: str, k: int, dt_ns: int, obj) -> bytes:
 _READ_FIELDS = {
     "Gust": (_GUST_FIELDS,),
     "AircraftState": (State._fields,),
-    "ActuatorCommand": (tuple(_COMMAND_FIELDS[n] for n in Commands._fields),),
-    "Separation": tuple(tuple(f"{n}{suffix}" for n in Separation._fields) for suffix in ("_b", "_eff_b"))
-    + (("time_separation_s",),),
-    "SeparationCommand": (("xi_b", "eta_b", "zeta_b"),),
+    "ActuatorCommand": (_COMMAND,),
+    "Separation": (_SEPARATION, _SEPARATION_EFF, ("time_separation_s",)),
+    "SeparationCommand": (_SEPARATION_COMMAND,),
     "EsStatus": (EsStatus._fields,),
-    "LinkFrame": (("received", "fault", f"{_LEADER}tick"), tuple(_LEADER + n for n in State._fields)),
+    "LinkFrame": (("received", "fault", f"{_LEADER}tick"), _LEADER_STATE),
     "LinkDiagnostics": (LinkDiagnostics._fields,),
-    "WakeLoads": (tuple(_WAKE_FIELDS[n] for n in Increments._fields),),
+    "WakeLoads": (_WAKE,),
 }
 
 
@@ -240,7 +244,7 @@ def decode(topic: str, data: bytes):
         exact, eff, (t_star,) = groups
         return k, (Separation._make(exact), Separation._make(eff), t_star)
     if kind == "SeparationCommand":
-        return k, SeparationPoint(**dict(zip(("xi_b", "eta_b", "zeta_b"), groups[0])))
+        return k, SeparationPoint(**dict(zip(_SEPARATION_COMMAND, groups[0])))
     if kind == "EsStatus":
         return k, EsStatus._make(groups[0])
     if kind == "LinkFrame":
