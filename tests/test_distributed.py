@@ -6,6 +6,7 @@ a faulty air-to-air link: latency, jitter, dropouts, bursts, corruption, and a b
 enough to stop the ES and retreat, then recover) runs in-process, distributed with one process
 per node, and composed; every recorded topic must hold the same bytes tick for tick.
 """
+import contextlib
 import os
 import re
 import signal
@@ -141,8 +142,11 @@ def test_realtime_mode_is_paced_by_the_wall_clock(tmp_path):
     assert len(_messages(bag)["/follower/command"]) == 150
 
 
-def test_replay_republishes_every_message(distributed):
-    """`fflight replay` into a raw subscriber on every topic: the same bytes in the same order."""
+@contextlib.contextmanager
+def _replaying(bag, subscriptions, *replay_args):
+    """(executor, player): a probe node with raw ``subscriptions`` {topic: callback} on a private
+    Context, and `fflight replay BAG REPLAY_ARGS` running; the player killed if still running, and the
+    probe torn down, on leaving."""
     import rclpy
     from rclpy.experimental import EventsExecutor
     from rclpy.node import Node
@@ -150,19 +154,31 @@ def test_replay_republishes_every_message(distributed):
     from fflight_ros.nodes.base import msg_class
     from fflight_ros.nodes.player import REPLAY_QOS
     from fflight_ros.sim.topics import topic_type
-    _, bag = distributed
-    recorded = _messages(bag)
     context = rclpy.Context()
     rclpy.init(context=context)
     node = Node("replay_probe", context=context)
     ex = EventsExecutor(context=context)
     ex.add_node(node)
-    got = {t: [] for t in RECORDED_TOPICS}
-    for t in RECORDED_TOPICS:
-        node.create_subscription(msg_class(topic_type(t)), t, got[t].append, REPLAY_QOS, raw=True)
-    player = subprocess.Popen([FFLIGHT, "replay", str(bag), "--rate", "10", "--wait-subscribers", "1"],
-                              stderr=subprocess.PIPE, text=True)
+    for topic, callback in subscriptions.items():
+        node.create_subscription(msg_class(topic_type(topic)), topic, callback, REPLAY_QOS, raw=True)
+    player = subprocess.Popen([FFLIGHT, "replay", str(bag), *replay_args], stderr=subprocess.PIPE, text=True)
     try:
+        yield ex, player
+    finally:
+        if player.poll() is None:
+            player.kill()
+        ex.shutdown()
+        node.destroy_node()
+        rclpy.try_shutdown(context=context)
+
+
+def test_replay_republishes_every_message(distributed):
+    """`fflight replay` into a raw subscriber on every topic: the same bytes in the same order."""
+    _, bag = distributed
+    recorded = _messages(bag)
+    got = {t: [] for t in RECORDED_TOPICS}
+    with _replaying(bag, {t: got[t].append for t in RECORDED_TOPICS}, "--rate", "10",
+                    "--wait-subscribers", "1") as (ex, player):
         # wait while messages keep coming (a slow or loaded machine delivers them late, not never):
         # 120 s for the player to start, then 30 s without a message means the rest are lost
         expected, count, quiet_since = len(RECORDED_TOPICS) * TICKS, 0, time.monotonic()
@@ -172,12 +188,6 @@ def test_replay_republishes_every_message(distributed):
             if now > count:
                 count, quiet_since = now, time.monotonic()
         assert player.wait(timeout=60) == 0, player.stderr.read()
-    finally:
-        if player.poll() is None:
-            player.kill()
-        ex.shutdown()
-        node.destroy_node()
-        rclpy.try_shutdown(context=context)
     for t in RECORDED_TOPICS:
         assert got[t] == [data for _, data in recorded[t]], t
 
@@ -186,25 +196,11 @@ def test_replay_loops_and_stops_on_ctrl_c(distributed):
     """`fflight replay --fast --loop` plays the recording again from its start, pass after pass (the
     replayed /clock returns to 0), until SIGINT, which it takes at once: the timer gives the executor
     back between turns."""
-    import rclpy
-    from rclpy.experimental import EventsExecutor
-    from rclpy.node import Node
-
-    from fflight_ros.nodes.base import msg_class
-    from fflight_ros.nodes.player import REPLAY_QOS
-    from fflight_ros.sim.topics import CLOCK_TYPE, header_ns
+    from fflight_ros.sim.topics import header_ns
     _, bag = distributed
-    context = rclpy.Context()
-    rclpy.init(context=context)
-    node = Node("loop_probe", context=context)
-    ex = EventsExecutor(context=context)
-    ex.add_node(node)
     stamps = []
-    node.create_subscription(msg_class(CLOCK_TYPE), "/clock", lambda d: stamps.append(header_ns(d)), REPLAY_QOS,
-                             raw=True)
-    player = subprocess.Popen([FFLIGHT, "replay", str(bag), "--fast", "--loop", "--wait-subscribers", "1"],
-                              stderr=subprocess.PIPE, text=True)
-    try:
+    with _replaying(bag, {"/clock": lambda d: stamps.append(header_ns(d))}, "--fast", "--loop",
+                    "--wait-subscribers", "1") as (ex, player):
         deadline = time.monotonic() + 120.0
         while len(stamps) < 2 * TICKS + 10 and time.monotonic() < deadline:
             ex.spin_once(timeout_sec=0.1)
@@ -212,12 +208,6 @@ def test_replay_loops_and_stops_on_ctrl_c(distributed):
         t0 = time.monotonic()
         player.wait(timeout=30)
         stopped_in = time.monotonic() - t0
-    finally:
-        if player.poll() is None:
-            player.kill()
-        ex.shutdown()
-        node.destroy_node()
-        rclpy.try_shutdown(context=context)
     assert len(stamps) >= 2 * TICKS + 10
     restarts = [i for i in range(1, len(stamps)) if stamps[i] < stamps[i - 1]]
     assert restarts and stamps[restarts[0]] == 0 and restarts[0] == TICKS
