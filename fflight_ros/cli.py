@@ -239,29 +239,42 @@ def cmd_run(args) -> int:
     from .sim.topics import check_definitions, check_topics
     m = _models(args)
     scen = _scenario(args, m)
-    Setup(m, scen)                  # bad separations, gains or link parameters: refused before the file exists
+    s = Setup(m, scen)              # bad separations, gains or link parameters: refused before the file exists
+    parameters = _parameters(args, s)   # ... and a bad params file
     check_definitions()             # ... and unreadable message definitions
     topics = None if args.topics is None else check_topics(args.topics)   # ... and unknown topics
     path = _bag_path(args, scen.name)
     rec = McapRecorder(path)
     try:
-        stats = run(m, scen, rec, progress=not args.quiet, topics=topics)
+        stats = run(m, scen, rec, progress=not args.quiet, topics=topics, parameters=parameters)
     finally:
         rec.close()
     return _finish_run(path, stats, args)
 
 
+def _parameters(args, setup) -> dict:
+    """node -> {parameter: value} of --params-file (checked against ``setup``), {} without one."""
+    if args.params_file is None:
+        return {}
+    from .nodes.params import params_file_values
+    return params_file_values(args.params_file, setup)
+
+
 def cmd_launch(args) -> int:
     """`fflight launch SCENARIO`: every node its own process (or --composed), recorded, then the report."""
-    from .nodes.launch import Launch, check_nodes
+    from .nodes.launch import Launch, check_namespace, check_nodes
     from .sim.components import Setup
     from .sim.topics import check_definitions
     nodes = check_nodes(args.nodes.split(",")) if args.nodes is not None else None
+    namespace = check_namespace(args.namespace)
     if nodes is not None and args.composed:
         raise FflightError("--nodes and --composed exclude each other")
     m = _models(args)
     scen = _scenario(args, m)
     s = Setup(m, scen)              # bad separations, missing gains: refused before anything starts
+    if args.params_file is not None:  # ... and a bad params file
+        from .nodes.params import params_file_values
+        params_file_values(args.params_file, s, namespace)
     check_definitions()
     path = _bag_path(args, scen.name).resolve()
     if not path.parent.is_dir():
@@ -269,7 +282,8 @@ def cmd_launch(args) -> int:
     ref = args.scenario if not args.scenario.endswith((".yaml", ".yml")) else str(Path(args.scenario).resolve())
     launch = Launch(ref, path, mode=args.mode, seed=args.seed, duration_s=args.duration, composed=args.composed,
                     config_dir=m.dir.resolve(), progress=not args.quiet, total_ticks=s.warmup_ticks + s.run_ticks,
-                    dt=s.dt, warmup_ticks=s.warmup_ticks, label=scen.name, nodes=nodes)
+                    dt=s.dt, warmup_ticks=s.warmup_ticks, label=scen.name, nodes=nodes,
+                    params_file=args.params_file and args.params_file.resolve(), namespace=namespace)
     stats = launch.run()
     if nodes is not None and "recorder" not in nodes:
         print(f"ran {', '.join(nodes)} ({stats['ticks']} ticks); the recording is the other host's",
@@ -307,6 +321,18 @@ def cmd_topic(args) -> int:
     if args.action == "echo":
         return tools.topic_echo(args.topic, args.count, args.wait)
     return tools.topic_hz(args.topic, args.duration, args.wait)
+
+
+def cmd_param(args) -> int:
+    """`fflight param list|get|dump NODE`: a running node's parameters."""
+    from .nodes import tools
+    if args.action == "get":
+        if not args.names:
+            raise FflightError("param get: name the parameters")
+        return tools.param_get(args.node, args.names, args.wait)
+    if args.names:
+        raise FflightError(f"param {args.action}: takes only the node, found '{args.names[0]}'")
+    return (tools.param_list if args.action == "list" else tools.param_dump)(args.node, args.wait)
 
 
 def _print_table(table: str, rep: dict, meta: dict, as_json: bool) -> None:
@@ -439,6 +465,8 @@ def build_parser() -> argparse.ArgumentParser:
     r.add_argument("--topics", nargs="+", metavar="TOPIC",
                    help="record only these topics and /clock (default: every topic; the report needs "
                         "/leader/state /follower/state /follower/separation /follower/command)")
+    r.add_argument("--params-file", type=Path, metavar="FILE",
+                   help="a ROS params file: each node's section sets its component's parameters")
     r.add_argument("--json", action="store_true")
     r.add_argument("--quiet", action="store_true", help="no progress bar")
     r.set_defaults(func=cmd_run)
@@ -452,6 +480,10 @@ def build_parser() -> argparse.ArgumentParser:
     la.add_argument("--composed", action="store_true", help="all nodes in one process (one executor)")
     la.add_argument("--nodes", help="start only these nodes here (comma-separated); the others run on another "
                     "host on the same ROS_DOMAIN_ID (docs/distributed.md, Across machines)")
+    la.add_argument("--namespace", default="", metavar="NAME",
+                    help="every node and topic under /NAME: several runs share one ROS domain")
+    la.add_argument("--params-file", type=Path, metavar="FILE",
+                    help="a ROS params file handed to every node (its section, /**, its namespace's)")
     la.add_argument("--json", action="store_true")
     la.add_argument("--quiet", action="store_true", help="no progress bar")
     la.set_defaults(func=cmd_launch)
@@ -474,6 +506,13 @@ def build_parser() -> argparse.ArgumentParser:
     tp.add_argument("--count", type=int, default=0, help="echo: stop after N messages")
     tp.add_argument("--duration", type=_positive, default=None, help="hz: stop after S seconds")
     tp.set_defaults(func=cmd_topic)
+
+    pa = sub.add_parser("param", help="a running node's parameters: list NODE, get NODE NAME..., dump NODE")
+    pa.add_argument("action", choices=("list", "get", "dump"))
+    pa.add_argument("node", help="node name, e.g. es_supervisor or /f2/es_supervisor")
+    pa.add_argument("names", nargs="*", help="get: the parameters")
+    pa.add_argument("--wait", type=_positive, default=5.0, help="wait at most this long [s] for the node")
+    pa.set_defaults(func=cmd_param)
 
     rp = sub.add_parser("report", help="summarise a recorded run")
     rp.add_argument("run", type=Path)

@@ -301,6 +301,28 @@ def test_two_runs_at_once_do_not_see_each_other(tmp_path):
         assert len(a[topic]) == 200 and a[topic] == b[topic], topic      # nobody heard the other run
 
 
+def test_two_formations_share_one_domain_under_namespaces(in_process, models, tmp_path, faulty):
+    """Two launches at once on this session's domain, /f1 (nine processes) and /f2 (composed, another
+    seed): each recording holds its own run, byte for byte the in-process one, under its namespace,
+    and only its own nodes' log."""
+    from rclpy.serialization import deserialize_message
+
+    from fflight_ros.nodes.base import msg_class
+    other = _messages(record(str(faulty), str(tmp_path / "seed2.mcap"), {"duration_s": DURATION_S, "seed": 2},
+                             models)[0])
+    cmds = [[FFLIGHT, "launch", str(faulty), "--duration", str(DURATION_S), "--bag", str(tmp_path / f"{ns}.mcap"),
+             "--quiet", "--namespace", ns, *extra] for ns, extra in (("f1", []), ("f2", ["--seed", "2", "--composed"]))]
+    procs = [subprocess.Popen(c, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True) for c in cmds]
+    outs = [p.communicate(timeout=600) for p in procs]
+    assert [p.returncode for p in procs] == [0, 0], [e[-1000:] for _, e in outs]
+    for ns, reference in (("f1", in_process), ("f2", other)):
+        got = _messages(tmp_path / f"{ns}.mcap")
+        for topic in RECORDED_TOPICS:
+            assert got[f"/{ns}{topic}"] == reference[topic], (ns, topic)
+        loggers = {deserialize_message(d, msg_class("rcl_interfaces/msg/Log")).name for _, d in got["/rosout"]}
+        assert loggers == {f"{ns}.{n}" for n in GRAPH}, ns
+
+
 def _alive(pid) -> bool:
     """The process exists and is not a zombie (an orphan would be re-parented, so look it up by pid)."""
     try:

@@ -10,12 +10,15 @@ from __future__ import annotations
 
 import dataclasses
 import importlib
+import math
 import os
 import sys
 import time
 
 import rclpy
+from rcl_interfaces.msg import FloatingPointRange, IntegerRange, ParameterDescriptor
 from rclpy.clock import Clock, ClockType
+from rclpy.exceptions import ParameterException
 from rclpy.executors import ExternalShutdownException
 from rclpy.node import Node
 from rclpy.parameter import Parameter
@@ -25,12 +28,13 @@ from rosbags.interfaces import Qos, QosDurability, QosHistory, QosLiveliness, Qo
 
 from ..config import FflightError
 from ..sim.components import RunStopped, Setup, stop_reason
+from ..sim.parameters import to_json
 from ..sim.qos import DATA_DEPTH, RELIABILITY, durability
 from ..sim.topics import (CLOCK_TOPIC, EVENT_TYPE, EVENTS_TOPIC, decode, decode_event, encode, encode_event,
                           header_ns, topic_type)
 from .graph import GRAPH, PREVIOUS_TICK, expected_subscribers
 
-__all__ = ["DATA_QOS", "EVENT_QOS", "ROSOUT_QOS", "offer",
+__all__ = ["DATA_QOS", "EVENT_QOS", "ROSOUT_QOS", "offer", "ros_name",
            "RECORDER_WINDOW_TICKS", "msg_class", "FlightNode", "TickNode", "spin_nodes",
            "share_time_source", "main_for", "entry_point"]
 
@@ -48,6 +52,28 @@ EVENT_QOS = _qos(EVENTS_TOPIC)
 #: publishers are transient-local, keep last 1000)
 ROSOUT_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=1000, reliability=ReliabilityPolicy.RELIABLE,
                         durability=DurabilityPolicy.TRANSIENT_LOCAL)
+
+
+def ros_name(topic: str) -> str:
+    """The name a node uses for one of the run's topics: relative (resolved in the node's
+    namespace), so "/follower/state" is /f2/follower/state under ``-r __ns:=/f2``."""
+    return topic.lstrip("/")
+
+
+def _descriptor(t) -> ParameterDescriptor:
+    """A tunable's ROS descriptor: description, read-only, and its range where it has one."""
+    d = ParameterDescriptor(description=t.description, read_only=True)
+    if t.lo is not None or t.hi is not None:
+        lo = -math.inf if t.lo is None else t.lo
+        hi = math.inf if t.hi is None else t.hi
+        if isinstance(t.default, bool):
+            pass
+        elif isinstance(t.default, int):
+            d.integer_range = [IntegerRange(from_value=int(max(lo, -2 ** 63)), to_value=int(min(hi, 2 ** 63 - 1)),
+                                            step=1)]
+        elif isinstance(t.default, float):
+            d.floating_point_range = [FloatingPointRange(from_value=float(lo), to_value=float(hi), step=0.0)]
+    return d
 
 
 def offer(profile) -> Qos:
@@ -86,9 +112,16 @@ class FlightNode(Node):
     """
 
     def __init__(self, name: str, *, context=None, cli_args=None, sim_time: bool = True):
-        super().__init__(name, context=context, cli_args=cli_args,
-                         parameter_overrides=[Parameter("use_sim_time", value=sim_time)])
+        # every topic is relative (ros_name), so `-r __ns:=/f2` moves the whole run; the remap does the
+        # same for the /clock rclpy's TimeSource subscribes to (it resolves to /f2/clock there)
+        super().__init__(name, context=context, cli_args=[*(cli_args or []), "--ros-args", "-r", "/clock:=clock"])
+        # sim time unless the command line or a params file says otherwise (rclpy is pinned: its
+        # Node keeps the overrides it was given in _parameter_overrides)
+        if "use_sim_time" not in self._parameter_overrides:
+            self.set_parameters([Parameter("use_sim_time", value=sim_time)])
         self.role = name
+        #: this node's tunables with the values its component uses, as one line of JSON
+        self.parameter_json = ""
         self.scenario_ref = self.declare_parameter("scenario", "es_nominal").value
         self.config_dir = self.declare_parameter("config_dir", "").value or None
         self.seed = self.declare_parameter("seed", -1).value
@@ -98,9 +131,10 @@ class FlightNode(Node):
         self._pubs: dict = {}
         self._subs: list = []
         self._ready = False
-        self._events = self.create_publisher(msg_class(EVENT_TYPE), EVENTS_TOPIC, EVENT_QOS)
+        self._events = self.create_publisher(msg_class(EVENT_TYPE), ros_name(EVENTS_TOPIC), EVENT_QOS)
         self._steady = Clock(clock_type=ClockType.STEADY_TIME)
         self._ready_timer = None
+        self._parameters_said = False
         #: /clock subscriptions this process saves by sharing one TimeSource (share_time_source)
         self.shared_clock_subscriptions = 0
 
@@ -121,25 +155,46 @@ class FlightNode(Node):
         return models, dataclasses.replace(scenario, **changes)
 
     def load_setup(self):
-        """(Models, Scenario, Setup) of this run."""
+        """(Models, Scenario, Setup) of this run, this node's tunables declared and applied."""
         models, scenario = self.load_run()
-        return models, scenario, Setup(models, scenario)
+        setup = Setup(models, scenario)
+        self.declare_tunables(setup)
+        return models, scenario, setup
+
+    def declare_tunables(self, setup) -> None:
+        """Declare this node's tunables as read-only ROS parameters (a change mid-run would break
+        lockstep) with their range and the run's configuration as default; give ``setup`` the values
+        set on the command line or in a params file. A bad value: FflightError naming it."""
+        values = {}
+        tunables = setup.tunables(self.role)
+        for t in tunables:
+            default = list(t.default) if isinstance(t.default, tuple) else t.default
+            try:
+                value = self.declare_parameter(t.name, default, _descriptor(t)).value
+            except ParameterException as exc:
+                raise FflightError(f"parameter {t.name}: {str(exc).splitlines()[0]}") from None
+            if isinstance(t.default, tuple):
+                value = tuple(float(v) for v in value)
+            if value != t.default:
+                values[t.name] = value
+        setup.set_parameters(self.role, values)
+        self.parameter_json = to_json(setup.parameter_values(self.role)) if tunables else ""
 
     # -- topics --------------------------------------------------------------------------
     def publisher(self, topic: str, qos=DATA_QOS):
-        pub = self.create_publisher(msg_class(topic_type(topic)), topic, qos)
+        pub = self.create_publisher(msg_class(topic_type(topic)), ros_name(topic), qos)
         self._pubs[topic] = pub
         return pub
 
     def raw_subscription(self, topic: str, callback, qos=DATA_QOS):
-        sub = self.create_subscription(msg_class(topic_type(topic)), topic, callback, qos, raw=True)
+        sub = self.create_subscription(msg_class(topic_type(topic)), ros_name(topic), callback, qos, raw=True)
         self._subs.append(sub)
         return sub
 
     def event(self, event: str, tick: int = 0, detail: str = "", dt_ns: int = 0) -> None:
         """Publish a run event; all but the recorder's progress also go to the node's log (/rosout)."""
         self._events.publish(encode_event(tick, self.role, event, detail, dt_ns))
-        if event != "progress":
+        if event not in ("progress", "parameters"):
             text = f"tick {tick}: {event}" + (f": {detail}" if detail else "")
             (self.get_logger().error if event in ("stopped", "error") else self.get_logger().info)(text)
 
@@ -162,6 +217,10 @@ class FlightNode(Node):
     def _check_ready(self) -> None:
         if self._ready:
             return
+        if self.parameter_json and not self._parameters_said:
+            # what this node runs with, for the recording's fflight_parameters record (not logged)
+            self._events.publish(encode_event(0, self.role, "parameters", self.parameter_json))
+            self._parameters_said = True
         for topic, pub in self._pubs.items():
             expected = expected_subscribers(topic, self.graph_nodes)
             if topic == CLOCK_TOPIC:

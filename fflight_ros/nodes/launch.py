@@ -21,7 +21,7 @@ from pathlib import Path
 from ..config import FflightError
 from .graph import NODES
 
-__all__ = ["node_main", "check_nodes", "choose_domain", "Launch"]
+__all__ = ["node_main", "check_nodes", "check_namespace", "choose_domain", "Launch", "running_launches"]
 
 #: after SIGINT, a child has this long [s] before SIGKILL
 GRACE_S = 3.0
@@ -51,6 +51,16 @@ def check_nodes(names) -> list[str]:
     return list(names)
 
 
+def check_namespace(name: str) -> str:
+    """``--namespace NAME`` as the absolute ROS namespace "/NAME" ("" for none)."""
+    import re
+    name = name.strip("/")
+    if name and not re.fullmatch(r"[A-Za-z][A-Za-z0-9_]*(/[A-Za-z][A-Za-z0-9_]*)*", name):
+        raise FflightError(f"--namespace '{name}': a ROS namespace is words of letters, digits and _ "
+                           "separated by /, each starting with a letter")
+    return "/" + name if name else ""
+
+
 def choose_domain():
     """(domain id, lock) of a ROS domain no other fflight run on this machine holds; ROS_DOMAIN_ID wins if set."""
     if os.environ.get("ROS_DOMAIN_ID"):
@@ -69,6 +79,33 @@ def choose_domain():
     raise FflightError("no free ROS domain id (every one from 1 to 100 is in use)")
 
 
+def _note_path(pid: int) -> Path:
+    return Path(tempfile.gettempdir()) / f"fflight-launch-{pid}.json"
+
+
+def _leave_note(domain: int, scenario: str, namespace: str) -> Path:
+    """The note `fflight topic` and `fflight param` read to find this launch's domain."""
+    import json
+    path = _note_path(os.getpid())
+    path.write_text(json.dumps({"pid": os.getpid(), "domain": domain, "scenario": scenario,
+                                "namespace": namespace, "started": time.time()}))
+    return path
+
+
+def running_launches() -> list[dict]:
+    """The notes of the launches running on this machine, oldest first (stale ones skipped)."""
+    import json
+    notes = []
+    for path in Path(tempfile.gettempdir()).glob("fflight-launch-*.json"):
+        try:
+            note = json.loads(path.read_text())
+            os.kill(int(note["pid"]), 0)
+        except (OSError, ValueError, KeyError, TypeError):
+            continue                  # gone (or not ours to signal: another user's)
+        notes.append(note)
+    return sorted(notes, key=lambda n: n.get("started", 0.0))
+
+
 def _die_with_parent() -> None:
     """In the child: get SIGINT when the launcher dies, so no node outlives it."""
     libc = ctypes.CDLL("libc.so.6", use_errno=True)
@@ -81,12 +118,15 @@ class Launch:
     def __init__(self, scenario_ref: str, bag: Path, *, mode: str = "lockstep", seed: int | None = None,
                  duration_s: float | None = None, composed: bool = False, config_dir: Path | None = None,
                  progress: bool = True, total_ticks: int = 0, dt: float = 0.02, warmup_ticks: int = 0,
-                 label: str = "run", nodes=None):
+                 label: str = "run", nodes=None, params_file: Path | None = None, namespace: str = ""):
         self.params = {"scenario": str(scenario_ref), "bag": str(bag), "mode": mode,
                        "seed": -1 if seed is None else int(seed),
                        "duration_s": -1.0 if duration_s is None else float(duration_s),
                        "config_dir": str(config_dir or "")}
         self.composed = composed
+        self.params_file = params_file
+        #: the run's ROS namespace ("" or "/NAME"): every node and topic under it
+        self.namespace = namespace
         #: the nodes started here (default all); the rest run elsewhere on the same ROS domain (another host)
         self.nodes = list(NODES) if nodes is None else [n for n in NODES if n in nodes]
         self.progress = progress
@@ -103,6 +143,10 @@ class Launch:
 
     def _ros_args(self, name: str) -> list[str]:
         out = ["--ros-args"]
+        if self.params_file is not None:
+            out += ["--params-file", str(self.params_file)]
+        if self.namespace:
+            out += ["-r", f"__ns:={self.namespace}"]
         for key, value in self.params.items():
             if key == "bag" and name not in ("recorder", "composed"):
                 continue
@@ -128,6 +172,10 @@ class Launch:
         env.setdefault("ROS_AUTOMATIC_DISCOVERY_RANGE", "LOCALHOST")
         os.environ.update({k: env[k] for k in ("ROS_DOMAIN_ID", "ROS_AUTOMATIC_DISCOVERY_RANGE")})
         interrupted = False
+        ns = f" in namespace {self.namespace}" if self.namespace else ""
+        print(f"fflight launch: {self.label}{ns} on ROS domain {domain} (fflight topic and fflight param find it; "
+              f"other ROS tools: export ROS_DOMAIN_ID={domain})", file=sys.stderr, flush=True)
+        note = _leave_note(domain, self.label, self.namespace)
         with tempfile.TemporaryDirectory(prefix="fflight-launch-") as tmp:
             names = ["composed"] if self.composed else self.nodes
             import rclpy
@@ -173,6 +221,7 @@ class Launch:
                 rclpy.try_shutdown(context=context)
                 if lock is not None:
                     lock.close()
+                note.unlink(missing_ok=True)
         if interrupted:
             raise KeyboardInterrupt
         ticks = max(0, self.tick - self.warmup)
@@ -231,9 +280,9 @@ def _listener(context, launch: Launch):
     from rclpy.node import Node
 
     from ..sim.topics import EVENT_TYPE, EVENTS_TOPIC, decode_event
-    from .base import EVENT_QOS, msg_class
+    from .base import EVENT_QOS, msg_class, ros_name
 
-    node = Node("launcher", context=context)
+    node = Node("launcher", context=context, namespace=launch.namespace or None)
 
     def on_event(data):
         e = decode_event(data)
@@ -249,7 +298,7 @@ def _listener(context, launch: Launch):
             launch.t_done = time.monotonic()
             launch.tick = max(launch.tick, e.tick)
             launch.done = e.tick
-    node.create_subscription(msg_class(EVENT_TYPE), EVENTS_TOPIC, on_event, EVENT_QOS, raw=True)
+    node.create_subscription(msg_class(EVENT_TYPE), ros_name(EVENTS_TOPIC), on_event, EVENT_QOS, raw=True)
     return node
 
 

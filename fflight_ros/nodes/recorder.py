@@ -7,6 +7,7 @@ ten ticks it tells the clock how far the recording is complete.
 """
 from __future__ import annotations
 
+import json
 from pathlib import Path
 
 from ..sim.qos import offered_qos
@@ -14,7 +15,7 @@ from ..sim.recorder import McapRecorder
 from ..sim.runner import run_metadata
 from ..sim.topics import (CLOCK_TOPIC, EVENT_TYPE, EVENTS_TOPIC, RECORDED_PROGRESS_TOPIC, ROSOUT_TOPIC, ROSOUT_TYPE,
                           TOPICS, decode_event, encode_event, header_ns, topic_type)
-from .base import EVENT_QOS, ROSOUT_QOS, FlightNode, entry_point, msg_class, offer
+from .base import EVENT_QOS, ROSOUT_QOS, FlightNode, entry_point, msg_class, offer, ros_name
 from .graph import RECORDED_TOPICS
 
 __all__ = ["RecorderNode", "recorder_main"]
@@ -54,32 +55,38 @@ class RecorderNode(FlightNode):
         self.counts = {t: 0 for t in RECORDED_TOPICS}
         self.complete = -1
         self.stopped = ""
+        # each topic under the name the graph has for it (in the run's namespace, as ros2 bag records)
+        self.names = {t: self.resolve_topic_name(ros_name(t)) for t in (*RECORDED_TOPICS, EVENTS_TOPIC)}
         for topic in RECORDED_TOPICS:
-            self.rec.add_topic(topic, topic_type(topic))
+            self.rec.add_topic(self.names[topic], topic_type(topic), offered_qos(topic))
             self.raw_subscription(topic, self._writer(topic))
         # every node of the run publishes its events: one offer each
-        self.rec.add_topic(EVENTS_TOPIC, EVENT_TYPE, offered_qos(EVENTS_TOPIC, len(self.graph_nodes)))
+        self.rec.add_topic(self.names[EVENTS_TOPIC], EVENT_TYPE, offered_qos(EVENTS_TOPIC, len(self.graph_nodes)))
         self.raw_subscription(EVENTS_TOPIC, self._on_event, EVENT_QOS)
         # the log: held until the run starts, when every node's logger is known to the graph, then
         # registered with their offers; stamped with the sim time of the last /clock recorded
         self.sim_ns = 0
         self._log: list | None = []
         self.create_subscription(msg_class(ROSOUT_TYPE), ROSOUT_TOPIC, self._on_log, ROSOUT_QOS, raw=True)
-        self.rec.add_metadata("fflight", run_metadata(self.models, self.scenario, f"distributed-{mode}"))
+        self.mode = f"distributed-{mode}"
+        #: loggers of this run's nodes are named after their namespace: /f2/leader logs as f2.leader
+        self._logger_prefix = self.get_namespace().strip("/").replace("/", ".") + "."
+        #: node -> the parameters it said it runs with (its "parameters" event)
+        self.parameters: dict = {}
         self.progress = self.publisher(RECORDED_PROGRESS_TOPIC)
         self._closing = None
         self.start_handshake()
 
     def _writer(self, topic: str):
         write, counts, warmup_ns, total = self.rec.write, self.counts, self.warmup_ns, self.total_ticks
-        clock = topic == CLOCK_TOPIC
+        clock, name = topic == CLOCK_TOPIC, self.names[topic]
 
         def on_message(data):
             t = header_ns(data)
             if clock:
                 self.sim_ns = max(self.sim_ns, t)
             if t >= warmup_ns:
-                write(topic, t, data)
+                write(name, t, data)
             n = counts[topic] = counts[topic] + 1
             if n % PROGRESS_EVERY_TICKS == 0 or n >= total:
                 self._progress()
@@ -91,8 +98,15 @@ class RecorderNode(FlightNode):
             self.complete = complete
             self.progress.publish(encode_event(complete, "recorder", "progress"))
 
+    def _ours(self, data) -> bool:
+        """A /rosout message from a node of this run's namespace (every one without a namespace)."""
+        if self.get_namespace() == "/":
+            return True
+        from rclpy.serialization import deserialize_message
+        return deserialize_message(data, msg_class(ROSOUT_TYPE)).name.startswith(self._logger_prefix)
+
     def _on_log(self, data) -> None:
-        if self.rec is None:
+        if self.rec is None or not self._ours(data):
             return
         if self._log is None:
             self.rec.write(ROSOUT_TOPIC, self.sim_ns, data)
@@ -104,7 +118,9 @@ class RecorderNode(FlightNode):
         if self._log is None:
             return
         try:
-            offers = [offer(info.qos_profile) for info in self.get_publishers_info_by_topic(ROSOUT_TOPIC)]
+            ns = self.get_namespace()
+            offers = [offer(info.qos_profile) for info in self.get_publishers_info_by_topic(ROSOUT_TOPIC)
+                      if ns == "/" or info.node_namespace == ns or info.node_namespace.startswith(ns + "/")]
         except Exception:        # noqa: BLE001 - closing on Ctrl-C, the graph gone: the log without offers
             offers = []
         self.rec.add_topic(ROSOUT_TOPIC, ROSOUT_TYPE, offers)
@@ -114,7 +130,9 @@ class RecorderNode(FlightNode):
 
     def _on_event(self, data) -> None:
         e = decode_event(data)
-        self.rec.write(EVENTS_TOPIC, e.stamp_ns, data)
+        self.rec.write(self.names[EVENTS_TOPIC], e.stamp_ns, data)
+        if e.event == "parameters":
+            self.parameters[e.node] = e.detail
         if e.event == "started":
             self._register_log()
         if e.event == "stopped" and not self.stopped:
@@ -135,6 +153,12 @@ class RecorderNode(FlightNode):
         self._register_log()
         ticks = max(0, min(self.counts[t] for t in TOPICS) - self.setup.warmup_ticks)
         self.rec.add_metadata("fflight_outcome", {"stopped": self.stopped, "ticks": ticks})
+        es = json.loads(self.parameters.get("es_supervisor", "{}")).get("extremum_seeking.period_s")
+        meta = run_metadata(self.models, self.scenario, self.mode, es)
+        if self.get_namespace() != "/":
+            meta["namespace"] = self.get_namespace()
+        self.rec.add_metadata("fflight", meta)
+        self.rec.add_metadata("fflight_parameters", dict(sorted(self.parameters.items())))
         self.rec.close()
         self.rec = None
 

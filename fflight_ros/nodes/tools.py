@@ -1,4 +1,9 @@
-"""`fflight topic list|echo|hz`: a thin look at a live graph (ros2cli is not installable here)."""
+"""`fflight topic list|echo|hz` and `fflight param list|get|dump`: a thin look at a live graph
+(ros2cli is not on these wheels).
+
+Without ROS_DOMAIN_ID they look on the domain of the newest `fflight launch` running on this
+machine (the note it leaves, nodes/launch.py), and say so.
+"""
 from __future__ import annotations
 
 import sys
@@ -12,10 +17,28 @@ from ..config import FflightError
 from ..sim.messages import PACKAGE, message_type
 from .base import EVENT_QOS, msg_class
 
-__all__ = ["topic_list", "topic_echo", "topic_hz"]
+__all__ = ["topic_list", "topic_echo", "topic_hz", "param_list", "param_get", "param_dump"]
+
+
+def _find_launch() -> None:
+    """Take the domain of the newest running launch when none is set (ROS_DOMAIN_ID wins)."""
+    import os
+
+    from .launch import running_launches
+    if os.environ.get("ROS_DOMAIN_ID"):
+        return
+    launches = running_launches()
+    if launches:
+        note = launches[-1]
+        os.environ["ROS_DOMAIN_ID"] = str(note["domain"])
+        os.environ.setdefault("ROS_AUTOMATIC_DISCOVERY_RANGE", "LOCALHOST")
+        ns = f", namespace {note['namespace']}" if note.get("namespace") else ""
+        print(f"fflight: the launch of {note['scenario']} (pid {note['pid']}{ns}) on ROS domain {note['domain']}",
+              file=sys.stderr)
 
 
 def _session(wait_s: float):
+    _find_launch()
     rclpy.init()
     node = Node("fflight_topic")
     ex = EventsExecutor()
@@ -114,4 +137,80 @@ def topic_hz(topic: str, duration_s: float, wait_s: float, out=sys.stdout) -> in
         pass
     finally:
         _close(node, ex)
+    return 0
+
+
+def _target(name: str) -> str:
+    return name if name.startswith("/") else "/" + name
+
+
+def _client(node_name: str, wait_s: float):
+    """(node, executor, AsyncParameterClient) of the running node ``node_name``, its services found."""
+    from rclpy.parameter_client import AsyncParameterClient
+    node, ex = _session(0.0)
+    client = AsyncParameterClient(node, _target(node_name))
+    deadline = time.monotonic() + wait_s
+    while not client.services_are_ready():
+        if time.monotonic() > deadline:
+            _close(node, ex)
+            raise FflightError(f"node {_target(node_name)} not found (is a run on this ROS_DOMAIN_ID?)")
+        ex.spin_once(timeout_sec=0.1)
+    return node, ex, client
+
+
+def _call(ex, future, wait_s: float, what: str):
+    deadline = time.monotonic() + wait_s
+    while not future.done():
+        if time.monotonic() > deadline:
+            raise FflightError(f"{what}: no answer within {wait_s:g} s")
+        ex.spin_once(timeout_sec=0.05)
+    return future.result()
+
+
+def _values(node_name: str, wait_s: float, names=None) -> dict:
+    """{name: python value} of ``names`` (default: every parameter) of a running node."""
+    from rclpy.parameter import parameter_value_to_python
+    node, ex, client = _client(node_name, wait_s)
+    try:
+        known = sorted(_call(ex, client.list_parameters(), wait_s, "list_parameters").result.names)
+        missing = [n for n in names or () if n not in known]
+        if missing:
+            raise FflightError(f"node {_target(node_name)} has no parameter '{missing[0]}'")
+        names = known if names is None else list(names)
+        values = _call(ex, client.get_parameters(list(names)), wait_s, "get_parameters").values
+        out = {}
+        for name, v in zip(names, values, strict=True):
+            value = parameter_value_to_python(v)
+            out[name] = list(value) if not isinstance(value, (bool, int, float, str)) else value
+        return out
+    finally:
+        _close(node, ex)
+
+
+def param_list(node_name: str, wait_s: float, out=sys.stdout) -> int:
+    """Print the names of a running node's parameters, one a line."""
+    for name in _values(node_name, wait_s):
+        print(name, file=out)
+    return 0
+
+
+def param_get(node_name: str, names, wait_s: float, out=sys.stdout) -> int:
+    """Print ``name: value`` of each of ``names``."""
+    for name, value in _values(node_name, wait_s, names).items():
+        print(f"{name}: {value!r}", file=out)
+    return 0
+
+
+def param_dump(node_name: str, wait_s: float, out=sys.stdout) -> int:
+    """Print a running node's parameters as a ROS params file (names nested at their dots, as
+    `ros2 param dump` writes them), which `--params-file` takes back."""
+    import yaml
+    tree: dict = {}
+    for name, value in _values(node_name, wait_s).items():
+        *parents, leaf = name.split(".")
+        branch = tree
+        for p in parents:
+            branch = branch.setdefault(p, {})
+        branch[leaf] = value
+    print(yaml.safe_dump({_target(node_name): {"ros__parameters": tree}}, sort_keys=True), end="", file=out)
     return 0

@@ -28,7 +28,7 @@ import numpy as np
 from ..config import FflightError
 from ..control.autopilot import ConventionalAutopilot, load_autopilot
 from ..control.complementary_filter import ComplementaryFilter, rudder_gearing, rudder_share_limit, thrust_gearing
-from ..control.extremum_seeking import EsStatus, ExtremumSeeker, eta_floor
+from ..control.extremum_seeking import EsStatus, ExtremumSeeker, eta_floor, load_es
 from ..control.formation_hold import FormationHold
 from ..control.link_receiver import LOST_STATUSES, LeaderReceiver, LinkDiagnostics, load_link, retreat
 from ..models.aircraft import Aircraft, Commands, State
@@ -36,6 +36,7 @@ from ..models.lift_balance import wake_lift_alpha
 from ..models.link import Channel, LinkFrame
 from ..models.separation import Separation, effective, leader_track, separation, time_separation
 from ..models.turbulence import FrozenField, Turbulence
+from .parameters import check_overrides, configure, tunables
 from .scenario import SeparationPoint
 
 __all__ = ["IDLE_STATUS", "LOSS_OF_CONTROL_BANK_DEG", "RunStopped", "Setup", "TurbulenceSource", "LeaderSide",
@@ -82,10 +83,10 @@ class Setup:
     so every node starts from the same numbers.
     """
 
-    def __init__(self, models, scenario, gains: dict | None = None):
+    def __init__(self, models, scenario, gains: dict | None = None, parameters: dict | None = None):
         self.m = models
         self.scenario = scenario
-        self.gains = gains if gains is not None else load_gains(models.dir)
+        gains = gains if gains is not None else load_gains(models.dir)
         self.dt = models.integration.dt
         self.dt_ns = int(round(self.dt * 1e9))
         init = scenario.initial
@@ -96,14 +97,43 @@ class Setup:
         self.warmup_ticks = int(round(scenario.warmup_s / self.dt))
         self.run_ticks = int(round(scenario.duration_s / self.dt))
         # every file a component reads, read now: bad configuration is refused before a run starts
-        self.autopilot_config = load_autopilot(models.dir)
+        autopilot = load_autopilot(models.dir)
         if scenario.cross_track_rate_from is not None:
-            formation = dataclasses.replace(self.autopilot_config.formation,
-                                            cross_track_rate_from=scenario.cross_track_rate_from)
-            self.autopilot_config = dataclasses.replace(self.autopilot_config, formation=formation)
-        self.link_config = load_link(models.dir)
+            formation = dataclasses.replace(autopilot.formation, cross_track_rate_from=scenario.cross_track_rate_from)
+            autopilot = dataclasses.replace(autopilot, formation=formation)
+        #: the run's configuration sections, each node's tunables' defaults (sim/parameters.py)
+        self.sections = {"gains": gains, "autopilot": autopilot, "link": load_link(models.dir),
+                         "extremum_seeking": scenario.es if scenario.es is not None else load_es(models.dir)}
+        self._configured: dict = {}
+        #: node -> {parameter: value} of the values that differ from the configuration
+        self.parameters: dict = {}
+        for role, values in (parameters or {}).items():
+            self.set_parameters(role, values)
         # the sensors report the gusts with the states (L916) or the rigid body alone
         self.sensed_gusts = (scenario.gust_injection or models.turbulence.gust_injection) == "states"
+
+    def set_parameters(self, role: str, values: dict) -> None:
+        """Node ``role``'s parameter values (those it sets), validated now (ConfigError naming one)."""
+        check_overrides(role, self.sections, values)
+        self._configured[role] = {name: configure(name, base, values) for name, base in self.sections.items()}
+        self.parameters[role] = dict(values)
+
+    def config(self, role: str, section: str):
+        """Configuration ``section`` as node ``role``'s component uses it (its parameters applied)."""
+        return self._configured.get(role, self.sections)[section]
+
+    def tunables(self, role: str):
+        """Node ``role``'s tunables with this run's configuration as their defaults."""
+        return tunables(role, self.sections)
+
+    def parameter_values(self, role: str) -> dict:
+        """Every tunable of ``role`` with the value its component uses."""
+        return {t.name: self.parameters.get(role, {}).get(t.name, t.default) for t in self.tunables(role)}
+
+    @property
+    def es_params(self):
+        """The ES supervisor's parameters (None when the scenario runs no extremum seeking)."""
+        return self.config("es_supervisor", "extremum_seeking") if self.scenario.es is not None else None
 
     @property
     def leader_trim(self):
@@ -160,7 +190,8 @@ class LeaderSide:
     def __init__(self, s: Setup):
         self.dt = s.dt
         self.aircraft = s.leader_aircraft()
-        self.autopilot = ConventionalAutopilot(s.gains, s.autopilot_config, s.leader_trim, s.m.airframe,
+        self.autopilot = ConventionalAutopilot(s.config("leader", "gains"), s.config("leader", "autopilot"),
+                                               s.leader_trim, s.m.airframe,
                                                s.m.engine, s.dt, self.aircraft.x)
         self._pending = None
 
@@ -272,13 +303,14 @@ class EsSide:
     def __init__(self, s: Setup):
         self.dt = s.dt
         self.scenario = s.scenario
-        self.safe_eta_b = s.link_config.retreat.safe_eta_b
+        self.safe_eta_b = s.config("es_supervisor", "link").retreat.safe_eta_b
+        self.params = s.es_params
         fol_trim = s.follower_trim
         self.last_cmd = (fol_trim.delta_e, fol_trim.T_h)
         self._es_args = None
-        if s.scenario.es is not None:
+        if self.params is not None:
             from ..models.linearize import linearize
-            self._es_args = (s.scenario.es, linearize(s.m.plant, s.leader_trim, span=s.m.span), s.leader_trim, s.dt)
+            self._es_args = (self.params, linearize(s.m.plant, s.leader_trim, span=s.m.span), s.leader_trim, s.dt)
         plant, af = s.m.plant, s.m.airframe
         self._lift_constants = (plant.m, plant.g, s.m.atmosphere.rho, af.geometry.wing_area_m2,
                                 af.aerodynamics.CL_alpha)
@@ -291,7 +323,7 @@ class EsSide:
         """Where a resumed ES approaches: the optimum it had estimated, but at least one dither amplitude
         outside the no-fly boundary, so the new phase synchronisation's full dither is never clipped
         there (a clipped dither's response dips into eta < 1)."""
-        eta = math.copysign(max(abs(status.eta_hat_b), eta_floor(self.scenario.es)), status.eta_hat_b)
+        eta = math.copysign(max(abs(status.eta_hat_b), eta_floor(self.params)), status.eta_hat_b)
         return SeparationPoint(xi_b, eta, status.zeta_hat_b)
 
     def _new_es(self):
@@ -340,7 +372,7 @@ class HoldSide:
     """
 
     def __init__(self, s: Setup):
-        self.receiver = LeaderReceiver(s.link_config.receiver, s.dt, s.initial_reports[0])
+        self.receiver = LeaderReceiver(s.config("formation_hold", "link").receiver, s.dt, s.initial_reports[0])
         self.hold = formation_hold(s)
         self.initial_command = s.scenario.initial
 
@@ -353,7 +385,8 @@ class HoldSide:
 
 def formation_hold(s: Setup) -> FormationHold:
     """The follower's formation-hold autopilot, started bumpless at its trim."""
-    hold = FormationHold(s.gains, s.autopilot_config, s.leader_trim, s.m.airframe, s.m.engine, s.m.span, s.dt,
+    hold = FormationHold(s.config("formation_hold", "gains"), s.config("formation_hold", "autopilot"), s.leader_trim,
+                         s.m.airframe, s.m.engine, s.m.span, s.dt,
                          s.scenario.initial, s.scenario.separation_track)
     s_l, s_f = s.initial_reports
     hold.initialize(s_f, s_l, s.follower_trim)
@@ -362,11 +395,13 @@ def formation_hold(s: Setup) -> FormationHold:
 
 def complementary_filter(s: Setup) -> ComplementaryFilter:
     """The follower's complementary filter with the scenario's stages and differential-thrust limit."""
-    m, cf, settings = s.m, s.scenario.complementary_filter, s.autopilot_config.complementary_filter
+    m, cf = s.m, s.scenario.complementary_filter
+    settings = s.config("complementary_filter", "autopilot").complementary_filter
+    gains = s.config("complementary_filter", "gains")   # the DPDR gains: the design's (not its tunables)
     K_ar = rudder_gearing(m.airframe.aerodynamics)
     at_limit = m.follower_trim(settings.sideslip_limit_eta_b, settings.sideslip_limit_zeta_b,
                                fixed={"beta_deg": settings.sideslip_limit_deg, "delta_T_kN": 0.0})
-    r1_max = rudder_share_limit(at_limit, s.leader_trim, s.gains["K_dpdr"], s.gains["M_dpdr"], K_ar,
+    r1_max = rudder_share_limit(at_limit, s.leader_trim, gains["K_dpdr"], gains["M_dpdr"], K_ar,
                                 settings.rudder_gearing_sign)
     return ComplementaryFilter(settings, cf.mode, cf.diff_thrust_limit_fraction, K_ar,
                                thrust_gearing(m.isolated_trim("3"), m.isolated_trim("4")), r1_max, s.dt)

@@ -83,27 +83,32 @@ def read_topics(path, topics=None, t_from: float = 0.0, t_to: float = math.inf) 
     start = max(0, int((t_from - 1e-6) * 1e9)) if t_from > 0.0 else None
     stop = int((t_to + 1e-6) * 1e9) + 1 if math.isfinite(t_to) else None
     out["__metadata__"] = recording_metadata(path)
+    # a run launched in a namespace (/f2/follower/state): its topics by their names in the run
+    space = out["__metadata__"].get("fflight", {}).get("namespace", "")
+
+    def name(topic: str) -> str:
+        return topic[len(space):] if space and topic.startswith(space + "/") else topic
     with _reading(path):
         reader = McapReader(path)
         reader.open()
         try:
             wanted = [c for c in reader.connections if c.msgtype.startswith(PACKAGE + "/msg/")
-                      and (topics is None or c.topic in topics)]
+                      and (topics is None or name(c.topic) in topics)]
             types = {c.id: message_type(c.msgtype.rsplit("/", 1)[1]) for c in wanted}
             # each topic's messages come in tick order (one writer per topic, log time = sim time)
             for conn, ns, data in reader.messages(connections=wanted, start=start, stop=stop):
                 t = ns * 1e-9
                 if t < t_from - 1e-9 or t > t_to + 1e-9:
                     continue
-                bucket = rows.get(conn.topic)
+                bucket = rows.get(conn.id)
                 if bucket is None:
-                    bucket = rows[conn.topic] = (types[conn.id], [], [])
-                bucket[1].append(t)
-                bucket[2].append(data)
+                    bucket = rows[conn.id] = (name(conn.topic), types[conn.id], [], [])
+                bucket[2].append(t)
+                bucket[3].append(data)
         finally:
             reader.close()
     with _reading(path):         # a garbled message is a bad recording too
-        for topic, (mt, times, datas) in rows.items():
+        for topic, mt, times, datas in rows.values():
             out[topic] = (np.array(times), mt.unpack_columns(datas))
     return out
 

@@ -18,9 +18,10 @@ from dataclasses import dataclass
 
 from .components import (EsSide, FollowerSide, HoldSide, LeaderSide, Link, RunStopped, Setup, TurbulenceSource,
                          complementary_filter, stop_reason)
+from .parameters import OWNED, to_json
 from .topics import CLOCK_TOPIC, TOPICS, check_topics, encode_clock, stamp_ns, tick_messages, topic_type
 
-__all__ = ["Formation", "run", "run_metadata"]
+__all__ = ["Formation", "run", "run_metadata", "parameters_metadata"]
 
 
 @dataclass
@@ -43,8 +44,9 @@ class TickOutput:
 class Formation:
     """Leader, follower and every controller of a scenario, stepped one tick at a time (the nodes' order)."""
 
-    def __init__(self, models, scenario, gains: dict | None = None):
-        self.setup = s = Setup(models, scenario, gains)
+    def __init__(self, models, scenario, gains: dict | None = None, parameters: dict | None = None):
+        """``parameters``: node -> {ROS parameter: value} set for that node's component (sim/parameters.py)."""
+        self.setup = s = Setup(models, scenario, gains, parameters)
         self.dt, self.dt_ns = s.dt, s.dt_ns
         self.turbulence = TurbulenceSource(s)
         self.leader = LeaderSide(s)
@@ -74,32 +76,40 @@ class Formation:
         return TickOutput(k, g_l, s_l, cmd_l, link, rep, sep_cmd, demand, cmd, status, diag)
 
 
-def run_metadata(models, scenario, mode: str) -> dict:
-    """The "fflight" metadata record of a recording."""
+def run_metadata(models, scenario, mode: str, es_period_s: float | None = None) -> dict:
+    """The "fflight" metadata record of a recording (``es_period_s``: the ES supervisor's dither period)."""
     meta = {"scenario": scenario.name, "seed": scenario.seed, "turbulence": scenario.turbulence,
             "complementary_filter": scenario.complementary_filter.mode,
             "span_m": models.span, "exchange_rate_hz": models.integration.exchange_rate_hz, "mode": mode}
-    if scenario.es is not None:      # `fflight report --plots` redraws the ES band-pass
-        meta["es_period_s"] = scenario.es.period_s
+    if scenario.es is not None and es_period_s is not None:   # `fflight report --plots` redraws the band-pass
+        meta["es_period_s"] = es_period_s
     return meta
 
 
+def parameters_metadata(setup) -> dict:
+    """The "fflight_parameters" metadata record: node -> its tunables' values as JSON."""
+    return {role: to_json(setup.parameter_values(role)) for role in OWNED}
+
+
 def run(models, scenario, recorder=None, duration_s: float | None = None, progress: bool = True,
-        topics=None) -> dict:
+        topics=None, parameters: dict | None = None) -> dict:
     """Run ``scenario`` in-process; returns {'ticks', 'sim_s', 'wall_s', 'real_time_factor'}.
 
-    ``recorder`` gets /clock and the data ``topics`` (default: every one, `topics.TOPICS`).
+    ``recorder`` gets /clock and the data ``topics`` (default: every one, `topics.TOPICS`);
+    ``parameters`` as :class:`Formation`'s.
     """
     from tqdm import tqdm
 
-    f = Formation(models, scenario)
+    f = Formation(models, scenario, parameters=parameters)
     n = f.setup.run_ticks if duration_s is None else int(round(duration_s / f.dt))
     warmup = f.setup.warmup_ticks
     recorded = TOPICS if topics is None else check_topics(topics)
     if recorder is not None:
         for topic in (CLOCK_TOPIC, *recorded):
             recorder.add_topic(topic, topic_type(topic))
-        recorder.add_metadata("fflight", run_metadata(models, scenario, "in-process"))
+        es = f.setup.es_params
+        recorder.add_metadata("fflight", run_metadata(models, scenario, "in-process", es and es.period_s))
+        recorder.add_metadata("fflight_parameters", parameters_metadata(f.setup))
     t0 = time.perf_counter()
     bar = tqdm(total=n + warmup, unit="tick", disable=not progress, mininterval=0.5, desc=scenario.name or "run")
     every = max(1, int(round(1.0 / f.dt)))
