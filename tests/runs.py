@@ -4,6 +4,13 @@ from functools import cache
 from pathlib import Path
 
 
+def count(topic: str, ticks: int) -> int:
+    """Messages a recording of ``ticks`` ticks from tick 0 holds on ``topic`` (the markers: every tenth tick)."""
+    from fflight_ros.nodes.graph import TICK_TOPICS
+    from fflight_ros.sim.standard import MARKER_EVERY_TICKS
+    return ticks if topic in TICK_TOPICS else -(-ticks // MARKER_EVERY_TICKS)
+
+
 def record(name: str, path: str, changes: dict | None = None, models=None, config=None, topics=None):
     """Run scenario ``name`` (a name or a YAML path; with dataclass ``changes``) in-process into ``path``
     with ``models`` (default: those of the ``config`` folder, or of the shipped config), recording

@@ -71,7 +71,7 @@ def recording(tmp_path_factory):
     channels, messages = open_recording(d / "good.mcap")
     with McapRecorder(d / "garbled.mcap") as rec:    # a whole file whose one state message is cut short
         for topic, full in channels.items():
-            rec.add_topic(topic, full if full.startswith("rosgraph_msgs/") else full.rsplit("/", 1)[1])
+            rec.add_topic(topic, full.rsplit("/", 1)[1] if full.startswith("fflight_msgs/") else full)
         cut = False
         for topic, t_ns, payload in messages():
             if topic == "/follower/state" and not cut:

@@ -16,6 +16,8 @@ import pytest
 
 from fflight_ros.nodes.graph import NODES, RECORDED_TOPICS
 
+from runs import count
+
 ROOT = Path(__file__).resolve().parents[1]
 VENV_BIN = Path(sys.executable).parent
 SOURCES = ("package.xml", "setup.py", "setup.cfg", "resource", "fflight_ros", "config", "msg_defs")
@@ -92,4 +94,4 @@ def test_installed_tree_launches_a_run(workspace, tmp_path):
     from fflight_ros.sim.report import open_recording
     _, messages = open_recording(bag)
     counts = Counter(topic for topic, _, _ in messages())
-    assert {t: counts[t] for t in RECORDED_TOPICS} == {t: 50 for t in RECORDED_TOPICS}
+    assert {t: counts[t] for t in RECORDED_TOPICS} == {t: count(t, 50) for t in RECORDED_TOPICS}

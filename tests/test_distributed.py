@@ -18,9 +18,9 @@ from pathlib import Path
 import pytest
 from mcap.reader import make_reader
 
-from fflight_ros.nodes.graph import GRAPH, RECORDED_TOPICS
+from fflight_ros.nodes.graph import GRAPH, RECORDED_TOPICS, TICK_TOPICS
 
-from runs import record
+from runs import count, record
 
 FFLIGHT = str(Path(sys.executable).parent / "fflight")
 DURATION_S = 20.0
@@ -84,7 +84,7 @@ def test_distributed_lockstep_equals_in_process(in_process, distributed):
     _, bag = distributed
     got = _messages(bag)
     for topic in RECORDED_TOPICS:
-        assert len(got[topic]) == TICKS, topic              # no message lost: one per tick
+        assert len(got[topic]) == count(topic, TICKS), topic   # no message lost: one per tick (the markers' 5 Hz)
         assert got[topic] == in_process[topic], topic       # same bytes, same stamps
 
 
@@ -181,12 +181,12 @@ def test_replay_republishes_every_message(distributed):
                     "--wait-subscribers", "1") as (ex, player):
         # wait while messages keep coming (a slow or loaded machine delivers them late, not never):
         # 120 s for the player to start, then 30 s without a message means the rest are lost
-        expected, count, quiet_since = len(RECORDED_TOPICS) * TICKS, 0, time.monotonic()
-        while count < expected and time.monotonic() - quiet_since < (30.0 if count else 120.0):
+        expected, n, quiet_since = sum(map(len, recorded.values())), 0, time.monotonic()
+        while n < expected and time.monotonic() - quiet_since < (30.0 if n else 120.0):
             ex.spin_once(timeout_sec=0.1)
             now = sum(map(len, got.values()))
-            if now > count:
-                count, quiet_since = now, time.monotonic()
+            if now > n:
+                n, quiet_since = now, time.monotonic()
         assert player.wait(timeout=60) == 0, player.stderr.read()
     for t in RECORDED_TOPICS:
         assert got[t] == [data for _, data in recorded[t]], t
@@ -279,7 +279,7 @@ def test_ctrl_c_leaves_no_process_and_a_finalized_recording(tmp_path, when):
         got = _messages(bag)
         dt_ns = 20_000_000
         counts = []
-        for topic in RECORDED_TOPICS:
+        for topic in TICK_TOPICS:
             stamps = [t for t, _ in got[topic]]
             assert stamps == [k * dt_ns for k in range(len(stamps))], topic
             counts.append(len(stamps))
@@ -298,7 +298,7 @@ def test_two_runs_at_once_do_not_see_each_other(tmp_path):
     assert domains[0] != domains[1]
     a, b = _messages(tmp_path / "1.mcap"), _messages(tmp_path / "2.mcap")
     for topic in RECORDED_TOPICS:
-        assert len(a[topic]) == 200 and a[topic] == b[topic], topic      # nobody heard the other run
+        assert len(a[topic]) == count(topic, 200) and a[topic] == b[topic], topic   # nobody heard the other run
 
 
 def test_two_formations_share_one_domain_under_namespaces(in_process, models, tmp_path, faulty):

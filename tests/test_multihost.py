@@ -15,11 +15,11 @@ import pytest
 
 from fflight_ros.nodes.graph import RECORDED_TOPICS
 
-from runs import record
+from runs import count, record
 from test_distributed import _messages
 
 FFLIGHT = str(Path(sys.executable).parent / "fflight")
-LEADER_SIDE = "clock,turbulence,leader,state_link,recorder"
+LEADER_SIDE = "clock,turbulence,leader,state_link,viz,recorder"
 FOLLOWER_SIDE = "follower,es_supervisor,formation_hold,complementary_filter"
 DURATION_S = 5.0
 
@@ -68,4 +68,4 @@ def test_leader_and_follower_sides_on_two_hosts_equal_one_host(hosts, models, tm
     ref, _ = record("es_nominal", str(tmp_path / "one_host.mcap"), {"duration_s": DURATION_S}, models)
     got, want = _messages(bag), _messages(ref)
     for topic in RECORDED_TOPICS:
-        assert len(got[topic]) == 250 and got[topic] == want[topic], topic
+        assert len(got[topic]) == count(topic, 250) and got[topic] == want[topic], topic

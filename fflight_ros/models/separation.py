@@ -82,6 +82,14 @@ def separation(leader_ned, leader_track: float, follower_ned, span: float) -> Se
                       (follower_ned[2] - leader_ned[2]) / span)
 
 
+def wake_point_ned(leader_ned, leader_track: float, xi: float, eta: float, zeta: float, span: float):
+    """(N, E, D) [m] of the point at separation (xi, eta, zeta) [b] from the leader: :func:`separation`
+    inverted (xi behind +, eta starboard of the track Psi* [rad] +, zeta below +)."""
+    c, s = math.cos(leader_track), math.sin(leader_track)
+    return (leader_ned[0] - span * (c * xi + s * eta), leader_ned[1] + span * (c * eta - s * xi),
+            leader_ned[2] + span * zeta)
+
+
 def separation_rate(leader_vel_ned, leader_track: float, follower_vel_ned, span: float) -> Separation:
     """(xi', eta', zeta') [b/s]: Eq. 3.14 differentiated at a constant track angle Psi* [rad].
 

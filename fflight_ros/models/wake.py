@@ -25,11 +25,20 @@ from ..config import field_range, load
 __all__ = [
     "WakeParams", "WakeGeometry", "Influence", "WakeLoads", "Increments",
     "influence", "influence_quadrature", "wake_loads", "increments", "in_vortex_core",
-    "circulation", "load_wake",
+    "circulation", "load_wake", "vortex_lines",
 ]
 
 _Q = math.pi / 4.0      # leader bound-vortex span / b: vortices at +/- pi/8
 _E = math.pi / 8.0
+
+
+def vortex_lines(length_b: float, eta_b: float = 0.0, zeta_b: float = 0.0) -> np.ndarray:
+    """The leader's horseshoe vortex as three segments, ndarray (3, 2, 3) of (xi, eta, zeta) [b]
+    points: the bound vortex across the leader (xi = 0, eta from -pi/8 to pi/8) and the two
+    trailing vortices from its ends ``length_b`` aft; the whole wake moved by (eta_b, zeta_b)."""
+    ends = np.array([[0.0, -_E, 0.0], [0.0, _E, 0.0]])
+    aft = ends + [length_b, 0.0, 0.0]
+    return np.stack([ends, [ends[0], aft[0]], [ends[1], aft[1]]]) + [0.0, eta_b, zeta_b]
 
 
 @dataclass(frozen=True)

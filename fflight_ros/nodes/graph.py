@@ -5,9 +5,11 @@ the clock starts) and the docs all read this one table.
 """
 from __future__ import annotations
 
+from ..sim.standard import STANDARD_TOPICS
 from ..sim.topics import CLOCK_TOPIC, RECORDED_PROGRESS_TOPIC, TOPICS
 
-__all__ = ["GRAPH", "PREVIOUS_TICK", "NODES", "RECORDED_TOPICS", "SIM_TIME_NODES", "expected_subscribers"]
+__all__ = ["GRAPH", "PREVIOUS_TICK", "NODES", "RECORDED_TOPICS", "TICK_TOPICS", "SIM_TIME_NODES",
+           "expected_subscribers"]
 
 #: node -> (subscribed topics, published topics); the recorder takes every data topic and /clock
 GRAPH = {
@@ -23,7 +25,9 @@ GRAPH = {
     "formation_hold": (("/follower/state", "/link/leader_state", "/follower/separation_command"),
                        ("/follower/demand", "/follower/link_diagnostics")),
     "complementary_filter": (("/follower/demand",), ("/follower/command",)),
-    "recorder": ((CLOCK_TOPIC, *TOPICS), (RECORDED_PROGRESS_TOPIC,)),
+    "viz": (("/leader/state", "/follower/state", "/follower/separation_command", "/follower/es_status"),
+            tuple(STANDARD_TOPICS)),
+    "recorder": ((CLOCK_TOPIC, *TOPICS, *STANDARD_TOPICS), (RECORDED_PROGRESS_TOPIC,)),
 }
 
 #: inputs a node takes from the previous tick (the follower's command of k-1 feeds tick k; the ES
@@ -39,7 +43,10 @@ NODES = tuple(n for n in GRAPH if n != "clock") + ("clock",)
 #: every node but the clock runs on sim time (rclpy's TimeSource subscribes to /clock)
 SIM_TIME_NODES = tuple(n for n in GRAPH if n != "clock")
 
-RECORDED_TOPICS = (CLOCK_TOPIC, *TOPICS)
+RECORDED_TOPICS = (CLOCK_TOPIC, *TOPICS, *STANDARD_TOPICS)
+
+#: the recorded topics with one message every tick (the markers come every MARKER_EVERY_TICKS)
+TICK_TOPICS = tuple(t for t in RECORDED_TOPICS if t != "/formation/markers")
 
 
 def expected_subscribers(topic: str, nodes=tuple(GRAPH)) -> int:

@@ -14,9 +14,9 @@ from ..sim.qos import offered_qos
 from ..sim.recorder import McapRecorder
 from ..sim.runner import run_metadata
 from ..sim.topics import (CLOCK_TOPIC, EVENT_TYPE, EVENTS_TOPIC, RECORDED_PROGRESS_TOPIC, ROSOUT_TOPIC, ROSOUT_TYPE,
-                          TOPICS, decode_event, encode_event, header_ns, topic_type)
+                          TOPICS, decode_event, encode_event, header_ns, message_ns, topic_type)
 from .base import EVENT_QOS, ROSOUT_QOS, FlightNode, entry_point, msg_class, offer, ros_name
-from .graph import RECORDED_TOPICS
+from .graph import RECORDED_TOPICS, TICK_TOPICS
 
 __all__ = ["RecorderNode", "recorder_main"]
 
@@ -53,6 +53,7 @@ class RecorderNode(FlightNode):
     def _start(self, mode: str) -> None:
         self.warmup_ns = self.setup.warmup_ticks * self.dt_ns
         self.counts = {t: 0 for t in RECORDED_TOPICS}
+        self.per_tick = TICK_TOPICS
         self.complete = -1
         self.stopped = ""
         # each topic under the name the graph has for it (in the run's namespace, as ros2 bag records)
@@ -80,9 +81,10 @@ class RecorderNode(FlightNode):
     def _writer(self, topic: str):
         write, counts, warmup_ns, total = self.rec.write, self.counts, self.warmup_ns, self.total_ticks
         clock, name = topic == CLOCK_TOPIC, self.names[topic]
+        stamp = header_ns if topic in TICK_TOPICS else (lambda data: message_ns(topic, data))
 
         def on_message(data):
-            t = header_ns(data)
+            t = stamp(data)
             if clock:
                 self.sim_ns = max(self.sim_ns, t)
             if t >= warmup_ns:
@@ -93,7 +95,7 @@ class RecorderNode(FlightNode):
         return on_message
 
     def _progress(self) -> None:
-        complete = min(self.counts.values()) - 1
+        complete = min(self.counts[t] for t in self.per_tick) - 1
         if complete > self.complete:
             self.complete = complete
             self.progress.publish(encode_event(complete, "recorder", "progress"))

@@ -130,6 +130,9 @@ def schema(type_name: str) -> tuple[str, str]:
     """(full type name, ros2msg schema text) of an fflight_msgs type name or a full ROS type name."""
     if type_name in _EXTERNAL:
         return type_name, _EXTERNAL[type_name]
+    if "/msg/" in type_name and not type_name.startswith(PACKAGE + "/"):
+        from .standard import standard_schema     # nav_msgs, visualization_msgs: their Kilted definitions
+        return type_name, standard_schema(type_name)
     return message_type(type_name).full_name, schema_text(type_name)
 
 

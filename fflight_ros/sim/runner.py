@@ -19,6 +19,7 @@ from dataclasses import dataclass
 from .components import (EsSide, FollowerSide, HoldSide, LeaderSide, Link, RunStopped, Setup, TurbulenceSource,
                          complementary_filter, stop_reason)
 from .parameters import OWNED, to_json
+from .standard import STANDARD_TOPICS, Viewer
 from .topics import CLOCK_TOPIC, TOPICS, check_topics, encode_clock, stamp_ns, tick_messages, topic_type
 
 __all__ = ["Formation", "run", "run_metadata", "parameters_metadata"]
@@ -95,15 +96,17 @@ def run(models, scenario, recorder=None, duration_s: float | None = None, progre
         topics=None, parameters: dict | None = None) -> dict:
     """Run ``scenario`` in-process; returns {'ticks', 'sim_s', 'wall_s', 'real_time_factor'}.
 
-    ``recorder`` gets /clock and the data ``topics`` (default: every one, `topics.TOPICS`);
-    ``parameters`` as :class:`Formation`'s.
+    ``recorder`` gets /clock and the data ``topics`` (default: every one, `topics.TOPICS` and the
+    viewers' `standard.STANDARD_TOPICS`); ``parameters`` as :class:`Formation`'s.
     """
     from tqdm import tqdm
 
     f = Formation(models, scenario, parameters=parameters)
     n = f.setup.run_ticks if duration_s is None else int(round(duration_s / f.dt))
     warmup = f.setup.warmup_ticks
-    recorded = TOPICS if topics is None else check_topics(topics)
+    recorded = (*TOPICS, *STANDARD_TOPICS) if topics is None else check_topics(topics)
+    thesis = tuple(t for t in recorded if t in TOPICS)
+    viewer = Viewer(f.setup) if any(t in STANDARD_TOPICS for t in recorded) else None
     if recorder is not None:
         for topic in (CLOCK_TOPIC, *recorded):
             recorder.add_topic(topic, topic_type(topic))
@@ -123,8 +126,12 @@ def run(models, scenario, recorder=None, duration_s: float | None = None, progre
         if recorder is not None and i >= warmup:
             ns = stamp_ns(out.tick, f.dt_ns)
             recorder.write(CLOCK_TOPIC, ns, encode_clock(out.tick, f.dt_ns))
-            for topic, data in tick_messages(out.tick, f.dt_ns, out, recorded):
+            for topic, data in tick_messages(out.tick, f.dt_ns, out, thesis):
                 recorder.write(topic, ns, data)
+            if viewer is not None:
+                for topic, data in viewer.step(out.tick, out.leader, out.follower.state, out.sep_cmd, out.es):
+                    if topic in recorded:
+                        recorder.write(topic, ns, data)
         if (i + 1) % every == 0 and progress:
             wall = time.perf_counter() - t0
             bar.update(every)

@@ -1,5 +1,9 @@
 """Every recorded topic: its fflight_msgs type, its frame, and how a tick's values become bytes and back.
 
+The thesis' quantities are in its own frames: positions in the NED world "ned", body values in the
+FRD body frames "<aircraft>/base_link_frd" (REP 103 keeps base_link for FLU). The standard messages
+for viewers (sim/standard.py: Odometry and markers in ENU/FLU) are bytes already.
+
 The in-process runner and the nodes encode with the same functions, so a recording
 made either way holds the same bytes. Stamps are the tick's sim time (tick * dt),
 never a node's clock reading: that keeps runs reproducible to the bit.
@@ -21,10 +25,12 @@ from ..models.separation import Separation
 from ..models.wake import Increments, increments
 from .messages import message_type, schema
 from .scenario import SeparationPoint
+from .standard import STANDARD_TOPICS
 
 __all__ = ["TOPICS", "FRAMES", "CLOCK_TOPIC", "ROSOUT_TOPIC", "ROSOUT_TYPE",
            "EVENTS_TOPIC", "RECORDED_PROGRESS_TOPIC", "CLOCK_TYPE", "EVENT_TYPE",
-           "topic_type", "check_topics", "check_definitions", "stamp", "stamp_ns", "header_ns", "encode", "decode",
+           "topic_type", "check_topics", "check_definitions", "stamp", "stamp_ns", "header_ns", "message_ns",
+           "encode", "decode",
            "encode_clock", "encode_event", "decode_event", "Event", "tick_messages"]
 
 #: every data topic and its fflight_msgs type, in the order a tick produces them
@@ -46,11 +52,11 @@ TOPICS = {
 
 #: header.frame_id of each topic
 FRAMES = {
-    "/leader/gust": "leader/base_link", "/follower/gust": "follower/base_link",
-    "/leader/state": "ned", "/leader/command": "leader/base_link", "/link/leader_state": "ned",
+    "/leader/gust": "leader/base_link_frd", "/follower/gust": "follower/base_link_frd",
+    "/leader/state": "ned", "/leader/command": "leader/base_link_frd", "/link/leader_state": "ned",
     "/follower/state": "ned", "/follower/separation": "leader/track", "/follower/wake_loads": "follower/stability",
-    "/follower/separation_command": "leader/track", "/follower/demand": "follower/base_link",
-    "/follower/command": "follower/base_link", "/follower/es_status": "leader/track",
+    "/follower/separation_command": "leader/track", "/follower/demand": "follower/base_link_frd",
+    "/follower/command": "follower/base_link_frd", "/follower/es_status": "leader/track",
     "/follower/link_diagnostics": "",
 }
 
@@ -79,13 +85,15 @@ def topic_type(topic: str) -> str:
         return ROSOUT_TYPE
     if topic in (EVENTS_TOPIC, RECORDED_PROGRESS_TOPIC):
         return EVENT_TYPE
+    if topic in STANDARD_TOPICS:
+        return STANDARD_TOPICS[topic]
     return TOPICS[topic]
 
 
 def check_definitions() -> None:
     """Read every topic's message definition now, so a missing or unreadable msg_defs/ is refused
     before a run writes anything (FflightError naming the file)."""
-    for topic in (CLOCK_TOPIC, *TOPICS):
+    for topic in (CLOCK_TOPIC, *TOPICS, *STANDARD_TOPICS):
         schema(topic_type(topic))
     schema(EVENT_TYPE)
 
@@ -110,6 +118,12 @@ def header_ns(data: bytes) -> int:
     """Sim time [ns] in a rosgraph_msgs/Clock, or the header stamp of any message that starts with one."""
     _, sec, nsec = _CLOCK.unpack_from(data)
     return sec * 1_000_000_000 + nsec
+
+
+def message_ns(topic: str, data: bytes) -> int:
+    """Sim time [ns] of a message of ``topic``: its header stamp (a MarkerArray's: its first marker's,
+    after the sequence length)."""
+    return header_ns(data[4:] if topic == "/formation/markers" else data)
 
 
 def encode_event(tick: int, node: str, event: str, detail: str = "", dt_ns: int = 0) -> bytes:
@@ -200,8 +214,11 @@ def encode(topic: str, k: int, dt_ns: int, obj) -> bytes:
     obj: Gust - ndarray (6,); AircraftState - State; ActuatorCommand - Commands;
     Separation - (exact, effective, t_star); WakeLoads - (WakeLoads, follower's isolated C_L);
     SeparationCommand - SeparationPoint; EsStatus - EsStatus; LinkFrame - models.link.LinkFrame
-    (the carried state keeps the stamp of the tick the leader measured it); LinkDiagnostics - itself.
+    (the carried state keeps the stamp of the tick the leader measured it); LinkDiagnostics - itself;
+    a standard topic (sim/standard.py) - its bytes.
     """
+    if topic in STANDARD_TOPICS:
+        return obj
     sec, nsec = stamp(k, dt_ns)
     kind = TOPICS[topic]
     values, order = _values(topic, k, dt_ns, obj), _order(kind)
@@ -270,7 +287,8 @@ def tick_messages(k: int, dt_ns: int, out, topics=TOPICS) -> list[tuple[str, byt
 
 def check_topics(names) -> tuple:
     """``names`` as a tuple of data topics in the graph's order; FflightError naming the first unknown one."""
-    unknown = [n for n in names if n not in TOPICS]
+    known = (*TOPICS, *STANDARD_TOPICS)
+    unknown = [n for n in names if n not in known]
     if unknown:
-        raise FflightError(f"unknown topic '{unknown[0]}': the recorded topics are {', '.join(TOPICS)}")
-    return tuple(t for t in TOPICS if t in names)
+        raise FflightError(f"unknown topic '{unknown[0]}': the recorded topics are {', '.join(known)}")
+    return tuple(t for t in known if t in names)
