@@ -90,7 +90,19 @@ def _formatter(type_name: str):
     if type_name == "rosgraph_msgs/msg/Clock":
         from ..sim.topics import header_ns
         return lambda data: f"clock: {header_ns(data) / 1e9:.9f}"
-    return lambda data: f"<{len(data)} bytes of {type_name}>"
+    import yaml
+    from rclpy.serialization import deserialize_message
+    cls = msg_class(type_name)
+    return lambda data: yaml.safe_dump(_plain(deserialize_message(data, cls)), sort_keys=False).rstrip()
+
+
+def _plain(value):
+    """A deserialized ROS message as nested dicts and lists, field by field (what echo prints)."""
+    if hasattr(value, "get_fields_and_field_types"):
+        return {name: _plain(getattr(value, name)) for name in value.get_fields_and_field_types()}
+    if isinstance(value, (list, tuple)) or hasattr(value, "tolist"):
+        return [_plain(v) for v in (value.tolist() if hasattr(value, "tolist") else value)]
+    return value
 
 
 def topic_echo(topic: str, count: int, wait_s: float, out=sys.stdout) -> int:
