@@ -164,20 +164,25 @@ def test_clock_waits_for_ready_then_for_the_command_of_each_tick(models, ros):
         assert _spin_until(executor, lambda k=k: len(ticks) == k + 2)   # ... until command(k) is in
 
 
-def test_nodes_of_one_process_share_one_time_source(ros):
-    """Composed: one /clock subscription sets the ROS clock of every sim-time node of the process."""
+def test_a_node_runs_on_the_sim_time_of_the_tick_it_works_on(ros):
+    """use_sim_time: each node's ROS clock reads the sim time of the tick it last worked on, with
+    no /clock subscription of its own for it (only the turbulence node takes /clock, as data)."""
     from rosgraph_msgs.msg import Clock
 
-    from fflight_ros.nodes.base import share_time_source
+    from fflight_ros.nodes.environment import TurbulenceNode
     context, executor, probe, _ = ros
-    nodes = [_add(ros, cls(context=context, cli_args=ARGS))
-             for cls in (LeaderNode, ComplementaryFilterNode, FormationHoldNode)]
-    pub = probe.create_publisher(Clock, CLOCK_TOPIC, DATA_QOS)
-    assert _spin_until(executor, lambda: pub.get_subscription_count() == 3)
-    assert share_time_source(nodes) == 2
-    assert _spin_until(executor, lambda: pub.get_subscription_count() == 1)
-    msg = Clock()
-    msg.clock.sec, msg.clock.nanosec = 12, 340000000
-    pub.publish(msg)
-    assert _spin_until(executor, lambda: all(n.get_clock().now().nanoseconds == 12_340_000_000 for n in nodes))
-    assert all(n.get_parameter("use_sim_time").value for n in nodes)
+    turbulence = _add(ros, TurbulenceNode(context=context, cli_args=ARGS))
+    leader = _add(ros, LeaderNode(context=context, cli_args=ARGS))
+    gusts = _collect(probe, "/leader/gust")
+    clock = probe.create_publisher(Clock, CLOCK_TOPIC, DATA_QOS)
+    assert _spin_until(executor, lambda: clock.get_subscription_count() == 1)
+    _spin_until(executor, lambda: False, timeout=0.5)
+    assert clock.get_subscription_count() == 1                 # no TimeSource subscriptions
+    assert all(n.get_parameter("use_sim_time").value for n in (turbulence, leader))
+    for k in range(4):
+        msg = Clock()
+        msg.clock.sec, msg.clock.nanosec = divmod(k * turbulence.dt_ns, 1_000_000_000)
+        clock.publish(msg)
+    assert _spin_until(executor, lambda: len(gusts) == 4)
+    assert _spin_until(executor, lambda: leader.get_clock().now().nanoseconds == 3 * leader.dt_ns)
+    assert turbulence.get_clock().now().nanoseconds == 3 * turbulence.dt_ns

@@ -24,6 +24,7 @@ from rclpy.node import Node
 from rclpy.parameter import Parameter
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
 from rclpy.task import Future
+from rclpy.time import Time
 from rosbags.interfaces import Qos, QosDurability, QosHistory, QosLiveliness, QosReliability, QosTime
 
 from ..config import FflightError
@@ -36,7 +37,7 @@ from .graph import GRAPH, PREVIOUS_TICK, expected_subscribers
 
 __all__ = ["DATA_QOS", "EVENT_QOS", "ROSOUT_QOS", "offer", "ros_name",
            "RECORDER_WINDOW_TICKS", "msg_class", "FlightNode", "TickNode", "spin_nodes",
-           "share_time_source", "main_for", "entry_point"]
+           "main_for", "entry_point"]
 
 
 def _qos(topic: str) -> QoSProfile:
@@ -63,16 +64,14 @@ def ros_name(topic: str) -> str:
 def _descriptor(t) -> ParameterDescriptor:
     """A tunable's ROS descriptor: description, read-only, and its range where it has one."""
     d = ParameterDescriptor(description=t.description, read_only=True)
-    if t.lo is not None or t.hi is not None:
-        lo = -math.inf if t.lo is None else t.lo
-        hi = math.inf if t.hi is None else t.hi
-        if isinstance(t.default, bool):
-            pass
-        elif isinstance(t.default, int):
-            d.integer_range = [IntegerRange(from_value=int(max(lo, -2 ** 63)), to_value=int(min(hi, 2 ** 63 - 1)),
-                                            step=1)]
-        elif isinstance(t.default, float):
-            d.floating_point_range = [FloatingPointRange(from_value=float(lo), to_value=float(hi), step=0.0)]
+    if isinstance(t.default, bool) or (t.lo is None and t.hi is None):
+        return d
+    lo = -math.inf if t.lo is None else t.lo
+    hi = math.inf if t.hi is None else t.hi
+    if isinstance(t.default, int):
+        d.integer_range = [IntegerRange(from_value=int(max(lo, -2 ** 63)), to_value=int(min(hi, 2 ** 63 - 1)), step=1)]
+    elif isinstance(t.default, float):
+        d.floating_point_range = [FloatingPointRange(from_value=float(lo), to_value=float(hi), step=0.0)]
     return d
 
 
@@ -108,17 +107,25 @@ class FlightNode(Node):
 
     ROS parameters (every node): ``scenario`` (name under config/scenarios/ or a YAML path),
     ``config_dir`` (empty: the package's config/), ``seed`` and ``duration_s`` (negative: the
-    scenario's), ``graph_nodes`` (the nodes of this run, for the handshake).
+    scenario's), ``graph_nodes`` (the nodes of this run, for the handshake); and, declared by
+    :meth:`declare_tunables` once the run's configuration is loaded, the tunables of the node's
+    component (sim/parameters.py, docs/ros-interface.md). Every topic name is relative (:func:`ros_name`).
     """
 
     def __init__(self, name: str, *, context=None, cli_args=None, sim_time: bool = True):
-        # every topic is relative (ros_name), so `-r __ns:=/f2` moves the whole run; the remap does the
-        # same for the /clock rclpy's TimeSource subscribes to (it resolves to /f2/clock there)
-        super().__init__(name, context=context, cli_args=[*(cli_args or []), "--ros-args", "-r", "/clock:=clock"])
+        # every topic is relative (ros_name), so `-r __ns:=/f2` moves the whole run
+        super().__init__(name, context=context, cli_args=cli_args)
         # sim time unless the command line or a params file says otherwise (rclpy is pinned: its
         # Node keeps the overrides it was given in _parameter_overrides)
         if "use_sim_time" not in self._parameter_overrides:
             self.set_parameters([Parameter("use_sim_time", value=sim_time)])
+        #: the node's ROS clock when it runs on sim time: set to the sim time of each tick the node
+        #: works on (set_sim_time), instead of by a /clock subscription per node (rclpy's TimeSource,
+        #: Node._time_source: one delivery per node and tick that nothing computed depends on)
+        self.sim_clock = None
+        if self.get_parameter("use_sim_time").value:
+            self._time_source.detach_node()
+            self.sim_clock = self.get_clock()
         self.role = name
         #: this node's tunables with the values its component uses, as one line of JSON
         self.parameter_json = ""
@@ -135,8 +142,6 @@ class FlightNode(Node):
         self._steady = Clock(clock_type=ClockType.STEADY_TIME)
         self._ready_timer = None
         self._parameters_said = False
-        #: /clock subscriptions this process saves by sharing one TimeSource (share_time_source)
-        self.shared_clock_subscriptions = 0
 
     # -- run configuration -------------------------------------------------------------
     def load_run(self):
@@ -191,8 +196,14 @@ class FlightNode(Node):
         self._subs.append(sub)
         return sub
 
+    def set_sim_time(self, ns: int) -> None:
+        """The node's ROS clock to sim time ``ns`` [ns] (nodes on sim time; a no-op otherwise)."""
+        if self.sim_clock is not None:
+            self.sim_clock.set_ros_time_override(Time(nanoseconds=ns, clock_type=ClockType.ROS_TIME))
+
     def event(self, event: str, tick: int = 0, detail: str = "", dt_ns: int = 0) -> None:
-        """Publish a run event; all but the recorder's progress also go to the node's log (/rosout)."""
+        """Publish a run event; all but the recorder's progress and a node's parameters also go to the
+        node's log (/rosout)."""
         self._events.publish(encode_event(tick, self.role, event, detail, dt_ns))
         if event not in ("progress", "parameters"):
             text = f"tick {tick}: {event}" + (f": {detail}" if detail else "")
@@ -218,13 +229,11 @@ class FlightNode(Node):
         if self._ready:
             return
         if self.parameter_json and not self._parameters_said:
-            # what this node runs with, for the recording's fflight_parameters record (not logged)
-            self._events.publish(encode_event(0, self.role, "parameters", self.parameter_json))
+            # what this node runs with, for the recording's fflight_parameters record
+            self.event("parameters", 0, self.parameter_json)
             self._parameters_said = True
         for topic, pub in self._pubs.items():
             expected = expected_subscribers(topic, self.graph_nodes)
-            if topic == CLOCK_TOPIC:
-                expected -= self.shared_clock_subscriptions
             if pub.get_subscription_count() < expected:
                 return
         if any(sub.get_publisher_count() < 1 for sub in self._subs):
@@ -296,6 +305,7 @@ class TickNode(FlightNode):
                 if k >= shift and k not in buf:
                     return
             args = [buf.pop(k) if k >= shift else None for shift, buf in zip(self._inputs, self._buffers)]
+            self.set_sim_time(k * self.dt_ns)
             outputs = self._guarded(k, self.on_tick, k, *args)
             if self._stopped:
                 return
@@ -322,21 +332,6 @@ class TickNode(FlightNode):
 
     def after_tick(self, k: int) -> None:
         """Work left once tick k's outputs are published (default: none)."""
-
-
-def share_time_source(nodes) -> int:
-    """Let the first sim-time node's TimeSource set the ROS clock of every sim-time node of this
-    process, dropping the others' /clock subscriptions (one delivery per tick instead of one per
-    node, their clocks still follow /clock). Returns how many subscriptions that saved.
-
-    Uses rclpy's Node._time_source (rclpy is pinned): rclpy gives every node its own TimeSource,
-    which in a process running the whole graph means eight /clock deliveries per tick.
-    """
-    sim = [n for n in nodes if n.get_parameter("use_sim_time").value]
-    for n in sim[1:]:
-        n._time_source.detach_node()
-        sim[0]._time_source.attach_clock(n.get_clock())
-    return max(len(sim) - 1, 0)
 
 
 def spin_nodes(nodes, executor) -> None:
@@ -377,10 +372,6 @@ def main_for(*factories, args=None) -> int:
     try:
         for make in factories:
             nodes.append(make())
-        clock = next((n for n in nodes if n.role == "clock"), None)
-        if clock is not None:
-            # the whole graph in this process (composed): the clock's handshake counts what is shared
-            clock.shared_clock_subscriptions = share_time_source(nodes)
         spin_nodes(nodes, EventsExecutor())
     except FflightError as exc:
         print(f"fflight {os.path.basename(sys.argv[0])}: {exc}", file=sys.stderr)

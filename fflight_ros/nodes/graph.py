@@ -8,8 +8,7 @@ from __future__ import annotations
 from ..sim.standard import STANDARD_TOPICS
 from ..sim.topics import CLOCK_TOPIC, RECORDED_PROGRESS_TOPIC, TOPICS
 
-__all__ = ["GRAPH", "PREVIOUS_TICK", "NODES", "RECORDED_TOPICS", "TICK_TOPICS", "SIM_TIME_NODES",
-           "expected_subscribers"]
+__all__ = ["GRAPH", "PREVIOUS_TICK", "NODES", "RECORDED_TOPICS", "TICK_TOPICS", "expected_subscribers"]
 
 #: node -> (subscribed topics, published topics); the recorder takes every data topic and /clock
 GRAPH = {
@@ -40,9 +39,6 @@ PREVIOUS_TICK = {"follower": ("/follower/command",),
 #: node names in start order (the clock last: it waits for everybody's "ready")
 NODES = tuple(n for n in GRAPH if n != "clock") + ("clock",)
 
-#: every node but the clock runs on sim time (rclpy's TimeSource subscribes to /clock)
-SIM_TIME_NODES = tuple(n for n in GRAPH if n != "clock")
-
 RECORDED_TOPICS = (CLOCK_TOPIC, *TOPICS, *STANDARD_TOPICS)
 
 #: the recorded topics with one message every tick (the markers come every MARKER_EVERY_TICKS)
@@ -51,7 +47,4 @@ TICK_TOPICS = tuple(t for t in RECORDED_TOPICS if t != "/formation/markers")
 
 def expected_subscribers(topic: str, nodes=tuple(GRAPH)) -> int:
     """Subscriptions a publisher of ``topic`` must have matched before the run starts."""
-    n = sum(topic in GRAPH[name][0] for name in nodes)
-    if topic == CLOCK_TOPIC:
-        n += sum(name in SIM_TIME_NODES for name in nodes)
-    return n
+    return sum(topic in GRAPH[name][0] for name in nodes)

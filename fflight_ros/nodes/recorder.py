@@ -53,7 +53,6 @@ class RecorderNode(FlightNode):
     def _start(self, mode: str) -> None:
         self.warmup_ns = self.setup.warmup_ticks * self.dt_ns
         self.counts = {t: 0 for t in RECORDED_TOPICS}
-        self.per_tick = TICK_TOPICS
         self.complete = -1
         self.stopped = ""
         # each topic under the name the graph has for it (in the run's namespace, as ros2 bag records)
@@ -87,6 +86,7 @@ class RecorderNode(FlightNode):
             t = stamp(data)
             if clock:
                 self.sim_ns = max(self.sim_ns, t)
+                self.set_sim_time(self.sim_ns)
             if t >= warmup_ns:
                 write(name, t, data)
             n = counts[topic] = counts[topic] + 1
@@ -95,7 +95,7 @@ class RecorderNode(FlightNode):
         return on_message
 
     def _progress(self) -> None:
-        complete = min(self.counts[t] for t in self.per_tick) - 1
+        complete = min(self.counts[t] for t in TICK_TOPICS) - 1
         if complete > self.complete:
             self.complete = complete
             self.progress.publish(encode_event(complete, "recorder", "progress"))

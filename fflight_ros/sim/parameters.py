@@ -16,7 +16,6 @@ from __future__ import annotations
 import dataclasses
 import json
 import math
-import typing
 from dataclasses import dataclass
 
 import numpy as np
@@ -124,9 +123,7 @@ def configure(section: str, base, overrides: dict):
 def _as_data(obj):
     """A configuration dataclass as the nested mapping its YAML file holds."""
     if dataclasses.is_dataclass(obj):
-        hints = typing.get_type_hints(type(obj))
-        return {f.name: _as_data(getattr(obj, f.name)) if hints[f.name] is not float else getattr(obj, f.name)
-                for f in dataclasses.fields(obj)}
+        return {f.name: _as_data(getattr(obj, f.name)) for f in dataclasses.fields(obj)}
     if isinstance(obj, dict):
         return {k: _as_data(v) for k, v in obj.items()}
     if isinstance(obj, tuple):
