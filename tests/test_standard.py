@@ -14,7 +14,8 @@ from fflight_ros.models.aircraft import State
 from fflight_ros.models.separation import leader_track, separation
 from fflight_ros.models.wake import vortex_lines
 from fflight_ros.sim.report import read_topics
-from fflight_ros.sim.standard import MARKER_EVERY_TICKS, odometry, odometry_message
+from fflight_ros.sim.standard import (MARKER_EVERY_TICKS, MarkerPacker, MarkerScene, markers_message, odometry,
+                                      odometry_message)
 
 from runs import record
 
@@ -60,6 +61,19 @@ def test_odometry_packs_the_bytes_rosbags_builds():
         k = int(rng.integers(0, 10 ** 7))
         for aircraft in ("leader", "follower"):
             assert odometry(k, 20_000_000, state, aircraft) == odometry_message(k, 20_000_000, state, aircraft)
+
+
+def test_markers_pack_the_bytes_rosbags_builds(models):
+    """The packed MarkerArray equals the one rosbags builds and serialises, for any scene and stamp."""
+    rng = np.random.default_rng(11)
+    outline, width = rng.normal(size=(8, 3)) * 30.0, 2 * models.wake_geometry.mu * models.span
+    packer = MarkerPacker(outline, width)
+    for seeking in (True, False, True):
+        scene = MarkerScene(tuple(rng.normal(size=7) * 1e3), tuple(rng.normal(size=7)), rng.normal(size=(6, 3)) * 1e4,
+                            tuple(rng.normal(size=3)), tuple(rng.normal(size=3)), seeking)
+        k = int(rng.integers(0, 10 ** 8))
+        stamp = divmod(k * 20_000_000, 1_000_000_000)
+        assert packer.pack(k, 20_000_000, scene) == markers_message([stamp] * 5, scene, outline, width)
 
 
 def test_odometry_is_the_ned_state_in_enu_and_flu(recording):

@@ -13,6 +13,7 @@ from __future__ import annotations
 import math
 import struct
 from functools import cache
+from typing import NamedTuple
 
 import numpy as np
 
@@ -20,8 +21,8 @@ from ..models.separation import leader_track, wake_point_ned
 from ..models.wake import vortex_lines
 
 __all__ = ["WORLD_FRAME", "ODOMETRY_TYPE", "MARKERS_TYPE", "STANDARD_TOPICS", "MARKER_EVERY_TICKS",
-           "enu_position", "flu_orientation", "flu_twist", "odometry", "odometry_message", "markers",
-           "standard_schema", "Viewer"]
+           "enu_position", "flu_orientation", "flu_twist", "odometry", "odometry_message", "MarkerScene",
+           "marker_scene", "markers_message", "MarkerPacker", "standard_schema", "Viewer"]
 
 WORLD_FRAME = "world"
 ODOMETRY_TYPE = "nav_msgs/msg/Odometry"
@@ -147,11 +148,12 @@ def odometry(k: int, dt_ns: int, state, aircraft: str) -> bytes:
                              *_NO_COVARIANCE))
 
 
-def _marker(k, dt_ns, ns, kind, pose, scale, points=(), delete=False):
+def _marker(stamp, ns, kind, pose, scale, points=(), delete=False):
     t = _store().types
     M = t["visualization_msgs/msg/Marker"]
     P = t["geometry_msgs/msg/Point"]
-    return M(_header(k, dt_ns, WORLD_FRAME), ns, 0, kind, M.DELETE if delete else M.ADD, pose,
+    header = t["std_msgs/msg/Header"](t["builtin_interfaces/msg/Time"](*stamp), WORLD_FRAME)
+    return M(header, ns, 0, kind, M.DELETE if delete else M.ADD, _pose(pose[:3], pose[3:]),
              _vector(t["geometry_msgs/msg/Vector3"], scale), t["std_msgs/msg/ColorRGBA"](*_COLOURS[ns]),
              t["builtin_interfaces/msg/Duration"](0, 0), False, [_vector(P, p) for p in points], [], "",
              t["sensor_msgs/msg/CompressedImage"](_header(0, 0, ""), "", np.zeros(0, np.uint8)), [], "", "",
@@ -172,32 +174,101 @@ def _enu(ned) -> np.ndarray:
     return np.asarray(ned, dtype=float) @ _NED_ENU.T
 
 
-def markers(k: int, dt_ns: int, leader, follower, command, status, track: float, span: float, core_radius_b: float,
-            length_b: float, outline, wake_shift=(0.0, 0.0)) -> bytes:
-    """visualization_msgs/MarkerArray CDR of tick k, every marker in the ENU world frame.
+class MarkerScene(NamedTuple):
+    """What the markers of one tick show, in the ENU world frame [m]: each aircraft's pose
+    (x, y, z, qx, qy, qz, qw), the horseshoe vortex's three segments (6 points, (6, 3)), the
+    separation command's and the ES estimate's positions (3,), and whether the ES seeks (the
+    estimate is drawn only then)."""
 
-    ``leader``, ``follower``: States; ``command``: the separation command (SeparationPoint);
-    ``status``: the EsStatus (its estimate drawn while the ES runs); ``track``: the wake frame's Psi*
-    [rad]; the horseshoe vortex ``length_b`` aft and moved by ``wake_shift`` (eta, zeta) [b], its
-    lines as wide as the vortex core (2 mu b); ``outline``: body-frame line points of an aircraft.
-    """
+    leader: tuple
+    follower: tuple
+    wake: np.ndarray
+    command: tuple
+    estimate: tuple
+    seeking: bool
+
+
+def marker_scene(leader, follower, command, status, track: float, span: float, lines) -> MarkerScene:
+    """The MarkerScene of ``leader``, ``follower`` (States), ``command`` (SeparationPoint) and
+    ``status`` (EsStatus): ``lines`` the vortex segments' points (xi, eta, zeta) [b] in the wake frame
+    of track Psi* [rad] (models.wake.vortex_lines, (3, 2, 3)); the estimate at the command's xi."""
+    lead = (leader.north_m, leader.east_m, leader.down_m)
+    p = np.reshape(lines, (-1, 3))
+    north, east, down = wake_point_ned(lead, track, p[:, 0], p[:, 1], p[:, 2], span)
+    point = wake_point_ned(lead, track, command.xi_b, command.eta_b, command.zeta_b, span)
+    estimate = wake_point_ned(lead, track, command.xi_b, status.eta_hat_b, status.zeta_hat_b, span)
+    return MarkerScene((*enu_position(leader), *flu_orientation(leader)),
+                       (*enu_position(follower), *flu_orientation(follower)),
+                       np.column_stack([east, north, -down]), (point[1], point[0], -point[2]),
+                       (estimate[1], estimate[0], -estimate[2]), status.mode not in ("disengaged", "approach"))
+
+
+def markers_message(stamps, scene: MarkerScene, outline, wake_width_m: float, action=None) -> bytes:
+    """visualization_msgs/MarkerArray CDR of ``scene`` built as rosbags messages: the aircraft as line
+    lists of ``outline`` (body-frame points), the vortex lines ``wake_width_m`` wide, the command and
+    the estimate as spheres; ``stamps``: (sec, nsec) of each of the five markers."""
     t = _store().types
     M = t["visualization_msgs/msg/Marker"]
-    lead = (leader.north_m, leader.east_m, leader.down_m)
-    lines = vortex_lines(length_b, *wake_shift).reshape(-1, 3)
-    wake = _enu([wake_point_ned(lead, track, *p, span) for p in lines])
-    identity = _pose((0.0, 0.0, 0.0), (0.0, 0.0, 0.0, 1.0))
-    out = [_marker(k, dt_ns, name, M.LINE_LIST, _pose(enu_position(s), flu_orientation(s)), (0.5, 0, 0), outline)
-           for name, s in (("leader", leader), ("follower", follower))]
-    out.append(_marker(k, dt_ns, "wake", M.LINE_LIST, identity, (2.0 * core_radius_b * span, 0, 0), wake))
-    point = _enu(wake_point_ned(lead, track, command.xi_b, command.eta_b, command.zeta_b, span))
-    out.append(_marker(k, dt_ns, "command", M.SPHERE, _pose(point, (0, 0, 0, 1)), (_SPHERE_M,) * 3))
-    seeking = status.mode not in ("disengaged", "approach")
-    estimate = _enu(wake_point_ned(lead, track, command.xi_b, status.eta_hat_b, status.zeta_hat_b, span))
-    out.append(_marker(k, dt_ns, "estimate", M.SPHERE, _pose(estimate, (0, 0, 0, 1)), (_SPHERE_M,) * 3,
-                       delete=not seeking))
+    still = (0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 1.0)
+    out = [_marker(stamps[0], "leader", M.LINE_LIST, scene.leader, (0.5, 0, 0), outline),
+           _marker(stamps[1], "follower", M.LINE_LIST, scene.follower, (0.5, 0, 0), outline),
+           _marker(stamps[2], "wake", M.LINE_LIST, still, (wake_width_m, 0, 0), scene.wake),
+           _marker(stamps[3], "command", M.SPHERE, (*scene.command, *still[3:]), (_SPHERE_M,) * 3),
+           _marker(stamps[4], "estimate", M.SPHERE, (*scene.estimate, *still[3:]), (_SPHERE_M,) * 3,
+                   delete=not scene.seeking)]
+    if action is not None:
+        out[4].action = action
     data = bytes(_store().serialize_cdr(t[MARKERS_TYPE](out), MARKERS_TYPE))
     return data + b"\0" * (-len(data) % 4)       # as DDS delivers it: padded to 4 bytes
+
+
+class MarkerPacker:
+    """:func:`markers_message`'s bytes written straight into a copy of one serialised template.
+
+    The array's layout is fixed (five markers, fixed strings and point counts), so rosbags
+    serialises it once with a distinct sentinel in every value that changes (the five stamps, the
+    poses, the vortex points, the two positions, the estimate's action); their offsets in that
+    template are where :meth:`pack` writes each tick's values.
+    """
+
+    _BLOCKS = (("leader", 7), ("follower", 7), ("wake", 18), ("command", 3), ("estimate", 3))
+
+    def __init__(self, outline, wake_width_m: float):
+        doubles = iter(1.0e300 * (1.0 + i / 1024.0) for i in range(64))
+        values = {name: tuple(next(doubles) for _ in range(n)) for name, n in self._BLOCKS}
+        stamps = [(2_000_000_001 + i, 3_000_000_001 + i) for i in range(5)]
+        action = 1_500_000_001
+        scene = MarkerScene(values["leader"], values["follower"], np.reshape(values["wake"], (6, 3)),
+                            values["command"], values["estimate"], True)
+        template = markers_message(stamps, scene, outline, wake_width_m, action)
+        self.template = template
+        self.stamps = [_offset(template, struct.pack("<iI", *st)) for st in stamps]
+        self.blocks = [(_offset(template, struct.pack(f"<{n}d", *values[name])), struct.Struct(f"<{n}d"))
+                       for name, n in self._BLOCKS]
+        self.action = _offset(template, struct.pack("<i", action))
+
+    def pack(self, k: int, dt_ns: int, scene: MarkerScene) -> bytes:
+        buf = bytearray(self.template)
+        sec, nsec = divmod(k * dt_ns, 1_000_000_000)
+        for offset in self.stamps:
+            _STAMP_ONLY.pack_into(buf, offset, sec, nsec)
+        values = (scene.leader, scene.follower, scene.wake.ravel().tolist(), scene.command, scene.estimate)
+        for (offset, layout), v in zip(self.blocks, values):
+            layout.pack_into(buf, offset, *v)
+        _ACTION.pack_into(buf, self.action, 0 if scene.seeking else 2)     # Marker.ADD, Marker.DELETE
+        return bytes(buf)
+
+
+_STAMP_ONLY = struct.Struct("<iI")
+_ACTION = struct.Struct("<i")
+
+
+def _offset(data: bytes, pattern: bytes) -> int:
+    """Where ``pattern`` is in ``data``, which holds it exactly once."""
+    at = data.find(pattern)
+    if at < 0 or data.find(pattern, at + 1) >= 0:
+        raise AssertionError("marker template: a sentinel is missing or not unique")   # a programming error
+    return at
 
 
 class Viewer:
@@ -207,19 +278,20 @@ class Viewer:
     def __init__(self, setup):
         m, scenario = setup.m, setup.scenario
         self.dt, self.dt_ns, self.span = setup.dt, setup.dt_ns, m.span
-        self.mu = m.wake_geometry.mu
-        self.length_b = 2.0 * setup.max_xi       # the trailing vortices as far aft as the formation reaches
-        self.outline = _outline(m.airframe.geometry)
         self.track = scenario.separation_track
-        self.shift = scenario.wake_shift
+        # the trailing vortices as far aft as the formation reaches, before and after a wake shift
+        length, shift = 2.0 * setup.max_xi, scenario.wake_shift
+        self.lines = vortex_lines(length)
+        self.shift_at, self.shifted_lines = ((None, None) if shift is None else
+                                             (shift.time_s, vortex_lines(length, shift.eta_b, shift.zeta_b)))
+        self.markers = MarkerPacker(_outline(m.airframe.geometry), 2.0 * m.wake_geometry.mu * self.span)
 
     def step(self, k: int, leader, follower, command, status) -> list[tuple[str, bytes]]:
         out = [("/leader/odom", odometry(k, self.dt_ns, leader, "leader")),
                ("/follower/odom", odometry(k, self.dt_ns, follower, "follower"))]
         if k % MARKER_EVERY_TICKS == 0:
-            shifted = self.shift is not None and k * self.dt >= self.shift.time_s     # as FollowerSide
-            shift = (self.shift.eta_b, self.shift.zeta_b) if shifted else (0.0, 0.0)
-            out.append(("/formation/markers", markers(k, self.dt_ns, leader, follower, command, status,
-                                                      leader_track(leader, self.track), self.span, self.mu,
-                                                      self.length_b, self.outline, shift)))
+            shifted = self.shift_at is not None and k * self.dt >= self.shift_at     # as FollowerSide
+            scene = marker_scene(leader, follower, command, status, leader_track(leader, self.track), self.span,
+                                 self.shifted_lines if shifted else self.lines)
+            out.append(("/formation/markers", self.markers.pack(k, self.dt_ns, scene)))
         return out
