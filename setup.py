@@ -34,7 +34,6 @@ setup(
             "formation_hold = fflight_ros.nodes.control:formation_hold_main",
             "complementary_filter = fflight_ros.nodes.control:complementary_filter_main",
             "es_supervisor = fflight_ros.nodes.control:es_supervisor_main",
-            "viz = fflight_ros.nodes.viz:viz_main",
             "recorder = fflight_ros.nodes.recorder:recorder_main",
             "composed = fflight_ros.nodes.composed:composed_main",
             "player = fflight_ros.nodes.player:player_main",

@@ -19,7 +19,7 @@ from runs import count, record
 from test_distributed import _messages
 
 FFLIGHT = str(Path(sys.executable).parent / "fflight")
-LEADER_SIDE = "clock,turbulence,leader,state_link,viz,recorder"
+LEADER_SIDE = "clock,turbulence,leader,state_link,recorder"
 FOLLOWER_SIDE = "follower,es_supervisor,formation_hold,complementary_filter"
 DURATION_S = 5.0
 

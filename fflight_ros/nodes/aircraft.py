@@ -8,7 +8,8 @@ __all__ = ["LeaderNode", "FollowerNode", "leader_main", "follower_main"]
 
 
 class LeaderNode(TickNode):
-    """/leader/gust(k) -> /leader/state(k), /leader/command(k); integrates to k+1 once they are out."""
+    """/leader/gust(k) -> /leader/state(k), /leader/command(k), /leader/odom(k) (the state as
+    nav_msgs/Odometry); integrates to k+1 once they are out."""
 
     NAME = "leader"
 
@@ -17,14 +18,14 @@ class LeaderNode(TickNode):
 
     def on_tick(self, k, gust):
         state, cmd = self.leader.report(k, gust)
-        return [("/leader/state", state), ("/leader/command", cmd)]
+        return [("/leader/state", state), ("/leader/command", cmd), ("/leader/odom", state)]
 
     def after_tick(self, k):
         self.leader.integrate()
 
 
 class FollowerNode(TickNode):
-    """/leader/gust(k), /leader/state(k) -> /follower/state, separation, wake_loads, gust (k);
+    """/leader/gust(k), /leader/state(k) -> /follower/state, separation, wake_loads, gust, odom (k);
     /follower/command(k) integrates it to k+1 as soon as it arrives (while the clock, turbulence and
     the leader are still at work on tick k+1)."""
 
@@ -41,7 +42,8 @@ class FollowerNode(TickNode):
     def on_tick(self, k, gust, leader, previous_command):
         r = self.follower.report(k, gust, leader)
         return [("/follower/state", r.state), ("/follower/separation", (r.sep, r.eff, r.t_star)),
-                ("/follower/wake_loads", (r.wake, r.state.lift_coefficient)), ("/follower/gust", r.gust)]
+                ("/follower/wake_loads", (r.wake, r.state.lift_coefficient)), ("/follower/gust", r.gust),
+                ("/follower/odom", r.state)]
 
 
 leader_main = entry_point(LeaderNode)

@@ -10,7 +10,6 @@ from .clock import ClockNode
 from .control import ComplementaryFilterNode, EsSupervisorNode, FormationHoldNode
 from .environment import StateLinkNode, TurbulenceNode
 from .recorder import RecorderNode
-from .viz import VizNode
 
 __all__ = ["NODE_CLASSES", "composed_main"]
 
@@ -18,7 +17,7 @@ __all__ = ["NODE_CLASSES", "composed_main"]
 NODE_CLASSES = {
     "recorder": RecorderNode, "turbulence": TurbulenceNode, "leader": LeaderNode, "state_link": StateLinkNode,
     "follower": FollowerNode, "es_supervisor": EsSupervisorNode, "formation_hold": FormationHoldNode,
-    "complementary_filter": ComplementaryFilterNode, "viz": VizNode, "clock": ClockNode,
+    "complementary_filter": ComplementaryFilterNode, "clock": ClockNode,
 }
 
 

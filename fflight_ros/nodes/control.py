@@ -2,6 +2,7 @@
 from __future__ import annotations
 
 from ..sim.components import EsSide, HoldSide, complementary_filter
+from ..sim.standard import MARKERS_TOPIC, MarkerView
 from .base import TickNode, entry_point
 
 __all__ = ["FormationHoldNode", "ComplementaryFilterNode", "EsSupervisorNode", "formation_hold_main",
@@ -39,16 +40,18 @@ class ComplementaryFilterNode(TickNode):
 
 
 class EsSupervisorNode(TickNode):
-    """/follower/separation, /follower/state (k), /follower/command, /follower/link_diagnostics (k-1)
-    -> separation command, ES status (k)."""
+    """/follower/separation, /follower/state (k), /follower/command, /follower/link_diagnostics (k-1),
+    /leader/state (k) -> separation command, ES status (k), and every tenth tick the formation's
+    markers (both aircraft, the wake, its command and estimate; sim/standard.py)."""
 
     NAME = "es_supervisor"
 
     def build(self, setup):
         self.es = EsSide(setup)
+        self.markers = MarkerView(setup)
         self.mode = None
 
-    def on_tick(self, k, separation, own, previous_command, previous_link):
+    def on_tick(self, k, separation, own, previous_command, previous_link, leader):
         if previous_command is not None:
             self.es.observe(previous_command)
         command, status = self.es.step(k, separation[0], own,
@@ -56,7 +59,9 @@ class EsSupervisorNode(TickNode):
         if status.mode != self.mode:
             self.get_logger().info(f"tick {k}: ES mode {self.mode or 'start'} -> {status.mode}")
             self.mode = status.mode
-        return [("/follower/separation_command", command), ("/follower/es_status", status)]
+        out = [("/follower/separation_command", command), ("/follower/es_status", status)]
+        markers = self.markers.step(k, leader, own, command, status)
+        return out if markers is None else [*out, (MARKERS_TOPIC, markers)]
 
 
 formation_hold_main = entry_point(FormationHoldNode)

@@ -6,7 +6,7 @@ these are in the ENU world frame ``WORLD_FRAME`` (x east, y north, z up, the sam
 FLU body frames "leader/base_link", "follower/base_link" (x forward, y left, z up), which is what
 RViz and Foxglove's 3D panel draw. Odometry's twist is in the body frame (its child frame), as
 nav_msgs defines it. The messages are built and CDR-serialised with rosbags' Kilted type store (no
-rclpy), so the viz node and the in-process runner write the same bytes.
+rclpy), so the nodes and the in-process runner write the same bytes.
 """
 from __future__ import annotations
 
@@ -22,14 +22,16 @@ from ..models.wake import vortex_lines
 
 __all__ = ["WORLD_FRAME", "ODOMETRY_TYPE", "MARKERS_TYPE", "STANDARD_TOPICS", "MARKER_EVERY_TICKS",
            "enu_position", "flu_orientation", "flu_twist", "odometry", "odometry_message", "MarkerScene",
-           "marker_scene", "markers_message", "MarkerPacker", "standard_schema", "Viewer"]
+           "marker_scene", "markers_message", "MarkerPacker", "standard_schema", "MarkerView", "MARKERS_TOPIC"]
 
 WORLD_FRAME = "world"
 ODOMETRY_TYPE = "nav_msgs/msg/Odometry"
 MARKERS_TYPE = "visualization_msgs/msg/MarkerArray"
-#: topic -> type; the markers are published every MARKER_EVERY_TICKS ticks
+#: topic -> type; the aircraft nodes publish their Odometry every tick, the ES supervisor the markers
+#: every MARKER_EVERY_TICKS ticks
 STANDARD_TOPICS = {"/leader/odom": ODOMETRY_TYPE, "/follower/odom": ODOMETRY_TYPE,
                    "/formation/markers": MARKERS_TYPE}
+MARKERS_TOPIC = "/formation/markers"
 #: 5 Hz at the 50 Hz exchange rate: enough for a viewer
 MARKER_EVERY_TICKS = 10
 
@@ -271,9 +273,9 @@ def _offset(data: bytes, pattern: bytes) -> int:
     return at
 
 
-class Viewer:
-    """The viz node's component: each tick's Odometry of both aircraft, the markers every
-    MARKER_EVERY_TICKS ticks; [(topic, bytes)] of what tick k publishes."""
+class MarkerView:
+    """The formation's markers, every MARKER_EVERY_TICKS ticks (the ES supervisor's, which has its
+    command and estimate and takes the leader's state for the rest)."""
 
     def __init__(self, setup):
         m, scenario = setup.m, setup.scenario
@@ -286,12 +288,11 @@ class Viewer:
                                              (shift.time_s, vortex_lines(length, shift.eta_b, shift.zeta_b)))
         self.markers = MarkerPacker(_outline(m.airframe.geometry), 2.0 * m.wake_geometry.mu * self.span)
 
-    def step(self, k: int, leader, follower, command, status) -> list[tuple[str, bytes]]:
-        out = [("/leader/odom", odometry(k, self.dt_ns, leader, "leader")),
-               ("/follower/odom", odometry(k, self.dt_ns, follower, "follower"))]
-        if k % MARKER_EVERY_TICKS == 0:
-            shifted = self.shift_at is not None and k * self.dt >= self.shift_at     # as FollowerSide
-            scene = marker_scene(leader, follower, command, status, leader_track(leader, self.track), self.span,
-                                 self.shifted_lines if shifted else self.lines)
-            out.append(("/formation/markers", self.markers.pack(k, self.dt_ns, scene)))
-        return out
+    def step(self, k: int, leader, follower, command, status) -> bytes | None:
+        """The MarkerArray CDR of tick k (None between the markers' ticks)."""
+        if k % MARKER_EVERY_TICKS:
+            return None
+        shifted = self.shift_at is not None and k * self.dt >= self.shift_at     # as FollowerSide
+        scene = marker_scene(leader, follower, command, status, leader_track(leader, self.track), self.span,
+                             self.shifted_lines if shifted else self.lines)
+        return self.markers.pack(k, self.dt_ns, scene)

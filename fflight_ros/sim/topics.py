@@ -25,7 +25,7 @@ from ..models.separation import Separation
 from ..models.wake import Increments, increments
 from .messages import message_type, schema
 from .scenario import SeparationPoint
-from .standard import STANDARD_TOPICS
+from .standard import MARKERS_TOPIC, STANDARD_TOPICS, odometry
 
 __all__ = ["TOPICS", "FRAMES", "CLOCK_TOPIC", "ROSOUT_TOPIC", "ROSOUT_TYPE",
            "EVENTS_TOPIC", "RECORDED_PROGRESS_TOPIC", "CLOCK_TYPE", "EVENT_TYPE",
@@ -62,7 +62,8 @@ FRAMES = {
 
 _AIRCRAFT = {"/leader/gust": "leader", "/follower/gust": "follower", "/leader/state": "leader",
              "/leader/command": "leader", "/link/leader_state": "leader", "/follower/state": "follower",
-             "/follower/demand": "follower", "/follower/command": "follower"}
+             "/follower/demand": "follower", "/follower/command": "follower", "/leader/odom": "leader",
+             "/follower/odom": "follower"}
 
 CLOCK_TOPIC = "/clock"
 #: the nodes' log (rclpy's rosout), recorded by the recorder node as ros2 bag record does
@@ -215,10 +216,10 @@ def encode(topic: str, k: int, dt_ns: int, obj) -> bytes:
     Separation - (exact, effective, t_star); WakeLoads - (WakeLoads, follower's isolated C_L);
     SeparationCommand - SeparationPoint; EsStatus - EsStatus; LinkFrame - models.link.LinkFrame
     (the carried state keeps the stamp of the tick the leader measured it); LinkDiagnostics - itself;
-    a standard topic (sim/standard.py) - its bytes.
+    an Odometry (sim/standard.py) - the aircraft's State; the markers - their bytes (standard.MarkerView).
     """
     if topic in STANDARD_TOPICS:
-        return obj
+        return odometry(k, dt_ns, obj, _AIRCRAFT[topic]) if topic != MARKERS_TOPIC else obj
     sec, nsec = stamp(k, dt_ns)
     kind = TOPICS[topic]
     values, order = _values(topic, k, dt_ns, obj), _order(kind)
@@ -273,7 +274,8 @@ def decode(topic: str, data: bytes):
 
 
 def tick_messages(k: int, dt_ns: int, out, topics=TOPICS) -> list[tuple[str, bytes]]:
-    """(topic, bytes) of the data ``topics`` (default: every one) of one in-process tick (a runner.TickOutput)."""
+    """(topic, bytes) of the data ``topics`` (default: every one of TOPICS; also the Odometry, not the
+    markers) of one in-process tick (a runner.TickOutput)."""
     f = out.follower
     objs = {
         "/leader/gust": out.gust_leader, "/follower/gust": f.gust, "/leader/state": out.leader,
@@ -281,6 +283,7 @@ def tick_messages(k: int, dt_ns: int, out, topics=TOPICS) -> list[tuple[str, byt
         "/follower/separation": (f.sep, f.eff, f.t_star), "/follower/wake_loads": (f.wake, f.state.lift_coefficient),
         "/follower/separation_command": out.sep_cmd, "/follower/demand": out.demand, "/follower/command": out.cmd,
         "/follower/es_status": out.es, "/follower/link_diagnostics": out.link_diagnostics,
+        "/leader/odom": out.leader, "/follower/odom": f.state,
     }
     return [(t, encode(t, k, dt_ns, objs[t])) for t in topics]
 
