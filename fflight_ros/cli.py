@@ -276,6 +276,8 @@ def cmd_launch(args) -> int:
         from .nodes.params import params_file_values
         params_file_values(args.params_file, s, namespace)
     check_definitions()
+    from .nodes.base import check_messages
+    check_messages()                # ... and message packages that are not built
     path = _bag_path(args, scen.name).resolve()
     if not path.parent.is_dir():
         raise FflightError(f"{path.parent}: no such folder for the recording")

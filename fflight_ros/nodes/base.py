@@ -35,7 +35,7 @@ from ..sim.topics import (CLOCK_TOPIC, EVENT_TYPE, EVENTS_TOPIC, decode, decode_
                           header_ns, topic_type)
 from .graph import GRAPH, PREVIOUS_TICK, expected_subscribers
 
-__all__ = ["DATA_QOS", "EVENT_QOS", "ROSOUT_QOS", "offer", "ros_name",
+__all__ = ["DATA_QOS", "EVENT_QOS", "ROSOUT_QOS", "offer", "ros_name", "check_messages", "BUILD_MESSAGES",
            "RECORDER_WINDOW_TICKS", "msg_class", "FlightNode", "TickNode", "spin_nodes",
            "main_for", "entry_point"]
 
@@ -92,6 +92,11 @@ LINGER_S = 0.3
 
 
 
+#: how to build fflight_msgs, where it is missing (README, "In a ROS 2 workspace")
+BUILD_MESSAGES = ("`colcon build --base-paths src src/fflight_ros/msg_defs` in a workspace, `make setup` in a "
+                  "checkout")
+
+
 def msg_class(type_name: str):
     """rclpy message class of an fflight_msgs type name or a full name such as rosgraph_msgs/msg/Clock."""
     pkg, name = ("fflight_msgs", type_name) if "/" not in type_name else (type_name.split("/")[0],
@@ -99,7 +104,19 @@ def msg_class(type_name: str):
     try:
         return getattr(importlib.import_module(f"{pkg}.msg"), name)
     except (ImportError, AttributeError):
-        raise FflightError(f"message type {pkg}/msg/{name} is not built (run scripts/setup.sh)") from None
+        if pkg == "fflight_msgs":
+            raise FflightError(f"the message package fflight_msgs is not built ({pkg}/msg/{name} missing): "
+                               f"build it with {BUILD_MESSAGES}") from None
+        raise FflightError(f"message type {pkg}/msg/{name} is not installed (the ROS package {pkg})") from None
+
+
+def check_messages() -> None:
+    """Import the message class of every topic a run uses, so a missing package is one line before
+    anything starts (FflightError naming what builds it)."""
+    from .graph import RECORDED_TOPICS
+    for topic in RECORDED_TOPICS:
+        msg_class(topic_type(topic))
+    msg_class(EVENT_TYPE)
 
 
 class FlightNode(Node):
