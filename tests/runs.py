@@ -7,8 +7,8 @@ from pathlib import Path
 def count(topic: str, ticks: int) -> int:
     """Messages a recording of ``ticks`` ticks from tick 0 holds on ``topic`` (the markers: every tenth tick)."""
     from fflight_ros.nodes.graph import TICK_TOPICS
-    from fflight_ros.sim.standard import MARKER_EVERY_TICKS
-    return ticks if topic in TICK_TOPICS else -(-ticks // MARKER_EVERY_TICKS)
+    from fflight_ros.sim.standard import VIEWER_EVERY_TICKS
+    return ticks if topic in TICK_TOPICS else -(-ticks // VIEWER_EVERY_TICKS)
 
 
 def record(name: str, path: str, changes: dict | None = None, models=None, config=None, topics=None):

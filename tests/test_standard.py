@@ -14,7 +14,7 @@ from fflight_ros.models.aircraft import State
 from fflight_ros.models.separation import leader_track, separation
 from fflight_ros.models.wake import vortex_lines
 from fflight_ros.sim.report import read_topics
-from fflight_ros.sim.standard import (MARKER_EVERY_TICKS, MarkerPacker, MarkerScene, markers_message, odometry,
+from fflight_ros.sim.standard import (VIEWER_EVERY_TICKS, MarkerPacker, MarkerScene, markers_message, odometry,
                                       odometry_message)
 
 from runs import record
@@ -80,10 +80,11 @@ def test_odometry_is_the_ned_state_in_enu_and_flu(recording):
     for aircraft in ("leader", "follower"):
         times, states = read_topics(recording, [f"/{aircraft}/state"])[f"/{aircraft}/state"]
         odom = _decoded(recording, f"/{aircraft}/odom")
-        assert len(odom) == len(times)
-        for i, (t_ns, a, b) in enumerate(odom):
+        assert len(odom) == math.ceil(len(times) / VIEWER_EVERY_TICKS)
+        for t_ns, a, b in odom:
+            i = int(round(t_ns / 20_000_000))          # the tick (the recording starts at tick 0)
+            assert i % VIEWER_EVERY_TICKS == 0 and t_ns == round(times[i] * 1e9)
             s = State(*(states[f][i] for f in State._fields))
-            assert t_ns == round(times[i] * 1e9)
             assert (a.header.frame_id, a.child_frame_id) == ("world", f"{aircraft}/base_link")
             assert (b.header.frame_id, b.child_frame_id) == ("world", f"{aircraft}/base_link")
             p, q = a.pose.pose.position, a.pose.pose.orientation
@@ -105,10 +106,10 @@ def test_markers_draw_the_wake_model_at_their_tick(recording, models):
     times, leader = data["/leader/state"]
     commands = data["/follower/separation_command"][1]
     markers = _decoded(recording, "/formation/markers")
-    assert len(markers) == math.ceil(len(times) / MARKER_EVERY_TICKS)
+    assert len(markers) == math.ceil(len(times) / VIEWER_EVERY_TICKS)
     for t_ns, a, b in markers:
         k = int(round(t_ns / 20_000_000))
-        assert k % MARKER_EVERY_TICKS == 0
+        assert k % VIEWER_EVERY_TICKS == 0
         s = State(*(leader[f][k] for f in State._fields))
         by_ns = {m.ns: m for m in a.markers}
         assert set(by_ns) == {"leader", "follower", "wake", "command", "estimate"}

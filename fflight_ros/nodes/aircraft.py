@@ -2,14 +2,15 @@
 from __future__ import annotations
 
 from ..sim.components import FollowerSide, LeaderSide
+from ..sim.standard import VIEWER_EVERY_TICKS
 from .base import TickNode, entry_point
 
 __all__ = ["LeaderNode", "FollowerNode", "leader_main", "follower_main"]
 
 
 class LeaderNode(TickNode):
-    """/leader/gust(k) -> /leader/state(k), /leader/command(k), /leader/odom(k) (the state as
-    nav_msgs/Odometry); integrates to k+1 once they are out."""
+    """/leader/gust(k) -> /leader/state(k), /leader/command(k), and every tenth tick /leader/odom(k)
+    (the state as nav_msgs/Odometry); integrates to k+1 once they are out."""
 
     NAME = "leader"
 
@@ -18,14 +19,16 @@ class LeaderNode(TickNode):
 
     def on_tick(self, k, gust):
         state, cmd = self.leader.report(k, gust)
-        return [("/leader/state", state), ("/leader/command", cmd), ("/leader/odom", state)]
+        out = [("/leader/state", state), ("/leader/command", cmd)]
+        return [*out, ("/leader/odom", state)] if k % VIEWER_EVERY_TICKS == 0 else out
 
     def after_tick(self, k):
         self.leader.integrate()
 
 
 class FollowerNode(TickNode):
-    """/leader/gust(k), /leader/state(k) -> /follower/state, separation, wake_loads, gust, odom (k);
+    """/leader/gust(k), /leader/state(k) -> /follower/state, separation, wake_loads, gust (k) and
+    every tenth tick /follower/odom(k);
     /follower/command(k) integrates it to k+1 as soon as it arrives (while the clock, turbulence and
     the leader are still at work on tick k+1)."""
 
@@ -41,9 +44,9 @@ class FollowerNode(TickNode):
 
     def on_tick(self, k, gust, leader, previous_command):
         r = self.follower.report(k, gust, leader)
-        return [("/follower/state", r.state), ("/follower/separation", (r.sep, r.eff, r.t_star)),
-                ("/follower/wake_loads", (r.wake, r.state.lift_coefficient)), ("/follower/gust", r.gust),
-                ("/follower/odom", r.state)]
+        out = [("/follower/state", r.state), ("/follower/separation", (r.sep, r.eff, r.t_star)),
+               ("/follower/wake_loads", (r.wake, r.state.lift_coefficient)), ("/follower/gust", r.gust)]
+        return [*out, ("/follower/odom", r.state)] if k % VIEWER_EVERY_TICKS == 0 else out
 
 
 leader_main = entry_point(LeaderNode)

@@ -40,8 +40,8 @@ NODES = tuple(n for n in GRAPH if n != "clock") + ("clock",)
 
 RECORDED_TOPICS = (CLOCK_TOPIC, *TOPICS, *STANDARD_TOPICS)
 
-#: the recorded topics with one message every tick (the markers come every MARKER_EVERY_TICKS)
-TICK_TOPICS = tuple(t for t in RECORDED_TOPICS if t != "/formation/markers")
+#: the recorded topics with one message every tick (the viewers' standard topics come every tenth)
+TICK_TOPICS = tuple(t for t in RECORDED_TOPICS if t not in STANDARD_TOPICS)
 
 
 def expected_subscribers(topic: str, nodes=tuple(GRAPH)) -> int:

@@ -16,6 +16,7 @@ from ..sim.runner import run_metadata
 from ..sim.topics import (CLOCK_TOPIC, EVENT_TYPE, EVENTS_TOPIC, RECORDED_PROGRESS_TOPIC, ROSOUT_TOPIC, ROSOUT_TYPE,
                           TOPICS, decode_event, encode_event, header_ns, message_ns, topic_type)
 from .base import EVENT_QOS, ROSOUT_QOS, FlightNode, entry_point, msg_class, offer, ros_name
+from ..sim.standard import MARKERS_TOPIC
 from .graph import RECORDED_TOPICS, TICK_TOPICS
 
 __all__ = ["RecorderNode", "recorder_main"]
@@ -80,7 +81,7 @@ class RecorderNode(FlightNode):
     def _writer(self, topic: str):
         write, counts, warmup_ns, total = self.rec.write, self.counts, self.warmup_ns, self.total_ticks
         clock, name = topic == CLOCK_TOPIC, self.names[topic]
-        stamp = header_ns if topic in TICK_TOPICS else (lambda data: message_ns(topic, data))
+        stamp = header_ns if topic != MARKERS_TOPIC else (lambda data: message_ns(topic, data))
 
         def on_message(data):
             t = stamp(data)

@@ -19,7 +19,7 @@ from dataclasses import dataclass
 from .components import (EsSide, FollowerSide, HoldSide, LeaderSide, Link, RunStopped, Setup, TurbulenceSource,
                          complementary_filter, stop_reason)
 from .parameters import OWNED, to_json
-from .standard import MARKERS_TOPIC, STANDARD_TOPICS, MarkerView
+from .standard import MARKERS_TOPIC, STANDARD_TOPICS, VIEWER_EVERY_TICKS, MarkerView
 from .topics import CLOCK_TOPIC, TOPICS, check_topics, encode_clock, stamp_ns, tick_messages, topic_type
 
 __all__ = ["Formation", "run", "run_metadata", "parameters_metadata"]
@@ -105,7 +105,8 @@ def run(models, scenario, recorder=None, duration_s: float | None = None, progre
     n = f.setup.run_ticks if duration_s is None else int(round(duration_s / f.dt))
     warmup = f.setup.warmup_ticks
     recorded = (*TOPICS, *STANDARD_TOPICS) if topics is None else check_topics(topics)
-    per_tick = tuple(t for t in recorded if t != MARKERS_TOPIC)
+    per_tick = tuple(t for t in recorded if t not in STANDARD_TOPICS)
+    odometry = tuple(t for t in recorded if t in STANDARD_TOPICS and t != MARKERS_TOPIC)
     markers = MarkerView(f.setup) if MARKERS_TOPIC in recorded else None
     if recorder is not None:
         for topic in (CLOCK_TOPIC, *recorded):
@@ -128,10 +129,12 @@ def run(models, scenario, recorder=None, duration_s: float | None = None, progre
             recorder.write(CLOCK_TOPIC, ns, encode_clock(out.tick, f.dt_ns))
             for topic, data in tick_messages(out.tick, f.dt_ns, out, per_tick):
                 recorder.write(topic, ns, data)
-            if markers is not None:
-                data = markers.step(out.tick, out.leader, out.follower.state, out.sep_cmd, out.es)
-                if data is not None:
-                    recorder.write(MARKERS_TOPIC, ns, data)
+            if out.tick % VIEWER_EVERY_TICKS == 0:
+                for topic, data in tick_messages(out.tick, f.dt_ns, out, odometry):
+                    recorder.write(topic, ns, data)
+                if markers is not None:
+                    recorder.write(MARKERS_TOPIC, ns, markers.step(out.tick, out.leader, out.follower.state,
+                                                                   out.sep_cmd, out.es))
         if (i + 1) % every == 0 and progress:
             wall = time.perf_counter() - t0
             bar.update(every)

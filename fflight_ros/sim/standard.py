@@ -20,20 +20,20 @@ import numpy as np
 from ..models.separation import leader_track, wake_point_ned
 from ..models.wake import vortex_lines
 
-__all__ = ["WORLD_FRAME", "ODOMETRY_TYPE", "MARKERS_TYPE", "STANDARD_TOPICS", "MARKER_EVERY_TICKS",
+__all__ = ["WORLD_FRAME", "ODOMETRY_TYPE", "MARKERS_TYPE", "STANDARD_TOPICS", "VIEWER_EVERY_TICKS",
            "enu_position", "flu_orientation", "flu_twist", "odometry", "odometry_message", "MarkerScene",
            "marker_scene", "markers_message", "MarkerPacker", "standard_schema", "MarkerView", "MARKERS_TOPIC"]
 
 WORLD_FRAME = "world"
 ODOMETRY_TYPE = "nav_msgs/msg/Odometry"
 MARKERS_TYPE = "visualization_msgs/msg/MarkerArray"
-#: topic -> type; the aircraft nodes publish their Odometry every tick, the ES supervisor the markers
-#: every MARKER_EVERY_TICKS ticks
+#: topic -> type, each every VIEWER_EVERY_TICKS ticks: the aircraft nodes publish their Odometry, the ES
+#: supervisor the markers
 STANDARD_TOPICS = {"/leader/odom": ODOMETRY_TYPE, "/follower/odom": ODOMETRY_TYPE,
                    "/formation/markers": MARKERS_TYPE}
+#: 5 Hz at the 50 Hz exchange rate: enough for a viewer (the thesis' own topics carry every tick)
+VIEWER_EVERY_TICKS = 10
 MARKERS_TOPIC = "/formation/markers"
-#: 5 Hz at the 50 Hz exchange rate: enough for a viewer
-MARKER_EVERY_TICKS = 10
 
 #: NED -> ENU coordinates (its own inverse)
 _NED_ENU = np.array([[0.0, 1.0, 0.0], [1.0, 0.0, 0.0], [0.0, 0.0, -1.0]])
@@ -274,7 +274,7 @@ def _offset(data: bytes, pattern: bytes) -> int:
 
 
 class MarkerView:
-    """The formation's markers, every MARKER_EVERY_TICKS ticks (the ES supervisor's, which has its
+    """The formation's markers, every VIEWER_EVERY_TICKS ticks (the ES supervisor's, which has its
     command and estimate and takes the leader's state for the rest)."""
 
     def __init__(self, setup):
@@ -290,7 +290,7 @@ class MarkerView:
 
     def step(self, k: int, leader, follower, command, status) -> bytes | None:
         """The MarkerArray CDR of tick k (None between the markers' ticks)."""
-        if k % MARKER_EVERY_TICKS:
+        if k % VIEWER_EVERY_TICKS:
             return None
         shifted = self.shift_at is not None and k * self.dt >= self.shift_at     # as FollowerSide
         scene = marker_scene(leader, follower, command, status, leader_track(leader, self.track), self.span,
