@@ -252,12 +252,13 @@ def cmd_run(args) -> int:
     return _finish_run(path, stats, args)
 
 
-def _parameters(args, setup) -> dict:
-    """node -> {parameter: value} of --params-file (checked against ``setup``), {} without one."""
+def _parameters(args, setup, namespace: str = "") -> dict:
+    """node -> {parameter: value} of --params-file (checked against ``setup``, the nodes in
+    ``namespace``), {} without one."""
     if args.params_file is None:
         return {}
     from .nodes.params import params_file_values
-    return params_file_values(args.params_file, setup)
+    return params_file_values(args.params_file, setup, namespace)
 
 
 def cmd_launch(args) -> int:
@@ -272,9 +273,7 @@ def cmd_launch(args) -> int:
     m = _models(args)
     scen = _scenario(args, m)
     s = Setup(m, scen)              # bad separations, missing gains: refused before anything starts
-    if args.params_file is not None:  # ... and a bad params file
-        from .nodes.params import params_file_values
-        params_file_values(args.params_file, s, namespace)
+    _parameters(args, s, namespace)  # ... and a bad params file
     check_definitions()
     from .nodes.base import check_messages
     check_messages()                # ... and message packages that are not built

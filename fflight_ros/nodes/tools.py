@@ -215,7 +215,7 @@ def param_get(node_name: str, names, wait_s: float, out=sys.stdout) -> int:
 
 def param_dump(node_name: str, wait_s: float, out=sys.stdout) -> int:
     """Print a running node's parameters as a ROS params file (names nested at their dots, as
-    `ros2 param dump` writes them), which `--params-file` takes back."""
+    `ros2 param dump` writes them), which a node's ``--ros-args --params-file`` takes back."""
     import yaml
     tree: dict = {}
     for name, value in _values(node_name, wait_s).items():

@@ -253,7 +253,7 @@ class FollowerSide:
         b, V = s.m.span, s.m.airspeed
         self.field = FrozenField(s.dt, 2.0 * s.max_xi * b / V + 5.0)
         self.max_xi = s.max_xi
-        self.shift = s.scenario.wake_shift
+        self.scenario = s.scenario
         self.track = s.scenario.separation_track
         self._pending = None
 
@@ -271,11 +271,9 @@ class FollowerSide:
         t_star = time_separation(sep.xi, b, self.aircraft.air()[0])
         g_f = self.field.delayed(t_star)
         eff = effective(sep, g_f[1], g_f[2], self.aircraft.air(g_f)[0])
-        if self.shift is not None and t >= self.shift.time_s:
-            # the wake moved: the follower sees it as if displaced the other way
-            wake = m.wake_at(eff.eta - self.shift.eta_b, eff.zeta - self.shift.zeta_b, leader.lift_coefficient)
-        else:
-            wake = m.wake_at(eff.eta, eff.zeta, leader.lift_coefficient)
+        # a moved wake: the follower sees it as if displaced the other way
+        d_eta, d_zeta = self.scenario.wake_offset(t)
+        wake = m.wake_at(eff.eta - d_eta, eff.zeta - d_zeta, leader.lift_coefficient)
         wv = wake.vector()
         state = self.aircraft.measure(g_f, wv)
         self._pending = (g_f, wv)

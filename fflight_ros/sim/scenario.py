@@ -78,6 +78,11 @@ class Scenario:
                 current = c
         return current
 
+    def wake_offset(self, t: float) -> tuple[float, float]:
+        """(eta_b, zeta_b) [b] the leader's wake has moved by at time t [s] (``wake_shift``; 0 before it)."""
+        shift = self.wake_shift
+        return (shift.eta_b, shift.zeta_b) if shift is not None and t >= shift.time_s else (0.0, 0.0)
+
 
 def scenario_names(directory: Path | None = None) -> list[str]:
     """Names of the scenarios under config/scenarios/."""

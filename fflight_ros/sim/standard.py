@@ -35,9 +35,6 @@ STANDARD_TOPICS = {"/leader/odom": ODOMETRY_TYPE, "/follower/odom": ODOMETRY_TYP
 VIEWER_EVERY_TICKS = 10
 MARKERS_TOPIC = "/formation/markers"
 
-#: NED -> ENU coordinates (its own inverse)
-_NED_ENU = np.array([[0.0, 1.0, 0.0], [1.0, 0.0, 0.0], [0.0, 0.0, -1.0]])
-
 #: marker colours (r, g, b, a)
 _COLOURS = {"leader": (0.2, 0.4, 1.0, 1.0), "follower": (1.0, 0.55, 0.1, 1.0), "wake": (0.6, 0.6, 0.6, 0.5),
             "command": (0.1, 0.8, 0.2, 0.8), "estimate": (0.9, 0.1, 0.1, 0.8)}
@@ -56,9 +53,14 @@ def standard_schema(type_name: str) -> str:
     return _store().generate_msgdef(type_name, ros_version=2)[0]
 
 
+def _enu(north, east, down) -> tuple:
+    """(x east, y north, z up) of NED coordinates (numbers or arrays)."""
+    return east, north, -down
+
+
 def enu_position(state) -> tuple[float, float, float]:
     """(x east, y north, z up) [m] of an AircraftState's NED position."""
-    return (state.east_m, state.north_m, -state.down_m)
+    return _enu(state.north_m, state.east_m, state.down_m)
 
 
 def _product(a, b) -> tuple:
@@ -172,10 +174,6 @@ def _outline(geometry) -> np.ndarray:
                      [-g.tailfin_arm_m, 0, 0], [-g.tailfin_arm_m, 0, g.tailfin_height_m]], dtype=float)
 
 
-def _enu(ned) -> np.ndarray:
-    return np.asarray(ned, dtype=float) @ _NED_ENU.T
-
-
 class MarkerScene(NamedTuple):
     """What the markers of one tick show, in the ENU world frame [m]: each aircraft's pose
     (x, y, z, qx, qy, qz, qw), the horseshoe vortex's three segments (6 points, (6, 3)), the
@@ -196,13 +194,12 @@ def marker_scene(leader, follower, command, status, track: float, span: float, l
     of track Psi* [rad] (models.wake.vortex_lines, (3, 2, 3)); the estimate at the command's xi."""
     lead = (leader.north_m, leader.east_m, leader.down_m)
     p = np.reshape(lines, (-1, 3))
-    north, east, down = wake_point_ned(lead, track, p[:, 0], p[:, 1], p[:, 2], span)
-    point = wake_point_ned(lead, track, command.xi_b, command.eta_b, command.zeta_b, span)
-    estimate = wake_point_ned(lead, track, command.xi_b, status.eta_hat_b, status.zeta_hat_b, span)
+    wake = np.column_stack(_enu(*wake_point_ned(lead, track, p[:, 0], p[:, 1], p[:, 2], span)))
+    point = _enu(*wake_point_ned(lead, track, command.xi_b, command.eta_b, command.zeta_b, span))
+    estimate = _enu(*wake_point_ned(lead, track, command.xi_b, status.eta_hat_b, status.zeta_hat_b, span))
     return MarkerScene((*enu_position(leader), *flu_orientation(leader)),
-                       (*enu_position(follower), *flu_orientation(follower)),
-                       np.column_stack([east, north, -down]), (point[1], point[0], -point[2]),
-                       (estimate[1], estimate[0], -estimate[2]), status.mode not in ("disengaged", "approach"))
+                       (*enu_position(follower), *flu_orientation(follower)), wake, point, estimate,
+                       status.mode not in ("disengaged", "approach"))
 
 
 def markers_message(stamps, scene: MarkerScene, outline, wake_width_m: float, action=None) -> bytes:
@@ -280,19 +277,16 @@ class MarkerView:
     def __init__(self, setup):
         m, scenario = setup.m, setup.scenario
         self.dt, self.dt_ns, self.span = setup.dt, setup.dt_ns, m.span
-        self.track = scenario.separation_track
-        # the trailing vortices as far aft as the formation reaches, before and after a wake shift
-        length, shift = 2.0 * setup.max_xi, scenario.wake_shift
-        self.lines = vortex_lines(length)
-        self.shift_at, self.shifted_lines = ((None, None) if shift is None else
-                                             (shift.time_s, vortex_lines(length, shift.eta_b, shift.zeta_b)))
+        self.scenario = scenario
+        #: the trailing vortices drawn as far aft as the formation reaches [b]
+        self.length_b = 2.0 * setup.max_xi
         self.markers = MarkerPacker(_outline(m.airframe.geometry), 2.0 * m.wake_geometry.mu * self.span)
 
     def step(self, k: int, leader, follower, command, status) -> bytes | None:
         """The MarkerArray CDR of tick k (None between the markers' ticks)."""
         if k % VIEWER_EVERY_TICKS:
             return None
-        shifted = self.shift_at is not None and k * self.dt >= self.shift_at     # as FollowerSide
-        scene = marker_scene(leader, follower, command, status, leader_track(leader, self.track), self.span,
-                             self.shifted_lines if shifted else self.lines)
+        lines = vortex_lines(self.length_b, *self.scenario.wake_offset(k * self.dt))
+        scene = marker_scene(leader, follower, command, status,
+                             leader_track(leader, self.scenario.separation_track), self.span, lines)
         return self.markers.pack(k, self.dt_ns, scene)

@@ -124,7 +124,7 @@ def header_ns(data: bytes) -> int:
 def message_ns(topic: str, data: bytes) -> int:
     """Sim time [ns] of a message of ``topic``: its header stamp (a MarkerArray's: its first marker's,
     after the sequence length)."""
-    return header_ns(data[4:] if topic == "/formation/markers" else data)
+    return header_ns(data[4:] if topic == MARKERS_TOPIC else data)
 
 
 def encode_event(tick: int, node: str, event: str, detail: str = "", dt_ns: int = 0) -> bytes:
