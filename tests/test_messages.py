@@ -106,3 +106,52 @@ def test_nested_type_is_expanded_in_place():
     assert nested[:3] == ["leader.header.stamp.sec", "leader.header.stamp.nanosec", "leader.header.frame_id"]
     assert [n.removeprefix("leader.") for n in nested[3:]] == list(state.field_names)
     assert "MSG: fflight_msgs/AircraftState" in schema_text("LinkFrame")
+
+
+@pytest.mark.parametrize("path", MSGS, ids=lambda p: p.stem)
+def test_packer_and_reader_place_fields_by_name(path):
+    """packer (the nodes' write) gives pack's bytes from values named in any order and constants,
+    strings constant or not, for every frame length modulo 8; reader (their read) gives each named
+    group's values as unpack does, a group of one name as the value itself."""
+    mt = message_type(path.stem)
+    strings = [n for t, n in mt.fields if t == "string"]
+    for j, frame in enumerate(("ned", "", "ab", "abcdefg", "a", "abcde", "abcdef", "follower/base_link")):
+        samples = (_sample(t, i + j, "x" * ((i + j) % 9)) for i, (t, _) in enumerate(mt.fields))
+        values = dict(zip(mt.field_names, samples))
+        expected = mt.pack(3, 5, frame, list(values.values()))
+        names = list(reversed(mt.field_names))
+        assert mt.packer(frame, names)(3, 5, [values[n] for n in names]) == expected
+        constants = {n: values[n] for n in [*strings, mt.field_names[-1]]}   # every string constant: one layout
+        rest = [n for n in names if n not in constants]
+        assert mt.packer(frame, rest, constants)(3, 5, [values[n] for n in rest]) == expected
+        groups = [(mt.field_names[-1],), tuple(names[:3]), *([tuple(strings)] if strings else [])]
+        read = mt.reader(*groups)(expected)
+        assert read[0] == values[mt.field_names[-1]]
+        assert read[1] == tuple(values[n] for n in names[:3])
+        if strings:
+            assert read[2] == (tuple(values[n] for n in strings) if len(strings) > 1 else values[strings[0]])
+    with pytest.raises(FflightError, match="no field 'nope'"):
+        mt.reader(("nope",))
+    with pytest.raises(FflightError, match="no value for 'tick'"):
+        mt.packer("ned", mt.field_names[1:])
+    with pytest.raises(FflightError, match="not a little-endian CDR"):
+        mt.reader(("tick",))(b"\x00\x00" + expected[2:])
+
+
+def test_every_topic_decodes_to_what_was_encoded():
+    """topics.decode inverts topics.encode for every data topic of a flown tick (the objects the nodes
+    exchange), and encoding the decoded object gives the same bytes."""
+    from fflight_ros.sim.runner import Formation
+    from fflight_ros.sim.scenario import load_scenario
+    from fflight_ros.sim.setup import Models
+    from fflight_ros.sim.topics import TOPICS, decode, encode, tick_messages
+    models = Models()
+    f = Formation(models, load_scenario("es_nominal", models.dir))
+    for _ in range(3):
+        out = f.tick()
+    for topic, data in tick_messages(out.tick, f.dt_ns, out, tuple(TOPICS)):
+        k, obj = decode(topic, data)
+        assert k == out.tick
+        if topic == "/follower/wake_loads":     # the message holds the increments, not the loads
+            continue
+        assert encode(topic, k, f.dt_ns, obj) == data, topic

@@ -306,6 +306,11 @@ class TickNode(FlightNode):
             def on_message(data):
                 buf[header_ns(data) // dt_ns + shift] = None
                 self._advance()
+        elif type(self).on_arrival is TickNode.on_arrival:
+            def on_message(data):
+                k, obj = decode(topic, data)
+                buf[k + shift] = obj
+                self._advance()
         else:
             def on_message(data):
                 k, obj = decode(topic, data)

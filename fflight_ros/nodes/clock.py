@@ -49,6 +49,7 @@ class ClockNode(FlightNode):
         self.last_change = time.monotonic()
         self.overruns = 0
         self.clock_pub = self.publisher(CLOCK_TOPIC)
+        self._tick_of = message_type("ActuatorCommand").reader(("tick",))
         self.raw_subscription("/follower/command", self._on_command)
         self.raw_subscription(RECORDED_PROGRESS_TOPIC, self._on_recorded)
         self.raw_subscription(EVENTS_TOPIC, self._on_event, EVENT_QOS)
@@ -58,7 +59,7 @@ class ClockNode(FlightNode):
         self.start_handshake()
 
     def _on_command(self, data) -> None:
-        self.answered = message_type("ActuatorCommand").unpack_fields(data).fields["tick"]
+        (self.answered,) = self._tick_of(data)
         self._advance()
 
     def _on_recorded(self, data) -> None:

@@ -158,7 +158,8 @@ class MessageType:
     ``pack_fields(sec, nanosec, frame_id, fields)`` takes the primitives after the header by name, a
     nested type's expanded in place (``field_names`` are dotted: ``leader.north_m``), and
     ``unpack_fields(data)`` returns (sec, nanosec, frame_id, fields). ``pack`` and ``unpack`` are
-    their bulk forms on values in ``field_names`` order, which :meth:`order` derives by name.
+    their bulk forms on values in ``field_names`` order; :meth:`reader` and :meth:`packer` bind a set
+    of fields by name once, for the nodes' per-tick reads and writes.
     """
 
     def __init__(self, name: str):
@@ -176,31 +177,92 @@ class MessageType:
         self._runs = self._scalar_runs()
         self._layouts: dict = {}
 
-    def order(self, names) -> tuple[int, ...] | None:
-        """Where each field of this type sits in a sequence of values named ``names``, matched by name
-        (None: the sequence is already in field order); FflightError naming a field ``names`` lacks."""
-        names = tuple(names)
-        missing = [f for f in self.field_names if f not in names]
-        if missing or len(names) != len(self.field_names):
-            raise FflightError(f"{self.name}: values named {names} do not match its fields (first missing: "
-                               f"{missing[0] if missing else 'none'})")
-        idx = tuple(names.index(f) for f in self.field_names)
-        return None if idx == tuple(range(len(idx))) else idx
-
     def reader(self, *groups):
-        """A function of CDR bytes giving, for each group of field names, the tuple of those fields'
-        values: the fields are found by name once, here (the fast read of the nodes' inputs)."""
+        """A function of CDR bytes giving, for each group of field names, those fields' values: a tuple,
+        or the value itself for a group of one name. The fields are found by name once, here, and a
+        message's layout by its string lengths (the fast read of the nodes' inputs)."""
         unknown = [n for g in groups for n in g if n not in self.field_names]
-        if unknown:
-            raise FflightError(f"{self.name} has no field '{unknown[0]}'")
-        picks = [itemgetter(*(self.field_names.index(n) for n in g)) for g in groups]
-        singles = [len(g) == 1 for g in groups]
-        unpack = self.unpack
+        if unknown or not all(groups):
+            raise FflightError(f"{self.name} has no field '{unknown[0]}'" if unknown else
+                               f"{self.name}: a group of fields to read names none")
+        # an item's place in the unpacked tuple does not depend on the string lengths, only its offset
+        getters = tuple(self._getter([self.field_names.index(n) for n in g]) for g in groups)
+        unpackers: dict = {}
+        by_frame_only = not self._string_idx
 
         def read(data: bytes) -> list:
-            values = unpack(data)[3]
-            return [(p(values),) if one else p(values) for p, one in zip(picks, singles)]
+            key = data[12:16] if by_frame_only else self._lengths(data)
+            unpack = unpackers.get(key)
+            if unpack is None or data[:2] != _CDR_LE:
+                self._check(data)
+                unpack = unpackers[key] = self._layout(self._lengths(data)).unpack_from
+            items = unpack(data)
+            return [g(items) for g in getters]
         return read
+
+    def _getter(self, fields):
+        """Function of the unpacked items giving the values of the fields at ``fields`` (indices)."""
+        get = itemgetter(*(self._picks[i] for i in fields))
+        strings = [j for j, i in enumerate(fields) if i in self._string_idx]
+        if not strings:
+            return get
+        if len(fields) == 1:
+            return lambda items: get(items)[:-1].decode()
+
+        def get_decoded(items):
+            values = list(get(items))
+            for j in strings:
+                values[j] = values[j][:-1].decode()
+            return tuple(values)
+        return get_decoded
+
+    def packer(self, frame_id: str, names, constants=None):
+        """``pack(sec, nanosec, values)``: the CDR bytes :meth:`pack` gives, of the fields ``names`` with
+        ``values`` in that order, and of ``constants`` ({field: value}: the same in every message, e.g. an
+        aircraft's name), with this frame id. Every field is placed by name once, here; when every
+        string field is a constant, the layout and its padding are bound here too (the fast write of the
+        nodes' outputs)."""
+        constants = dict(constants or {})
+        names = tuple(names)
+        given = names + tuple(constants)
+        unknown = [n for n in given if n not in self.field_names]
+        missing = [n for n in self.field_names if n not in given]
+        if unknown or missing or len(given) != len(self.field_names):
+            raise FflightError(f"{self.name}: " + (f"no field '{unknown[0]}'" if unknown else
+                                                   f"no value for '{missing[0]}'" if missing else
+                                                   "a field named twice"))
+        where = {n: i for i, n in enumerate(given)}
+        fixed_values = tuple(constants.values())
+        if any(self.field_names[i] not in constants for i in self._string_idx):
+            in_order = itemgetter(*(where[f] for f in self.field_names))
+            return lambda sec, nanosec, values: self.pack(sec, nanosec, frame_id, in_order((*values, *fixed_values)))
+        # the Struct's arguments, picked from (sec, nanosec, *values, *fixed): fixed holds the
+        # encapsulation, the frame and each string as (length + 1, bytes), and the numeric constants
+        fixed: list = []
+
+        def fix(value) -> int:
+            fixed.append(value)
+            return 2 + len(names) + len(fixed) - 1
+        frame = frame_id.encode()
+        args = [fix(_CDR_LE), 0, 1, fix(len(frame) + 1), fix(frame)]
+        strings = []
+        for ftype, name in self.fields:
+            if name in names:
+                args.append(2 + where[name])
+            elif ftype == "string":
+                data = str(constants[name]).encode()
+                strings.append(data)
+                args += [fix(len(data) + 1), fix(data)]
+            else:
+                args.append(fix(constants[name]))
+        layout = self._layout((len(frame), *map(len, strings)))
+        packed = struct.Struct(f"{layout.format}{-layout.size % 4}x").pack   # padded as _pad4 pads
+        arguments = itemgetter(*args)
+        fixed_tuple = tuple(fixed)
+
+        def pack(sec: int, nanosec: int, values) -> bytes:
+            return packed(*arguments((sec, nanosec, *values, *fixed_tuple)))
+        return pack
 
     def pack_fields(self, sec: int, nanosec: int, frame_id: str, fields) -> bytes:
         """CDR bytes from a mapping of field name (``field_names``) to value."""
@@ -345,10 +407,14 @@ class MessageType:
             else:
                 columns[name][idx] = ""
 
-    def unpack(self, data: bytes):
-        """(sec, nanosec, frame_id, values) from CDR bytes written by :meth:`pack` (or rclpy)."""
+    def _check(self, data: bytes) -> None:
+        """FflightError unless ``data`` is little-endian CDR long enough for a header."""
         if len(data) < 16 or data[:2] != _CDR_LE:
             raise FflightError(f"{self.name}: not a little-endian CDR message")
+
+    def unpack(self, data: bytes):
+        """(sec, nanosec, frame_id, values) from CDR bytes written by :meth:`pack` (or rclpy)."""
+        self._check(data)
         # string lengths decide the layout: walk to each string's length word, then unpack at once;
         # unpack_from: DDS may pad a payload to a multiple of 4 bytes
         items = self._layout(self._lengths(data)).unpack_from(data)

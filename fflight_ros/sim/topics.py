@@ -11,7 +11,6 @@ never a node's clock reading: that keeps runs reproducible to the bit.
 from __future__ import annotations
 
 import struct
-from functools import cache
 from typing import NamedTuple
 
 import numpy as np
@@ -159,7 +158,7 @@ _COMMAND_FIELDS = {"delta_e": "elevator_rad", "delta_a": "aileron_rad", "delta_r
 _WAKE_FIELDS = {"dCL": "delta_lift", "dCD": "delta_drag", "dCY": "delta_side_force", "dCl": "delta_rolling_moment",
                 "dCm": "delta_pitching_moment", "dCn": "delta_yawing_moment"}
 _LEADER = "leader."
-_STAMP = (f"{_LEADER}header.stamp.sec", f"{_LEADER}header.stamp.nanosec", f"{_LEADER}header.frame_id")
+_STAMP = (f"{_LEADER}header.stamp.sec", f"{_LEADER}header.stamp.nanosec")
 #: each object's message fields, in the object's own order
 _COMMAND = tuple(_COMMAND_FIELDS[n] for n in Commands._fields)
 _LEADER_STATE = tuple(_LEADER + n for n in State._fields)
@@ -168,12 +167,13 @@ _SEPARATION_EFF = tuple(f"{n}_eff_b" for n in Separation._fields)
 _SEPARATION_COMMAND = ("xi_b", "eta_b", "zeta_b")
 _WAKE = tuple(_WAKE_FIELDS[n] for n in Increments._fields)
 
-#: per type, the message field each value of :func:`_values` fills, in the order it lists them
+#: per type, the message field each value of :data:`_VALUES` fills, in the order it lists them (a
+#: topic's aircraft and the carried state's frame are the topic's constants, :func:`_constants`)
 _VALUE_FIELDS = {
-    "Gust": ("tick", "aircraft", *_GUST_FIELDS),
-    "AircraftState": ("tick", "aircraft", *State._fields),
-    "ActuatorCommand": ("tick", "aircraft", *_COMMAND),
-    "LinkFrame": ("tick", "received", "fault", *_STAMP, f"{_LEADER}tick", f"{_LEADER}aircraft", *_LEADER_STATE),
+    "Gust": ("tick", *_GUST_FIELDS),
+    "AircraftState": ("tick", *State._fields),
+    "ActuatorCommand": ("tick", *_COMMAND),
+    "LinkFrame": ("tick", "received", "fault", *_STAMP, f"{_LEADER}tick", *_LEADER_STATE),
     "Separation": ("tick", *_SEPARATION, *_SEPARATION_EFF, "time_separation_s"),
     "WakeLoads": ("tick", *_WAKE),
     "SeparationCommand": ("tick", *_SEPARATION_COMMAND),
@@ -182,31 +182,53 @@ _VALUE_FIELDS = {
 }
 
 
-@cache
-def _order(kind: str):
-    """Where each field of ``kind`` sits among :func:`_values`' list, matched by name (None: in order)."""
-    return message_type(kind).order(_VALUE_FIELDS[kind])
+def _link_values(k: int, dt_ns: int, link: LinkFrame) -> tuple:
+    sec, nsec = stamp(link.sent_tick, dt_ns)
+    state = link.state if link.received else _NO_STATE
+    return (k, link.received, link.fault, sec, nsec, link.sent_tick, *state)
 
 
-def _values(topic: str, k: int, dt_ns: int, obj) -> list:
+#: per type, the values of tick k's message from the component output (see :func:`encode`)
+_VALUES = {
+    "Gust": lambda k, dt_ns, gust: (k, *np.asarray(gust, dtype=float).tolist()),
+    "AircraftState": lambda k, dt_ns, state: (k, *state),
+    "ActuatorCommand": lambda k, dt_ns, cmd: (k, *cmd),
+    "LinkFrame": _link_values,
+    "Separation": lambda k, dt_ns, sep: (k, *sep[0], *sep[1], sep[2]),
+    "WakeLoads": lambda k, dt_ns, wake: (k, *increments(*wake)),
+    "SeparationCommand": lambda k, dt_ns, point: (k, point.xi_b, point.eta_b, point.zeta_b),
+    "EsStatus": lambda k, dt_ns, status: (k, *status),
+    "LinkDiagnostics": lambda k, dt_ns, diag: (k, *diag),
+}
+
+
+def _constants(topic: str) -> dict:
+    """The fields of ``topic`` that hold the same value in every message."""
     kind = TOPICS[topic]
-    if kind == "Gust":
-        return [k, _AIRCRAFT[topic], *np.asarray(obj, dtype=float).tolist()]
-    if kind in ("AircraftState", "ActuatorCommand"):
-        return [k, _AIRCRAFT[topic], *obj]
     if kind == "LinkFrame":
-        sec, nsec = stamp(obj.sent_tick, dt_ns)
-        state = obj.state if obj.received else _NO_STATE
-        return [k, obj.received, obj.fault, sec, nsec, FRAMES[topic], obj.sent_tick, _AIRCRAFT[topic], *state]
-    if kind == "Separation":
-        sep, eff, t_star = obj
-        return [k, *sep, *eff, t_star]
-    if kind == "WakeLoads":
-        loads, CL_follower = obj
-        return [k, *increments(loads, CL_follower)]
-    if kind == "SeparationCommand":
-        return [k, obj.xi_b, obj.eta_b, obj.zeta_b]
-    return [k, *obj]                                    # EsStatus, LinkDiagnostics
+        return {f"{_LEADER}header.frame_id": FRAMES[topic], f"{_LEADER}aircraft": _AIRCRAFT[topic]}
+    return {"aircraft": _AIRCRAFT[topic]} if topic in _AIRCRAFT else {}
+
+
+#: topic -> encode(k, dt_ns, obj), made on first use
+_ENCODERS: dict = {}
+
+
+def _encoder(topic: str):
+    if topic in STANDARD_TOPICS:
+        aircraft = _AIRCRAFT.get(topic)
+        enc = (lambda k, dt_ns, markers: markers) if topic == MARKERS_TOPIC else (
+            lambda k, dt_ns, state: odometry(k, dt_ns, state, aircraft))
+    else:
+        kind = TOPICS[topic]
+        pack = message_type(kind).packer(FRAMES[topic], _VALUE_FIELDS[kind], _constants(topic))
+        values = _VALUES[kind]
+
+        def enc(k: int, dt_ns: int, obj) -> bytes:
+            sec, nsec = stamp(k, dt_ns)
+            return pack(sec, nsec, values(k, dt_ns, obj))
+    _ENCODERS[topic] = enc
+    return enc
 
 
 def encode(topic: str, k: int, dt_ns: int, obj) -> bytes:
@@ -218,59 +240,48 @@ def encode(topic: str, k: int, dt_ns: int, obj) -> bytes:
     (the carried state keeps the stamp of the tick the leader measured it); LinkDiagnostics - itself;
     an Odometry (sim/standard.py) - the aircraft's State; the markers - their bytes (standard.MarkerView).
     """
-    if topic in STANDARD_TOPICS:
-        return odometry(k, dt_ns, obj, _AIRCRAFT[topic]) if topic != MARKERS_TOPIC else obj
-    sec, nsec = stamp(k, dt_ns)
-    kind = TOPICS[topic]
-    values, order = _values(topic, k, dt_ns, obj), _order(kind)
-    if order is not None:
-        values = [values[i] for i in order]
-    return message_type(kind).pack(sec, nsec, FRAMES[topic], values)
+    return (_ENCODERS.get(topic) or _encoder(topic))(k, dt_ns, obj)
 
 
-#: per type, the groups of message fields :func:`decode` reads: the tick, then the object's fields
-#: in the object's order (LinkFrame: received, fault, the sent tick; then the leader's state)
-_READ_FIELDS = {
-    "Gust": (_GUST_FIELDS,),
-    "AircraftState": (State._fields,),
-    "ActuatorCommand": (_COMMAND,),
-    "Separation": (_SEPARATION, _SEPARATION_EFF, ("time_separation_s",)),
-    "SeparationCommand": (_SEPARATION_COMMAND,),
-    "EsStatus": (EsStatus._fields,),
-    "LinkFrame": (("received", "fault", f"{_LEADER}tick"), _LEADER_STATE),
-    "LinkDiagnostics": (LinkDiagnostics._fields,),
-    "WakeLoads": (_WAKE,),
+def _link_frame(k: int, received: bool, fault: str, sent_tick: int, state) -> tuple:
+    return k, LinkFrame(received=received, fault=fault, sent_tick=sent_tick,
+                        state=State._make(state) if received else None)
+
+
+#: per type: the groups of message fields :func:`decode` reads after the tick (a group of one name
+#: reads that value alone), and the (tick, object) made of the tick and the groups' values
+_READ = {
+    "Gust": ((_GUST_FIELDS,), lambda k, gust: (k, np.array(gust))),
+    "AircraftState": ((State._fields,), lambda k, state: (k, State._make(state))),
+    "ActuatorCommand": ((_COMMAND,), lambda k, cmd: (k, Commands._make(cmd))),
+    "Separation": ((_SEPARATION, _SEPARATION_EFF, ("time_separation_s",)),
+                   lambda k, exact, eff, t_star: (k, (Separation._make(exact), Separation._make(eff), t_star))),
+    "SeparationCommand": ((("xi_b",), ("eta_b",), ("zeta_b",)),
+                          lambda k, xi, eta, zeta: (k, SeparationPoint(xi_b=xi, eta_b=eta, zeta_b=zeta))),
+    "EsStatus": ((EsStatus._fields,), lambda k, status: (k, EsStatus._make(status))),
+    "LinkFrame": ((("received",), ("fault",), (f"{_LEADER}tick",), _LEADER_STATE), _link_frame),
+    "LinkDiagnostics": ((LinkDiagnostics._fields,), lambda k, diag: (k, LinkDiagnostics._make(diag))),
+    "WakeLoads": ((_WAKE,), lambda k, wake: (k, Increments._make(wake))),
 }
 
+#: topic -> decode(data), made on first use
+_DECODERS: dict = {}
 
-@cache
-def _reader(kind: str):
-    return message_type(kind).reader(("tick",), *_READ_FIELDS[kind])
+
+def _decoder(topic: str):
+    kind = TOPICS[topic]
+    groups, make = _READ[kind]
+    read = message_type(kind).reader(("tick",), *groups)
+
+    def dec(data: bytes):
+        return make(*read(data))
+    _DECODERS[topic] = dec
+    return dec
 
 
 def decode(topic: str, data: bytes):
     """(tick, object) from CDR bytes of ``topic``: the inverse of :func:`encode` (WakeLoads: Increments)."""
-    kind = TOPICS[topic]
-    (k,), *groups = _reader(kind)(data)
-    if kind == "Gust":
-        return k, np.array(groups[0])
-    if kind == "AircraftState":
-        return k, State._make(groups[0])
-    if kind == "ActuatorCommand":
-        return k, Commands._make(groups[0])
-    if kind == "Separation":
-        exact, eff, (t_star,) = groups
-        return k, (Separation._make(exact), Separation._make(eff), t_star)
-    if kind == "SeparationCommand":
-        return k, SeparationPoint(**dict(zip(_SEPARATION_COMMAND, groups[0])))
-    if kind == "EsStatus":
-        return k, EsStatus._make(groups[0])
-    if kind == "LinkFrame":
-        (received, fault, sent_tick), state = groups
-        return k, LinkFrame(received, fault, sent_tick, State._make(state) if received else None)
-    if kind == "LinkDiagnostics":
-        return k, LinkDiagnostics._make(groups[0])
-    return k, Increments._make(groups[0])
+    return (_DECODERS.get(topic) or _decoder(topic))(data)
 
 
 def tick_messages(k: int, dt_ns: int, out, topics=TOPICS) -> list[tuple[str, bytes]]:
