@@ -11,10 +11,10 @@ import os
 from pathlib import Path
 
 import yaml
-from mcap.writer import CompressionType, Writer
 from rosbags.rosbag2.metadata import dump_qos_v9
 
 from ..config import FflightError
+from .mcap_writer import ChunkWriter
 from .messages import schema
 from .qos import offered_qos
 
@@ -43,7 +43,7 @@ class McapRecorder:
         except OSError as exc:
             raise FflightError(f"{self.path}: cannot write ({exc.strerror})") from None
         try:
-            self._writer = Writer(self._file, chunk_size=chunk_size, compression=CompressionType.ZSTD)
+            self._writer = ChunkWriter(self._file, chunk_size=chunk_size)
             self._writer.start(profile="ros2", library="fflight_ros")
         except BaseException:       # interrupted before the file is an MCAP: leave none
             self._file.close()

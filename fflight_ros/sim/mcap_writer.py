@@ -1,0 +1,178 @@
+"""An MCAP writer for many small messages: the file mcap's own ``Writer`` writes, faster.
+
+``mcap.writer.Writer.add_message`` builds a Message record object and serialises it field by field,
+about 4.6 us a message: at seventeen messages a tick that is more than the simulation's own
+arithmetic. :class:`ChunkWriter` packs each message's record header with one ``struct`` call into
+the open chunk and leaves everything else (schemas, channels, metadata, chunk and message indexes,
+statistics, summary, footer) to the mcap library's record classes, laid out as ``Writer`` lays them
+out with its defaults (zstd chunks, every index, CRCs): tests/test_recording.py checks that both
+write the same bytes for the same calls.
+"""
+from __future__ import annotations
+
+import struct
+import zlib
+from collections import defaultdict
+
+import zstandard
+from mcap.data_stream import RecordBuilder
+from mcap.opcode import Opcode
+from mcap.records import (Channel, Chunk, ChunkIndex, DataEnd, Footer, Header, MessageIndex, Metadata, MetadataIndex,
+                          Schema, Statistics, SummaryOffset)
+from mcap.writer import MCAP0_MAGIC
+
+__all__ = ["ChunkWriter"]
+
+#: a Message record's opcode, length, channel id, sequence, log time and publish time
+_MESSAGE = struct.Struct("<BQHIQQ")
+_MESSAGE_FIELDS_SIZE = 2 + 4 + 8 + 8
+
+
+class ChunkWriter:
+    """MCAP to a binary stream, zstd-compressed chunks of about ``chunk_size`` uncompressed bytes.
+
+    ``start(profile, library)``, ``register_schema``, ``register_channel``, ``add_message``,
+    ``add_metadata`` and ``finish`` as mcap's ``Writer`` has them.
+    """
+
+    def __init__(self, stream, chunk_size: int = 1 << 20):
+        self._stream = stream
+        self._chunk_size = chunk_size
+        self._schemas: dict[int, Schema] = {}
+        self._channels: dict[int, Channel] = {}
+        self._chunk_indexes: list[ChunkIndex] = []
+        self._metadata_indexes: list[MetadataIndex] = []
+        self._stats = Statistics(message_count=0, schema_count=0, channel_count=0, attachment_count=0,
+                                 metadata_count=0, chunk_count=0, message_start_time=0, message_end_time=0,
+                                 channel_message_counts=defaultdict(int))
+        self._new_chunk()
+
+    def _new_chunk(self) -> None:
+        self._parts: list = []          # the open chunk's records, as bytes
+        self._size = 0                  # their length
+        self._index: dict[int, list] = {}   # channel id -> [(log time, offset in the chunk)]
+        self._messages = 0
+        self._start = self._end = 0
+
+    def start(self, profile: str, library: str) -> None:
+        self._stream.write(MCAP0_MAGIC)
+        self._write_record(Header(profile=profile, library=library))
+
+    def _write_record(self, record) -> int:
+        """Write one record to the file now; returns its length."""
+        builder = RecordBuilder()
+        record.write(builder)
+        data = builder.end()
+        self._stream.write(data)
+        return len(data)
+
+    def _add_to_chunk(self, record) -> None:
+        builder = RecordBuilder()
+        record.write(builder)
+        data = builder.end()
+        self._parts.append(data)
+        self._size += len(data)
+
+    def register_schema(self, name: str, encoding: str, data: bytes) -> int:
+        schema = Schema(id=len(self._schemas) + 1, name=name, encoding=encoding, data=data)
+        self._schemas[schema.id] = schema
+        self._stats.schema_count += 1
+        self._add_to_chunk(schema)
+        self._maybe_finish_chunk()
+        return schema.id
+
+    def register_channel(self, topic: str, message_encoding: str, schema_id: int, metadata=None) -> int:
+        channel = Channel(id=len(self._channels) + 1, topic=topic, message_encoding=message_encoding,
+                          metadata=metadata or {}, schema_id=schema_id)
+        self._channels[channel.id] = channel
+        self._stats.channel_count += 1
+        self._add_to_chunk(channel)
+        self._maybe_finish_chunk()
+        return channel.id
+
+    def add_message(self, channel_id: int, log_time: int, data: bytes, publish_time: int, sequence: int = 0) -> None:
+        stats = self._stats
+        if stats.message_count == 0 or log_time < stats.message_start_time:
+            stats.message_start_time = log_time
+        if log_time > stats.message_end_time:
+            stats.message_end_time = log_time
+        stats.channel_message_counts[channel_id] += 1
+        stats.message_count += 1
+        if self._messages == 0 or log_time < self._start:
+            self._start = log_time
+        if log_time > self._end:
+            self._end = log_time
+        index = self._index.get(channel_id)
+        if index is None:
+            index = self._index[channel_id] = []
+        index.append((log_time, self._size))
+        self._messages += 1
+        parts = self._parts
+        parts.append(_MESSAGE.pack(Opcode.MESSAGE, _MESSAGE_FIELDS_SIZE + len(data), channel_id, sequence, log_time,
+                                   publish_time))
+        parts.append(data)
+        self._size += _MESSAGE.size + len(data)
+        if self._size > self._chunk_size:
+            self._finish_chunk()
+
+    def add_metadata(self, name: str, data: dict) -> None:
+        """A metadata record, written to the file at once (before the open chunk, as ``Writer`` does)."""
+        offset = self._stream.tell()
+        self._stats.metadata_count += 1
+        length = self._write_record(Metadata(name=name, metadata=data))
+        self._metadata_indexes.append(MetadataIndex(offset=offset, length=length, name=name))
+
+    def _maybe_finish_chunk(self) -> None:
+        if self._size > self._chunk_size:
+            self._finish_chunk()
+
+    def _finish_chunk(self) -> None:
+        """The open chunk to the file, with its message indexes (nothing without a message)."""
+        if self._messages == 0:
+            return
+        self._stats.chunk_count += 1
+        records = b"".join(self._parts)
+        compressed = zstandard.compress(records)
+        chunk = Chunk(compression="zstd", data=compressed, message_start_time=self._start,
+                      message_end_time=self._end, uncompressed_crc=zlib.crc32(records),
+                      uncompressed_size=len(records))
+        start = self._stream.tell()
+        length = self._write_record(chunk)
+        offsets, indexes = {}, RecordBuilder()
+        for channel_id, entries in self._index.items():
+            offsets[channel_id] = start + length + indexes.count
+            MessageIndex(channel_id=channel_id, records=entries).write(indexes)
+        index_data = indexes.end()
+        self._stream.write(index_data)
+        self._chunk_indexes.append(ChunkIndex(
+            message_start_time=self._start, message_end_time=self._end, chunk_start_offset=start,
+            chunk_length=length, message_index_offsets=offsets, message_index_length=len(index_data),
+            compression="zstd", compressed_size=len(compressed), uncompressed_size=len(records)))
+        self._new_chunk()
+
+    def finish(self) -> None:
+        """The open chunk, the data end, the summary (schemas, channels, statistics, chunk and metadata
+        indexes, their offsets) and the footer; the stream stays open."""
+        self._finish_chunk()
+        self._write_record(DataEnd(data_section_crc=0))
+        summary_start = self._stream.tell()
+        summary, offsets = RecordBuilder(), []
+        groups = ((Opcode.SCHEMA, self._schemas.values()), (Opcode.CHANNEL, self._channels.values()),
+                  (Opcode.STATISTICS, (self._stats,)), (Opcode.CHUNK_INDEX, self._chunk_indexes),
+                  (Opcode.ATTACHMENT_INDEX, ()), (Opcode.METADATA_INDEX, self._metadata_indexes))
+        for opcode, records in groups:
+            group_start = summary.count
+            for record in records:
+                record.write(summary)
+            offsets.append(SummaryOffset(group_opcode=opcode, group_start=summary_start + group_start,
+                                         group_length=summary.count - group_start))
+        summary_offset_start = summary_start + summary.count
+        for offset in offsets:
+            offset.write(summary)
+        data = summary.end()
+        crc = zlib.crc32(struct.pack("<BQQQ", Opcode.FOOTER, 8 + 8 + 4, summary_start, summary_offset_start),
+                         zlib.crc32(data))
+        self._stream.write(data)
+        self._write_record(Footer(summary_start=summary_start, summary_offset_start=summary_offset_start,
+                                  summary_crc=crc))
+        self._stream.write(MCAP0_MAGIC)
