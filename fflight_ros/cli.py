@@ -12,7 +12,7 @@ import sys
 import tempfile
 from pathlib import Path
 
-from .config import FflightError
+from .config import FflightError, RecordingFailed
 
 __all__ = ["main"]
 
@@ -545,6 +545,9 @@ def main(argv=None) -> int:
         if getattr(args, "points", 10) < 5 or getattr(args, "points", 10) > 1001:
             raise FflightError(f"--points must be between 5 and 1001, found {args.points}")
         return args.func(args)
+    except RecordingFailed as exc:      # the run failed (its disk full), not its input
+        print(f"fflight: run failed: {exc}", file=sys.stderr)
+        return 1
     except FflightError as exc:
         print(f"fflight: error: {exc}", file=sys.stderr)
         return 2

@@ -21,6 +21,7 @@ import yaml
 __all__ = [
     "FflightError",
     "ConfigError",
+    "RecordingFailed",
     "config_dir",
     "read_yaml",
     "build",
@@ -31,6 +32,10 @@ __all__ = [
 
 class FflightError(Exception):
     """An error a user can fix (bad input); the CLI prints it on one line."""
+
+
+class RecordingFailed(FflightError):
+    """A recording could not be written to the end (its disk is full): the run fails (exit status 1)."""
 
 
 class ConfigError(FflightError, ValueError):

@@ -1,8 +1,10 @@
 """sim/mcap_writer.py's ChunkWriter writes the file mcap's own Writer writes (zstd chunks, every
 index, CRCs), and the mcap reader reads it back whole."""
+import errno
 import io
 
 import numpy as np
+import pytest
 from mcap.reader import make_reader
 from mcap.writer import CompressionType, Writer
 
@@ -39,3 +41,64 @@ def test_chunk_writer_writes_what_mcap_writes():
     assert summary.statistics.message_count == 3000 and summary.statistics.chunk_count > 10
     assert [m.name for m in reader.iter_metadata()] == ["fflight", "middle", "rosbag2"]
     assert sum(1 for _ in reader.iter_messages()) == 3000
+
+
+class _SmallDisk(io.BytesIO):
+    """A file on a disk with room for ``capacity`` bytes: a write past it writes what fits, then the
+    next one fails as a full disk does (ENOSPC)."""
+
+    def __init__(self, capacity: int):
+        super().__init__()
+        self.capacity = capacity
+
+    def write(self, data) -> int:
+        room = self.capacity - self.tell()
+        if room <= 0:
+            raise OSError(errno.ENOSPC, "No space left on device")
+        return super().write(bytes(data)[:room])
+
+
+def test_a_full_disk_loses_the_chunk_being_written_and_keeps_a_readable_file():
+    """The chunk that does not fit is undone (the file cut back to the last whole chunk), and the
+    summary of the chunks written still goes in: the file reads whole, with those messages alone."""
+    ours = ChunkWriter(io.BytesIO(), chunk_size=4096)
+    _calls(ours)
+    full_size = ours.size
+    disk = _SmallDisk(full_size // 2)
+    writer = ChunkWriter(disk, chunk_size=4096)
+    with pytest.raises(OSError) as exc:
+        _calls(writer)
+    assert exc.value.errno == errno.ENOSPC and writer.failed is exc.value
+    kept = writer.size
+    assert len(disk.getvalue()) == kept < full_size // 2
+    disk.capacity = kept + 100_000            # the lost chunk's space back: room for the summary
+    writer.finish()
+    reader = make_reader(io.BytesIO(disk.getvalue()))
+    stats = reader.get_summary().statistics
+    got = list(reader.iter_messages())
+    assert 0 < len(got) == stats.message_count < 3000
+    assert stats.chunk_count == len(reader.get_summary().chunk_indexes)
+    assert sum(stats.channel_message_counts.values()) == len(got)
+
+
+def test_a_disk_without_room_for_the_summary_keeps_the_whole_chunks():
+    """No room left even for the summary: finish fails too, and the file ends at the last whole chunk,
+    every message of which a stream reader reads."""
+    from mcap.exceptions import EndOfFile
+    from mcap.records import Message
+    from mcap.stream_reader import StreamReader
+    whole = ChunkWriter(io.BytesIO(), chunk_size=4096)
+    _calls(whole)
+    disk = _SmallDisk(whole.size // 2)
+    writer = ChunkWriter(disk, chunk_size=4096)
+    with pytest.raises(OSError):
+        _calls(writer)
+    disk.capacity = writer.size
+    with pytest.raises(OSError):
+        writer.finish()
+    assert len(disk.getvalue()) == writer.size
+    n = 0
+    with pytest.raises(EndOfFile):            # the stream ends after the last chunk's message indexes
+        for record in StreamReader(io.BytesIO(disk.getvalue()), skip_magic=False).records:
+            n += isinstance(record, Message)
+    assert n == writer.statistics.message_count > 0

@@ -10,6 +10,7 @@ from __future__ import annotations
 import json
 from pathlib import Path
 
+from ..config import RecordingFailed
 from ..sim.qos import offered_qos
 from ..sim.recorder import McapRecorder
 from ..sim.runner import run_metadata
@@ -153,15 +154,19 @@ class RecorderNode(FlightNode):
         """Finalize the file (also on Ctrl-C): outcome metadata, rosbag2 record, summary."""
         if self.rec is None:
             return
-        self._register_log()
+        if not self.rec.failed:     # after a full disk no more messages: the file keeps its whole chunks
+            self._register_log()
         ticks = max(0, min(self.counts[t] for t in TOPICS) - self.setup.warmup_ticks)
-        self.rec.add_metadata("fflight_outcome", {"stopped": self.stopped, "ticks": ticks})
         es = json.loads(self.parameters.get("es_supervisor", "{}")).get("extremum_seeking.period_s")
         meta = run_metadata(self.models, self.scenario, self.mode, es)
         if self.get_namespace() != "/":
             meta["namespace"] = self.get_namespace()
-        self.rec.add_metadata("fflight", meta)
-        self.rec.add_metadata("fflight_parameters", dict(sorted(self.parameters.items())))
+        try:
+            self.rec.add_metadata("fflight_outcome", {"stopped": self.stopped, "ticks": ticks})
+            self.rec.add_metadata("fflight", meta)
+            self.rec.add_metadata("fflight_parameters", dict(sorted(self.parameters.items())))
+        except RecordingFailed:
+            pass                    # a full disk: not even room for these (the failed write said so)
         self.rec.close()
         self.rec = None
 

@@ -32,7 +32,12 @@ class ChunkWriter:
     """MCAP to a binary stream, zstd-compressed chunks of about ``chunk_size`` uncompressed bytes.
 
     ``start(profile, library)``, ``register_schema``, ``register_channel``, ``add_message``,
-    ``add_metadata`` and ``finish`` as mcap's ``Writer`` has them.
+    ``add_metadata``, ``flush`` and ``finish`` as mcap's ``Writer`` has them. ``stream`` is a new
+    unbuffered binary file (or BytesIO): the file grows a whole record or chunk (with its message
+    indexes) at a time. A write that fails (OSError: the disk is full) is undone, the file truncated to
+    the last whole chunk, and raised; no chunk follows a lost one, but metadata and ``finish`` still
+    try (they are small, and the lost chunk freed its space), so the part written stays a readable
+    MCAP with its summary. ``statistics`` and the summary count the chunks written.
     """
 
     def __init__(self, stream, chunk_size: int = 1 << 20):
@@ -42,9 +47,13 @@ class ChunkWriter:
         self._channels: dict[int, Channel] = {}
         self._chunk_indexes: list[ChunkIndex] = []
         self._metadata_indexes: list[MetadataIndex] = []
-        self._stats = Statistics(message_count=0, schema_count=0, channel_count=0, attachment_count=0,
-                                 metadata_count=0, chunk_count=0, message_start_time=0, message_end_time=0,
-                                 channel_message_counts=defaultdict(int))
+        self.statistics = Statistics(message_count=0, schema_count=0, channel_count=0, attachment_count=0,
+                                     metadata_count=0, chunk_count=0, message_start_time=0, message_end_time=0,
+                                     channel_message_counts=defaultdict(int))
+        #: the file's length: where the next record goes
+        self.size = 0
+        #: the OSError that lost a chunk (None: every write went through)
+        self.failed: OSError | None = None
         self._new_chunk()
 
     def _new_chunk(self) -> None:
@@ -54,50 +63,52 @@ class ChunkWriter:
         self._messages = 0
         self._start = self._end = 0
 
-    def start(self, profile: str, library: str) -> None:
-        self._stream.write(MCAP0_MAGIC)
-        self._write_record(Header(profile=profile, library=library))
+    def _emit(self, *parts: bytes) -> None:
+        """Write ``parts`` to the file whole, or not at all (the file truncated back, the error raised)."""
+        try:
+            for part in parts:
+                view = memoryview(part)
+                while view:
+                    view = view[self._stream.write(view):]
+        except OSError as exc:
+            self.failed = exc
+            self._stream.truncate(self.size)
+            self._stream.seek(self.size)
+            raise
+        self.size += sum(map(len, parts))
 
-    def _write_record(self, record) -> int:
-        """Write one record to the file now; returns its length."""
+    @staticmethod
+    def _record(record) -> bytes:
         builder = RecordBuilder()
         record.write(builder)
-        data = builder.end()
-        self._stream.write(data)
-        return len(data)
+        return builder.end()
+
+    def start(self, profile: str, library: str) -> None:
+        self._emit(MCAP0_MAGIC, self._record(Header(profile=profile, library=library)))
 
     def _add_to_chunk(self, record) -> None:
-        builder = RecordBuilder()
-        record.write(builder)
-        data = builder.end()
+        data = self._record(record)
         self._parts.append(data)
         self._size += len(data)
+        if self._size > self._chunk_size:
+            self._finish_chunk()
 
     def register_schema(self, name: str, encoding: str, data: bytes) -> int:
         schema = Schema(id=len(self._schemas) + 1, name=name, encoding=encoding, data=data)
         self._schemas[schema.id] = schema
-        self._stats.schema_count += 1
+        self.statistics.schema_count += 1
         self._add_to_chunk(schema)
-        self._maybe_finish_chunk()
         return schema.id
 
     def register_channel(self, topic: str, message_encoding: str, schema_id: int, metadata=None) -> int:
         channel = Channel(id=len(self._channels) + 1, topic=topic, message_encoding=message_encoding,
                           metadata=metadata or {}, schema_id=schema_id)
         self._channels[channel.id] = channel
-        self._stats.channel_count += 1
+        self.statistics.channel_count += 1
         self._add_to_chunk(channel)
-        self._maybe_finish_chunk()
         return channel.id
 
     def add_message(self, channel_id: int, log_time: int, data: bytes, publish_time: int, sequence: int = 0) -> None:
-        stats = self._stats
-        if stats.message_count == 0 or log_time < stats.message_start_time:
-            stats.message_start_time = log_time
-        if log_time > stats.message_end_time:
-            stats.message_end_time = log_time
-        stats.channel_message_counts[channel_id] += 1
-        stats.message_count += 1
         if self._messages == 0 or log_time < self._start:
             self._start = log_time
         if log_time > self._end:
@@ -117,48 +128,60 @@ class ChunkWriter:
 
     def add_metadata(self, name: str, data: dict) -> None:
         """A metadata record, written to the file at once (before the open chunk, as ``Writer`` does)."""
-        offset = self._stream.tell()
-        self._stats.metadata_count += 1
-        length = self._write_record(Metadata(name=name, metadata=data))
-        self._metadata_indexes.append(MetadataIndex(offset=offset, length=length, name=name))
+        record = self._record(Metadata(name=name, metadata=data))
+        offset = self.size
+        self._emit(record)
+        self.statistics.metadata_count += 1
+        self._metadata_indexes.append(MetadataIndex(offset=offset, length=len(record), name=name))
 
-    def _maybe_finish_chunk(self) -> None:
-        if self._size > self._chunk_size:
-            self._finish_chunk()
+    def flush(self) -> None:
+        """The open chunk to the file now (if it holds a message)."""
+        self._finish_chunk()
 
     def _finish_chunk(self) -> None:
-        """The open chunk to the file, with its message indexes (nothing without a message)."""
+        """The open chunk to the file, with its message indexes (nothing without a message); the
+        statistics count it once it is written."""
         if self._messages == 0:
             return
-        self._stats.chunk_count += 1
+        if self.failed is not None:     # a chunk is lost: no later one, so the file holds no gap in time
+            raise self.failed
         records = b"".join(self._parts)
         compressed = zstandard.compress(records)
-        chunk = Chunk(compression="zstd", data=compressed, message_start_time=self._start,
-                      message_end_time=self._end, uncompressed_crc=zlib.crc32(records),
-                      uncompressed_size=len(records))
-        start = self._stream.tell()
-        length = self._write_record(chunk)
+        chunk = self._record(Chunk(compression="zstd", data=compressed, message_start_time=self._start,
+                                   message_end_time=self._end, uncompressed_crc=zlib.crc32(records),
+                                   uncompressed_size=len(records)))
+        start = self.size
         offsets, indexes = {}, RecordBuilder()
         for channel_id, entries in self._index.items():
-            offsets[channel_id] = start + length + indexes.count
+            offsets[channel_id] = start + len(chunk) + indexes.count
             MessageIndex(channel_id=channel_id, records=entries).write(indexes)
         index_data = indexes.end()
-        self._stream.write(index_data)
+        index, n, first, last = self._index, self._messages, self._start, self._end
+        self._new_chunk()               # written or lost, the next message opens a new chunk
+        self._emit(chunk, index_data)
+        stats = self.statistics
+        stats.chunk_count += 1
+        stats.message_start_time = first if stats.message_count == 0 else min(first, stats.message_start_time)
+        stats.message_end_time = max(last, stats.message_end_time)
+        stats.message_count += n
+        for channel_id, entries in index.items():
+            stats.channel_message_counts[channel_id] += len(entries)
         self._chunk_indexes.append(ChunkIndex(
-            message_start_time=self._start, message_end_time=self._end, chunk_start_offset=start,
-            chunk_length=length, message_index_offsets=offsets, message_index_length=len(index_data),
+            message_start_time=first, message_end_time=last, chunk_start_offset=start,
+            chunk_length=len(chunk), message_index_offsets=offsets, message_index_length=len(index_data),
             compression="zstd", compressed_size=len(compressed), uncompressed_size=len(records)))
-        self._new_chunk()
 
     def finish(self) -> None:
         """The open chunk, the data end, the summary (schemas, channels, statistics, chunk and metadata
-        indexes, their offsets) and the footer; the stream stays open."""
-        self._finish_chunk()
-        self._write_record(DataEnd(data_section_crc=0))
-        summary_start = self._stream.tell()
+        indexes, their offsets) and the footer; the stream stays open. After a lost chunk: the summary
+        of the chunks written (an OSError again if even that does not fit)."""
+        if self.failed is None:
+            self._finish_chunk()
+        data_end = self._record(DataEnd(data_section_crc=0))
+        summary_start = self.size + len(data_end)
         summary, offsets = RecordBuilder(), []
         groups = ((Opcode.SCHEMA, self._schemas.values()), (Opcode.CHANNEL, self._channels.values()),
-                  (Opcode.STATISTICS, (self._stats,)), (Opcode.CHUNK_INDEX, self._chunk_indexes),
+                  (Opcode.STATISTICS, (self.statistics,)), (Opcode.CHUNK_INDEX, self._chunk_indexes),
                   (Opcode.ATTACHMENT_INDEX, ()), (Opcode.METADATA_INDEX, self._metadata_indexes))
         for opcode, records in groups:
             group_start = summary.count
@@ -172,7 +195,6 @@ class ChunkWriter:
         data = summary.end()
         crc = zlib.crc32(struct.pack("<BQQQ", Opcode.FOOTER, 8 + 8 + 4, summary_start, summary_offset_start),
                          zlib.crc32(data))
-        self._stream.write(data)
-        self._write_record(Footer(summary_start=summary_start, summary_offset_start=summary_offset_start,
-                                  summary_crc=crc))
-        self._stream.write(MCAP0_MAGIC)
+        footer = self._record(Footer(summary_start=summary_start, summary_offset_start=summary_offset_start,
+                                     summary_crc=crc))
+        self._emit(data_end, data, footer, MCAP0_MAGIC)

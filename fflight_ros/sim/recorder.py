@@ -13,12 +13,23 @@ from pathlib import Path
 import yaml
 from rosbags.rosbag2.metadata import dump_qos_v9
 
-from ..config import FflightError
+from ..config import FflightError, RecordingFailed
 from .mcap_writer import ChunkWriter
 from .messages import schema
 from .qos import offered_qos
 
-__all__ = ["McapRecorder"]
+__all__ = ["McapRecorder", "CHUNK_SIZE_BYTES"]
+
+#: uncompressed size of a recording's chunks: what a killed recorder or a full disk can lose
+CHUNK_SIZE_BYTES = 1 << 20
+
+
+def _mount_point(path: Path) -> Path:
+    """The mount point of the filesystem ``path`` is on (what a full disk is named by)."""
+    path = path.resolve().parent
+    while not os.path.ismount(path):
+        path = path.parent
+    return path
 
 
 def _yaml_qos(profiles) -> str:
@@ -31,15 +42,17 @@ class McapRecorder:
 
     ``add_topic(topic, type_name[, qos])`` before the first message (``qos``: the publishers' offered
     profiles, rosbags ``Qos``; default: one publisher of the topic's QoS, sim.qos); ``write(topic, t_ns, data)``
-    with CDR bytes; ``close()`` writes the rosbag2 metadata and the summary.
+    with CDR bytes; ``close()`` writes the rosbag2 metadata and the summary. A write the disk has no
+    room for raises RecordingFailed, naming the disk; the file then holds the chunks written before it,
+    and ``close()`` still gives it its summary where that fits.
     """
 
-    def __init__(self, path: str | os.PathLike, chunk_size: int = 1 << 20):
+    def __init__(self, path: str | os.PathLike, chunk_size: int = CHUNK_SIZE_BYTES):
         self.path = Path(path)
         if not self.path.parent.is_dir():
             raise FflightError(f"{self.path.parent}: no such folder for the recording")
         try:
-            self._file = open(self.path, "wb")
+            self._file = open(self.path, "wb", buffering=0)     # whole chunks reach the file at once
         except OSError as exc:
             raise FflightError(f"{self.path}: cannot write ({exc.strerror})") from None
         try:
@@ -53,9 +66,6 @@ class McapRecorder:
         self._channels: dict[str, int] = {}
         self._types: dict[str, str] = {}
         self._qos: dict[str, list] = {}
-        self._counts: dict[str, int] = {}
-        self._first = None
-        self._last = 0
         self._seq = 0
 
     def add_topic(self, topic: str, type_name: str, qos=None) -> None:
@@ -68,49 +78,72 @@ class McapRecorder:
             topic, "cdr", self._schemas[full], {"offered_qos_profiles": _yaml_qos(qos)})
         self._types[topic] = full
         self._qos[topic] = qos
-        self._counts[topic] = 0
+
+    @property
+    def failed(self) -> bool:
+        """A write failed (RecordingFailed was raised): the file ends at its last whole chunk."""
+        return self._writer.failed is not None
 
     def write(self, topic: str, t_ns: int, data: bytes) -> None:
         """One message, log and publish time ``t_ns`` (sim time) [ns]."""
         self._seq += 1
-        self._writer.add_message(self._channels[topic], t_ns, data, t_ns, self._seq)
-        self._counts[topic] += 1
-        if self._first is None:
-            self._first = t_ns
-        self._last = t_ns
+        try:
+            self._writer.add_message(self._channels[topic], t_ns, data, t_ns, self._seq)
+        except OSError as exc:
+            raise self._failed(exc) from None
 
     def add_metadata(self, name: str, data: dict) -> None:
         """A metadata record (string values), e.g. the run's scenario, seed and span."""
-        self._writer.add_metadata(name, {k: str(v) for k, v in data.items()})
+        try:
+            self._writer.add_metadata(name, {k: str(v) for k, v in data.items()})
+        except OSError as exc:
+            raise self._failed(exc) from None
 
-    @property
-    def counts(self) -> dict:
-        return dict(self._counts)
+    def _failed(self, exc: OSError) -> RecordingFailed:
+        stats = self._writer.statistics
+        held = (f"it holds {stats.message_count} messages up to {stats.message_end_time / 1e9:.2f} s sim time"
+                if stats.message_count else "it holds no message")
+        return RecordingFailed(f"recording {self.path}: {exc.strerror} on the disk of {_mount_point(self.path)}; "
+                               f"{held}")
 
     def close(self) -> None:
-        """Finish the file: rosbag2 metadata record, summary, footer."""
+        """Finish the file: its last chunk, the rosbag2 metadata record (counting the messages the file
+        holds), summary, footer. After a failed write: as much of that as the disk takes, no error."""
         if self._file.closed:
             return
-        first = self._first or 0
+        try:
+            if self._writer.failed is None:
+                self._writer.flush()
+            self._writer.add_metadata("rosbag2", {"serialized_metadata": self._rosbag2_metadata()})
+            self._writer.finish()
+        except OSError:
+            pass                    # the disk full: the file ends at its last whole record (RecordingFailed said so)
+        finally:
+            self._file.close()
+
+    def _rosbag2_metadata(self) -> str:
+        """The rosbag2 metadata record's YAML (rosbag2 Kilted, version 9) of the messages written."""
+        stats = self._writer.statistics
+        first = stats.message_start_time
+        duration = stats.message_end_time - first
+        counts = {t: stats.channel_message_counts.get(c, 0) for t, c in self._channels.items()}
         info = {"rosbag2_bagfile_information": {
             "version": 9, "storage_identifier": "mcap",
-            "duration": {"nanoseconds": self._last - first},
+            "duration": {"nanoseconds": duration},
             "starting_time": {"nanoseconds_since_epoch": first},
-            "message_count": sum(self._counts.values()),
+            "message_count": stats.message_count,
             "topics_with_message_count": [
                 {"topic_metadata": {"name": t, "type": self._types[t], "serialization_format": "cdr",
                                     "offered_qos_profiles": dump_qos_v9(self._qos[t]),
                                     "type_description_hash": ""},
-                 "message_count": n} for t, n in self._counts.items()],
+                 "message_count": n} for t, n in counts.items()],
             "compression_format": "", "compression_mode": "",
             "relative_file_paths": [self.path.name],
             "files": [{"path": self.path.name, "starting_time": {"nanoseconds_since_epoch": first},
-                       "duration": {"nanoseconds": self._last - first},
-                       "message_count": sum(self._counts.values())}],
+                       "duration": {"nanoseconds": duration},
+                       "message_count": stats.message_count}],
             "custom_data": {}, "ros_distro": "kilted"}}
-        self._writer.add_metadata("rosbag2", {"serialized_metadata": yaml.safe_dump(info, sort_keys=False)})
-        self._writer.finish()
-        self._file.close()
+        return yaml.safe_dump(info, sort_keys=False)
 
     def __enter__(self):
         return self

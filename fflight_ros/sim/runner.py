@@ -118,29 +118,31 @@ def run(models, scenario, recorder=None, duration_s: float | None = None, progre
     bar = tqdm(total=n + warmup, unit="tick", disable=not progress, mininterval=0.5, desc=scenario.name or "run")
     every = max(1, int(round(1.0 / f.dt)))
     stopped = ""
-    for i in range(n + warmup):
-        try:
-            out = f.tick()
-        except (RunStopped, FloatingPointError) as exc:
-            stopped = stop_reason(exc, i * f.dt)
-            break
-        if recorder is not None and i >= warmup:
-            ns = stamp_ns(out.tick, f.dt_ns)
-            recorder.write(CLOCK_TOPIC, ns, encode_clock(out.tick, f.dt_ns))
-            for topic, data in tick_messages(out.tick, f.dt_ns, out, per_tick):
-                recorder.write(topic, ns, data)
-            if out.tick % VIEWER_EVERY_TICKS == 0:
-                for topic, data in tick_messages(out.tick, f.dt_ns, out, odometry):
+    try:                    # the bar closed first, so an error prints on a line of its own
+        for i in range(n + warmup):
+            try:
+                out = f.tick()
+            except (RunStopped, FloatingPointError) as exc:
+                stopped = stop_reason(exc, i * f.dt)
+                break
+            if recorder is not None and i >= warmup:
+                ns = stamp_ns(out.tick, f.dt_ns)
+                recorder.write(CLOCK_TOPIC, ns, encode_clock(out.tick, f.dt_ns))
+                for topic, data in tick_messages(out.tick, f.dt_ns, out, per_tick):
                     recorder.write(topic, ns, data)
-                if markers is not None:
-                    recorder.write(MARKERS_TOPIC, ns, markers.step(out.tick, out.leader, out.follower.state,
-                                                                   out.sep_cmd, out.es))
-        if (i + 1) % every == 0 and progress:
-            wall = time.perf_counter() - t0
-            bar.update(every)
-            sim = (i + 1) * f.dt
-            bar.set_postfix_str(f"sim {sim:.0f} s, RTF {sim / max(wall, 1e-9):.0f}x", refresh=False)
-    bar.close()
+                if out.tick % VIEWER_EVERY_TICKS == 0:
+                    for topic, data in tick_messages(out.tick, f.dt_ns, out, odometry):
+                        recorder.write(topic, ns, data)
+                    if markers is not None:
+                        recorder.write(MARKERS_TOPIC, ns, markers.step(out.tick, out.leader, out.follower.state,
+                                                                       out.sep_cmd, out.es))
+            if (i + 1) % every == 0 and progress:
+                wall = time.perf_counter() - t0
+                bar.update(every)
+                sim = (i + 1) * f.dt
+                bar.set_postfix_str(f"sim {sim:.0f} s, RTF {sim / max(wall, 1e-9):.0f}x", refresh=False)
+    finally:
+        bar.close()
     wall = time.perf_counter() - t0
     done = f.k
     if recorder is not None:
