@@ -3,7 +3,8 @@ from __future__ import annotations
 
 import sys
 
+from .base import end_process
 from .launch import node_main
 
 if __name__ == "__main__":
-    sys.exit(node_main(sys.argv[1:]))
+    end_process(node_main(sys.argv[1:]))

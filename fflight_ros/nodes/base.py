@@ -27,7 +27,7 @@ from rclpy.task import Future
 from rclpy.time import Time
 from rosbags.interfaces import Qos, QosDurability, QosHistory, QosLiveliness, QosReliability, QosTime
 
-from ..config import FflightError
+from ..config import FflightError, RecordingFailed
 from ..sim.components import RunStopped, Setup, stop_reason
 from ..sim.parameters import to_json
 from ..sim.qos import DATA_DEPTH, RELIABILITY, durability
@@ -37,7 +37,7 @@ from .graph import GRAPH, PREVIOUS_TICK, expected_subscribers
 
 __all__ = ["DATA_QOS", "EVENT_QOS", "ROSOUT_QOS", "offer", "ros_name", "check_messages", "BUILD_MESSAGES",
            "RECORDER_WINDOW_TICKS", "msg_class", "FlightNode", "TickNode", "spin_nodes",
-           "main_for", "entry_point"]
+           "main_for", "entry_point", "end_process"]
 
 
 def _qos(topic: str) -> QoSProfile:
@@ -374,10 +374,20 @@ def spin_nodes(nodes, executor) -> None:
         pass
 
 
+def end_process(status: int):
+    """Leave a node process whose nodes are destroyed, ROS shut down and files closed: stdio flushed,
+    then ``os._exit``. The interpreter's own teardown (module and object finalisation, about 0.35 s
+    of CPU a node process) is skipped: nine processes ending at once spend 1.3 s of two cores on it,
+    most of what a stopped run takes to end."""
+    sys.stdout.flush()
+    sys.stderr.flush()
+    os._exit(status)
+
+
 def entry_point(*factories):
-    """The console-script main of a process running ``factories`` (node classes)."""
+    """The console-script main of a process running ``factories`` (node classes); it ends the process."""
     def main(args=None) -> int:
-        return main_for(*factories, args=args)
+        end_process(main_for(*factories, args=args))
     main.__doc__ = f"Run {', '.join(f.__name__ for f in factories)} in this process."
     return main
 
@@ -388,15 +398,20 @@ def main_for(*factories, args=None) -> int:
     Bad configuration gives a one-line error and exit status 2.
     """
     from rclpy.experimental import EventsExecutor
-    rclpy.init(args=sys.argv if args is None else args)
+    args = sys.argv if args is None else args
+    program = os.path.basename(args[0])      # the node's name (`python -m fflight_ros.nodes NAME`) or executable
+    rclpy.init(args=args)
     nodes = []
     status = 0
     try:
         for make in factories:
             nodes.append(make())
         spin_nodes(nodes, EventsExecutor())
+    except RecordingFailed as exc:      # the run failed (its disk full), not its input
+        print(f"fflight {program}: {exc}", file=sys.stderr)
+        status = 1
     except FflightError as exc:
-        print(f"fflight {os.path.basename(sys.argv[0])}: {exc}", file=sys.stderr)
+        print(f"fflight {program}: {exc}", file=sys.stderr)
         status = 2
     except (KeyboardInterrupt, ExternalShutdownException):
         pass
