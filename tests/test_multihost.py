@@ -16,7 +16,7 @@ import pytest
 from fflight_ros.nodes.graph import RECORDED_TOPICS
 
 from runs import count, record
-from test_distributed import _messages
+from processes import messages
 
 FFLIGHT = str(Path(sys.executable).parent / "fflight")
 LEADER_SIDE = "clock,turbulence,leader,state_link,recorder"
@@ -66,6 +66,6 @@ def test_leader_and_follower_sides_on_two_hosts_equal_one_host(hosts, models, tm
     assert follower.returncode == 0 and "250 ticks" in f_out, f_err[-2000:]
 
     ref, _ = record("es_nominal", str(tmp_path / "one_host.mcap"), {"duration_s": DURATION_S}, models)
-    got, want = _messages(bag), _messages(ref)
+    got, want = messages(bag), messages(ref)
     for topic in RECORDED_TOPICS:
         assert len(got[topic]) == count(topic, 250) and got[topic] == want[topic], topic

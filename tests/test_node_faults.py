@@ -1,0 +1,195 @@
+"""Faults of the process graph (docs/faults.md, "Process faults"): any node killed, the recorder killed,
+the recording's disk full, and the isolation a launch gives itself.
+
+Each test starts `fflight launch es_nominal` (nine processes) and breaks it mid-run.
+"""
+import fcntl
+import os
+import signal
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+import pytest
+
+from fflight_ros.nodes.graph import GRAPH
+from fflight_ros.sim.recorder import CHUNK_SIZE_BYTES
+
+from processes import alive, child, children, environment, messages, wait_for_ticks
+from runs import record
+
+FFLIGHT = str(Path(sys.executable).parent / "fflight")
+#: the variables that isolate a ROS 2 run; a user's shell may have none of them
+ISOLATION = ("ROS_DOMAIN_ID", "ROS_AUTOMATIC_DISCOVERY_RANGE", "ROS_LOCALHOST_ONLY", "ROS_STATIC_PEERS")
+#: from a node's death to the launcher's exit, everything stopped [s] (README, docs/faults.md)
+STOP_BOUND_S = 2.0
+#: a Message record's bytes besides its data (opcode, length, channel, sequence, two times)
+MESSAGE_RECORD_BYTES = 1 + 8 + 2 + 4 + 8 + 8
+
+
+def _launch(bag, env=None) -> subprocess.Popen:
+    return subprocess.Popen([FFLIGHT, "launch", "es_nominal", "--bag", str(bag), "--quiet"],
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, env=env)
+
+
+def _node(launcher, name, deadline) -> int:
+    while time.monotonic() < deadline:
+        pid = child(launcher.pid, name)
+        if pid is not None:
+            return pid
+        time.sleep(0.2)
+    raise AssertionError(f"node {name} did not start")
+
+
+@pytest.mark.parametrize("node", list(GRAPH))
+def test_killed_node_stops_everything_within_the_bound(tmp_path, node):
+    """kill -9 of each node mid-run, from a shell without any ROS isolation variable: every node ran
+    with localhost-only discovery on a domain the launcher holds for itself; the launcher exits 1
+    naming the node within STOP_BOUND_S, no child is left, and the recording reads (finalized, or
+    the recorder's own: up to its last whole chunk)."""
+    bag = tmp_path / "killed.mcap"
+    launcher = _launch(bag, {k: v for k, v in os.environ.items() if k not in ISOLATION})
+    try:
+        deadline = time.monotonic() + 120
+        victim = _node(launcher, node, deadline)
+        wait_for_ticks(bag, deadline)
+        kids = children(launcher.pid)
+        envs = [environment(k) for k in kids]
+        assert {e.get("ROS_AUTOMATIC_DISCOVERY_RANGE") for e in envs} == {"LOCALHOST"}
+        (domain,) = {e["ROS_DOMAIN_ID"] for e in envs}
+        assert domain != os.environ["ROS_DOMAIN_ID"]                 # not this session's
+        with open(Path(tempfile.gettempdir()) / f"fflight-domain-{domain}.lock", "w") as lock:
+            with pytest.raises(BlockingIOError):                      # held by the launcher
+                fcntl.flock(lock, fcntl.LOCK_EX | fcntl.LOCK_NB)
+        os.kill(victim, signal.SIGKILL)
+        t_kill = time.monotonic()
+        _, err = launcher.communicate(timeout=30)
+        took = time.monotonic() - t_kill
+    finally:
+        if launcher.poll() is None:
+            launcher.kill()
+    assert launcher.returncode == 1 and f"node '{node}' exited with status -9" in err, err[-500:]
+    assert f"on ROS domain {domain}" in err and "Traceback" not in err
+    assert took < STOP_BOUND_S, f"{took:.2f} s"
+    assert len(kids) == len(GRAPH) and not any(alive(k) for k in kids)
+    if node == "recorder":
+        assert len(_read_until_cut(bag)) > 10_000
+    else:
+        got = messages(bag)
+        assert 0 < len(got["/follower/command"]) < 75000
+
+
+def _read_until_cut(path) -> list:
+    """(topic, log time, data) of every message a stream reader reads before the file ends."""
+    from mcap.exceptions import EndOfFile
+    from mcap.records import Channel, Message
+    from mcap.stream_reader import StreamReader
+    topics, out = {}, []
+    with open(path, "rb") as fh:
+        try:
+            for item in StreamReader(fh, skip_magic=False).records:
+                if isinstance(item, Channel):
+                    topics[item.id] = item.topic
+                elif isinstance(item, Message):
+                    out.append((topics[item.channel_id], item.log_time, item.data))
+        except EndOfFile:        # no summary: the file ends after its last whole chunk
+            pass
+    return out
+
+
+def test_killed_recorder_loses_at_most_its_open_chunk(tmp_path, models):
+    """kill -9 of the recorder with the graph held still (the clock stopped, every tick it published
+    answered and delivered): each message the file holds equals the in-process run's at that tick, and
+    what it lacks of them (the open chunk's, 200 ticks after a chunk was written) fits in one chunk
+    (sim/recorder.py CHUNK_SIZE_BYTES)."""
+    import rclpy
+    from rclpy.experimental import EventsExecutor
+
+    from fflight_ros.nodes.base import DATA_QOS, msg_class, ros_name
+    from fflight_ros.sim.topics import CLOCK_TOPIC, CLOCK_TYPE, header_ns
+    bag = tmp_path / "recorder_killed.mcap"
+    context = rclpy.Context()
+    rclpy.init(context=context)
+    probe = rclpy.create_node("probe", context=context)
+    clock_ns = []
+    probe.create_subscription(msg_class(CLOCK_TYPE), ros_name(CLOCK_TOPIC), lambda d: clock_ns.append(header_ns(d)),
+                              DATA_QOS, raw=True)
+    executor = EventsExecutor(context=context)
+    executor.add_node(probe)
+    launcher = _launch(bag)
+    clock = None
+    try:
+        deadline = time.monotonic() + 120
+        recorder, clock = _node(launcher, "recorder", deadline), _node(launcher, "clock", deadline)
+        while time.monotonic() < deadline and not (bag.exists() and bag.stat().st_size > 500_000):
+            executor.spin_once(timeout_sec=0.1)
+        # two chunks are in the file (it grows a chunk at a time); 200 ticks more fill part of the third
+        flushed_ns = max(clock_ns)
+        while time.monotonic() < deadline and max(clock_ns) < flushed_ns + 200 * 20_000_000:
+            executor.spin_once(timeout_sec=0.01)
+        os.kill(clock, signal.SIGSTOP)
+        settle = time.monotonic() + 2.0          # the ticks in flight answered and recorded
+        while time.monotonic() < settle:
+            executor.spin_once(timeout_sec=0.1)
+        last_ns = max(clock_ns)
+        os.kill(recorder, signal.SIGKILL)
+        os.kill(clock, signal.SIGCONT)
+        _, err = launcher.communicate(timeout=30)
+        assert launcher.returncode == 1 and "node 'recorder' exited with status -9" in err
+    finally:
+        if clock is not None and alive(clock):
+            os.kill(clock, signal.SIGCONT)
+        if launcher.poll() is None:
+            launcher.kill()
+        executor.shutdown()
+        probe.destroy_node()
+        rclpy.try_shutdown(context=context)
+    dt_ns = 20_000_000
+    ref_path, _ = record("es_nominal", str(tmp_path / "reference.mcap"), {"duration_s": (last_ns + dt_ns) / 1e9},
+                         models)
+    reference = {(topic, t): data for topic, msgs in messages(ref_path).items() for t, data in msgs if t <= last_ns}
+    kept = [(topic, t, data) for topic, t, data in _read_until_cut(bag) if (topic, t) in reference or t > last_ns]
+    assert kept and all(t <= last_ns for _, t, _ in kept)
+    assert all(data == reference[(topic, t)] for topic, t, data in kept)
+    missing = set(reference) - {(topic, t) for topic, t, _ in kept}
+    lost_bytes = sum(MESSAGE_RECORD_BYTES + len(reference[key]) for key in missing)
+    largest = max(MESSAGE_RECORD_BYTES + len(d) for d in reference.values())
+    assert missing and lost_bytes <= CHUNK_SIZE_BYTES + largest, (len(missing), lost_bytes)
+
+
+@pytest.fixture
+def small_disk(tmp_path):
+    """A 1 MiB tmpfs mounted at tmp_path/small (root only: skipped where mounting is not allowed)."""
+    mount = tmp_path / "small"
+    mount.mkdir()
+    done = subprocess.run(["mount", "-t", "tmpfs", "-o", "size=1m", "tmpfs", str(mount)], capture_output=True,
+                          text=True)
+    if done.returncode != 0:
+        pytest.skip(f"cannot mount a tmpfs here: {done.stderr.strip() or f'mount exited {done.returncode}'}")
+    try:
+        yield mount
+    finally:
+        subprocess.run(["umount", "-l", str(mount)], check=False)
+
+
+@pytest.mark.parametrize("how", ["launch", "in-process"])
+def test_full_disk_stops_the_run_with_one_line_and_a_readable_file(small_disk, how):
+    """A recording onto a disk that fills mid-run: exit 1, one line naming the recording and the disk,
+    no traceback, and the file written reads with its summary (the report too)."""
+    from mcap.reader import make_reader
+    bag = small_disk / "full.mcap"
+    cmd = [FFLIGHT, "launch", "es_nominal", "--bag", str(bag), "--quiet"] if how == "launch" else \
+        [FFLIGHT, "run", "es_nominal", "--in-process", "--bag", str(bag)]
+    done = subprocess.run(cmd, capture_output=True, text=True, timeout=600)
+    assert done.returncode == 1 and "Traceback" not in done.stderr
+    (line,) = [ln for ln in done.stderr.replace("\r", "\n").splitlines() if "run failed" in ln]
+    assert f"recording {bag}: No space left on device on the disk of {small_disk}" in line
+    with open(bag, "rb") as fh:
+        reader = make_reader(fh)
+        summary = reader.get_summary()
+        assert summary.statistics.message_count == sum(1 for _ in reader.iter_messages()) > 10_000
+        assert {"fflight", "rosbag2"} <= {m.name for m in reader.iter_metadata()}
+    report = subprocess.run([FFLIGHT, "report", str(bag), "--json"], capture_output=True, text=True, timeout=120)
+    assert report.returncode == 0, report.stderr
