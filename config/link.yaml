@@ -30,3 +30,4 @@ receiver:
     lift_coefficient: [-0.5, 2.0]
 retreat:
   safe_eta_b: 1.5                 # while the link is lost: |eta| >= this, outside the strong wake (Fig. 4.3)
+  margin_b: 0.2                   # ... commanded this far beyond it, so the follower crosses it in bounded time

@@ -12,12 +12,14 @@ from runs import record_all, summary
 
 SCENARIOS = ("link_latency", "link_dropouts", "link_blackout", "link_loss")
 SAFE_ETA_B = 1.5       # config/link.yaml retreat.safe_eta_b
+MARGIN_B = 0.2         # config/link.yaml retreat.margin_b: the retreat commands SAFE_ETA_B + MARGIN_B
+REACH_S = 60.0         # the follower itself beyond SAFE_ETA_B this long after the loss is declared (docs/faults.md)
 LOST_AFTER_S = 1.0     # config/link.yaml receiver.lost_after_s
 RECOVERED_AFTER_S = 3.0
 #: what the link tests read besides the report's topics
 LINK_TOPICS = ("/follower/separation_command", "/follower/es_status", "/follower/link_diagnostics",
                "/link/leader_state")
-FAULT_AT_S = 420.0     # link_blackout (5 s) and link_loss: after the ES stopped at the optimum (316 s)
+FAULT_AT_S = 420.0     # link_blackout (5 s) and link_loss: after the ES stopped at the optimum (373 s)
 
 
 @pytest.fixture(scope="module")
@@ -91,12 +93,19 @@ def test_permanent_loss_holds_a_safe_separation(runs):
     d = _topics(runs["link_loss"])
     t, D = d["/follower/link_diagnostics"]
     te, E = d["/follower/es_status"]
+    ts, S = d["/follower/separation"]
+    tc, C = d["/follower/separation_command"]
     lost_at = FAULT_AT_S + LOST_AFTER_S
     assert set(D["status"][t >= lost_at]) == {"lost"} and set(E["mode"][te >= lost_at + 0.02]) == {"link_lost"}
+    assert set(C["eta_b"][tc >= lost_at + 0.02]) == {SAFE_ETA_B + MARGIN_B}
+    # the follower itself (the true separation, not the dead-reckoned one) crosses the safe boundary
+    # within REACH_S of the loss and stays beyond it to the end: the link never comes back
+    crossed = ts[(ts >= lost_at) & (S["eta_b"] >= SAFE_ETA_B)][0]
+    assert crossed <= lost_at + REACH_S and (S["eta_b"][ts >= crossed] >= SAFE_ETA_B).all()
     rep = summary(runs["link_loss"], 540.0, 600.0)      # two minutes after the loss, on dead reckoning alone
-    # outside the strong wake, steady (the cross-track loop's own offset is about 0.02 b)
-    assert SAFE_ETA_B - 0.05 < rep["eta_mean_b"] < SAFE_ETA_B + 0.05 and rep["eta_std_b"] < 0.01
+    # outside the strong wake, steady, still closing in on the command (the cross-track loop's tail)
+    assert SAFE_ETA_B < rep["eta_mean_b"] < SAFE_ETA_B + MARGIN_B and rep["eta_std_b"] < 0.01
     # xi: out of the wake the follower needs 20 kN more thrust; xi-hold (120 s, docs/controller-design.md K19)
-    # lets it fall back 0.13 b (8 m) before it recovers
-    assert abs(rep["xi_mean_b"] - 10.0) < 0.2
+    # lets it fall back under 0.5 b (30 m) while it moves out, and recover
+    assert S["xi_b"][ts >= lost_at].max() < 10.5 and abs(rep["xi_mean_b"] - 10.0) < 0.2
     assert rep["controlled"] and rep["link_final_status"] == "lost"

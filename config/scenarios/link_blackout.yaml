@@ -1,4 +1,4 @@
-description: "Extremum seeking from (1.2, -0.1), no turbulence, with a 5 s link blackout at 420 s, after the ES found the optimum (316 s): the follower stops seeking and starts to retreat after 1 s, and resumes (approaching the optimum it had found) once the link is back (docs/faults.md)"
+description: "Extremum seeking from (1.2, -0.1), no turbulence, with a 5 s link blackout at 420 s, after the ES found the optimum (373 s): the follower stops seeking and starts to retreat after 1 s, and resumes (approaching the optimum it had found) once the link is back (docs/faults.md)"
 duration_s: 700.0
 seed: 1
 turbulence: none

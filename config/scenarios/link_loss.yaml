@@ -1,4 +1,4 @@
-description: "Extremum seeking from (1.2, -0.1), no turbulence, with the link lost for good at 420 s, after the ES found the optimum (316 s): the follower stops seeking and holds a safe separation (eta >= 1.5) behind the dead-reckoned leader (docs/faults.md)"
+description: "Extremum seeking from (1.2, -0.1), no turbulence, with the link lost for good at 420 s, after the ES found the optimum (373 s): the follower stops seeking and moves out beyond a safe separation (eta >= 1.5) behind the dead-reckoned leader (docs/faults.md)"
 duration_s: 600.0
 seed: 1
 turbulence: none

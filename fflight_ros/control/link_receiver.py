@@ -60,6 +60,7 @@ class RetreatParams:
     """``config/link.yaml: retreat``: where the follower goes while the link is lost."""
 
     safe_eta_b: float = field(metadata=field_range(1.0, 20.0))
+    margin_b: float = field(metadata=field_range(0.0, 5.0))
 
 
 @dataclass(frozen=True)
@@ -181,10 +182,14 @@ class LeaderReceiver:
         return self.predict(k), diag
 
 
-def retreat(command, safe_eta_b: float):
-    """The separation command moved out of the strong wake: |eta| >= safe_eta_b on the same side.
+def retreat(command, retreat_params: RetreatParams):
+    """The separation command moved out of the strong wake, on the same side: |eta| at least
+    safe_eta_b + margin_b. The follower closes in on a command asymptotically, so a command at the
+    boundary itself would be crossed only in the limit; the margin makes it cross in a bounded time
+    and stay beyond against its own offset (docs/faults.md).
 
     command : anything with xi_b, eta_b, zeta_b [b]; returns (xi, eta, zeta) [b].
     """
-    eta = math.copysign(max(abs(command.eta_b), safe_eta_b), command.eta_b if command.eta_b != 0.0 else 1.0)
+    least = retreat_params.safe_eta_b + retreat_params.margin_b
+    eta = math.copysign(max(abs(command.eta_b), least), command.eta_b if command.eta_b != 0.0 else 1.0)
     return command.xi_b, eta, command.zeta_b

@@ -301,7 +301,7 @@ class EsSide:
     def __init__(self, s: Setup):
         self.dt = s.dt
         self.scenario = s.scenario
-        self.safe_eta_b = s.config("es_supervisor", "link").retreat.safe_eta_b
+        self.retreat = s.config("es_supervisor", "link").retreat
         self.params = s.es_params
         fol_trim = s.follower_trim
         self.last_cmd = (fol_trim.delta_e, fol_trim.T_h)
@@ -339,7 +339,7 @@ class EsSide:
                 cmd, status = self._last
                 if self.es is not None and status.mode != "approach":
                     self._resume_at = self._resume_point(cmd.xi_b, status)
-                self._retreat = (SeparationPoint(*retreat(cmd, self.safe_eta_b)), status._replace(mode="link_lost"))
+                self._retreat = (SeparationPoint(*retreat(cmd, self.retreat)), status._replace(mode="link_lost"))
             return self._retreat
         if self._retreat is not None:
             self._retreat = None
