@@ -366,10 +366,24 @@ def cmd_report(args) -> int:
     return 0
 
 
+#: a soak's default length [simulated s]: two hours
+SOAK_DURATION_S = 7200.0
+
+
 def cmd_bench(args) -> int:
     """`fflight bench`: real-time factor of the two aircraft models, or of a whole scenario."""
     from .sim.bench import bench_physics, bench_scenario
     m = _models(args)
+    if args.soak:
+        if args.distributed:
+            raise FflightError("--soak and --distributed exclude each other (a soak is distributed)")
+        from .nodes.soak import soak
+        result = soak(m, args.scenario or "es_light", args.duration or SOAK_DURATION_S, progress=not args.json)
+        _print(result, args.json, width=32, decimals=2)
+        if not result["passed"]:
+            print(f"fflight: soak failed: {result['failed_because']}", file=sys.stderr)
+        return 0 if result["passed"] else 1
+    args.duration = args.duration or 120.0
     if args.distributed:
         from .nodes.bench import bench_distributed
         result = bench_distributed(m, args.scenario or "es_nominal", args.duration, progress=not args.json)
@@ -526,11 +540,14 @@ def build_parser() -> argparse.ArgumentParser:
     rp.set_defaults(func=cmd_report)
 
     b = sub.add_parser("bench", help="benchmark: simulated seconds per wall second of both aircraft")
-    b.add_argument("--duration", type=_positive, default=120.0, help="simulated seconds")
+    b.add_argument("--duration", type=_positive, help="simulated seconds (default 120; a soak 7200)")
     b.add_argument("--turbulence", default="light", help="aircraft-only bench: turbulence level")
     b.add_argument("--scenario", help="bench a whole scenario in-process (all controllers), e.g. hold_light")
     b.add_argument("--distributed", action="store_true",
                    help="the scenario (default es_nominal) in-process, one process per node, and composed")
+    b.add_argument("--soak", action="store_true",
+                   help="the scenario (default es_light) distributed in lockstep for hours: lost or reordered "
+                        "messages, node memory growth (exit 1 if any)")
     b.add_argument("--seed", type=int, default=1)
     b.add_argument("--json", action="store_true")
     b.set_defaults(func=cmd_bench)

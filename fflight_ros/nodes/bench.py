@@ -11,7 +11,7 @@ from ..sim.components import Setup
 from ..sim.scenario import load_scenario, scenario_path
 from .launch import Launch
 
-__all__ = ["bench_distributed"]
+__all__ = ["bench_distributed", "bench_scenario_file"]
 
 
 def bench_distributed(models, scenario_ref: str, duration_s: float, progress: bool = False) -> dict:
@@ -26,7 +26,7 @@ def bench_distributed(models, scenario_ref: str, duration_s: float, progress: bo
     out = {"sim_seconds": duration_s, "exchange_rate_hz": models.integration.exchange_rate_hz,
            "in_process_rtf": inproc["real_time_factor"],
            "in_process_recording_rtf": inproc["real_time_factor_recording"]}
-    scenario_file = _scenario_file(source, scen)
+    scenario_file = bench_scenario_file(source, scen)
     try:
         for label, composed in (("distributed", False), ("composed", True)):
             fd, bag = tempfile.mkstemp(suffix=".mcap")
@@ -49,7 +49,7 @@ def bench_distributed(models, scenario_ref: str, duration_s: float, progress: bo
     return out
 
 
-def _scenario_file(source: Path, scen) -> str:
+def bench_scenario_file(source: Path, scen) -> str:
     """The scenario file ``source`` with the bench's duration, as a YAML file the nodes can load."""
     import yaml
 
