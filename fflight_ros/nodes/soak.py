@@ -44,28 +44,29 @@ def _rss_kb(pid: int) -> int | None:
 def message_order(path, dt_ns: int) -> dict:
     """Per recorded data topic: {'messages', 'lost', 'out_of_order'} in the order the file holds them.
 
-    A topic's messages are one tick apart (the viewers' VIEWER_EVERY_TICKS), from its first: 'lost'
-    counts the periods skipped, 'out_of_order' the messages not later than the one before.
+    A topic has a message every tick (the viewers' every VIEWER_EVERY_TICKS) from its first to its
+    last: 'lost' counts the periods in between without one, 'out_of_order' the messages not later
+    than one before them.
     """
     from mcap.reader import make_reader
-    last: dict = {}
+    first: dict = {}
+    latest: dict = {}
     out = {t: {"messages": 0, "lost": 0, "out_of_order": 0} for t in RECORDED_TOPICS}
     with open(path, "rb") as fh:
         for _, channel, message in make_reader(fh).iter_messages(log_time_order=False):
-            topic = channel.topic
+            topic, t = channel.topic, message.log_time
             if topic not in out:
                 continue                 # the log and the run's events: not periodic
-            row = out[topic]
-            row["messages"] += 1
-            before = last.get(topic)
-            last[topic] = message.log_time
-            if before is None:
-                continue
-            period = dt_ns * (VIEWER_EVERY_TICKS if topic in STANDARD_TOPICS else 1)
-            if message.log_time <= before:
-                row["out_of_order"] += 1
+            out[topic]["messages"] += 1
+            if topic not in first:
+                first[topic] = latest[topic] = t
+            elif t <= latest[topic]:
+                out[topic]["out_of_order"] += 1
             else:
-                row["lost"] += (message.log_time - before) // period - 1
+                latest[topic] = t
+    for topic, t0 in first.items():
+        period = dt_ns * (VIEWER_EVERY_TICKS if topic in STANDARD_TOPICS else 1)
+        out[topic]["lost"] = max(0, (latest[topic] - t0) // period + 1 - out[topic]["messages"])
     return out
 
 
