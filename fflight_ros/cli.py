@@ -366,6 +366,31 @@ def cmd_report(args) -> int:
     return 0
 
 
+def _bench_compare(args) -> int:
+    """`fflight bench ... --compare REV`: the same benchmark here and on REV, alternately."""
+    from .compare import bench_compare
+    if args.soak:
+        raise FflightError("--soak and --compare exclude each other (a soak checks, it does not race)")
+    bench_args = ["bench", *(["--duration", repr(args.duration)] if args.duration else []),
+                  "--turbulence", args.turbulence, "--seed", str(args.seed),
+                  *(["--scenario", args.scenario] if args.scenario else []),
+                  *(["--distributed"] if args.distributed else [])]
+    if args.config_dir is not None:
+        bench_args = ["--config-dir", str(Path(args.config_dir).resolve()), *bench_args]
+    result = bench_compare(bench_args, args.compare, args.rounds)      # its progress: a line a run, on stderr
+    if args.json:
+        print(json.dumps(result, indent=2))
+        return 0
+    rev = result["revision"]
+    print(f"this checkout against {rev} ({result['commit'][:12]}), {result['rounds']} rounds each, alternately; "
+          "medians, and the ratio this / REV per round:")
+    print(f"{'figure':>28s}  {'this':>12s}  {rev[:12]:>12s}  ratio (range)")
+    for key, f in result["figures"].items():
+        ratio = "" if f["ratio"] is None else f"{f['ratio']:.3f} ({f['ratio_min']:.3f}-{f['ratio_max']:.3f})"
+        print(f"{key:>28s}  {f['this']:12.4g}  {f[rev]:12.4g}  {ratio}")
+    return 0
+
+
 #: a soak's default length [simulated s]: two hours
 SOAK_DURATION_S = 7200.0
 
@@ -373,6 +398,8 @@ SOAK_DURATION_S = 7200.0
 def cmd_bench(args) -> int:
     """`fflight bench`: real-time factor of the two aircraft models, or of a whole scenario."""
     from .sim.bench import bench_physics, bench_scenario
+    if args.compare is not None:
+        return _bench_compare(args)
     m = _models(args)
     if args.soak:
         if args.distributed:
@@ -548,6 +575,9 @@ def build_parser() -> argparse.ArgumentParser:
     b.add_argument("--soak", action="store_true",
                    help="the scenario (default es_light) distributed in lockstep for hours: lost or reordered "
                         "messages, node memory growth (exit 1 if any)")
+    b.add_argument("--compare", metavar="REV",
+                   help="run the same benchmark on git revision REV too, alternately, and print the ratios")
+    b.add_argument("--rounds", type=int, default=4, help="with --compare: runs of each revision")
     b.add_argument("--seed", type=int, default=1)
     b.add_argument("--json", action="store_true")
     b.set_defaults(func=cmd_bench)
