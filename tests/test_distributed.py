@@ -103,7 +103,7 @@ def test_recording_opens_in_independent_readers(distributed):
         assert "rosbag2" in {m.name for m in reader.iter_metadata()}
         ready = set()
         n = 0
-        for _, channel, _, decoded in reader.iter_decodedmessages():
+        for _, channel, _, decoded in reader.iter_decoded_messages():
             n += 1
             if channel.topic == "/fflight/events" and decoded.event == "ready":
                 ready.add(decoded.node)
