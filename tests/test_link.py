@@ -150,10 +150,16 @@ def test_receiver_lost_and_recovered(receiver_params):
     assert set(status[int(18.1 / DT):]) == {"ok"}
 
 
-def test_retreat_keeps_the_side_and_moves_out():
-    assert retreat(SeparationPoint(10.0, 1.0, -0.1), 1.5) == (10.0, 1.5, -0.1)
-    assert retreat(SeparationPoint(10.0, -1.2, 0.0), 1.5) == (10.0, -1.5, 0.0)
-    assert retreat(SeparationPoint(10.0, 2.0, 0.3), 1.5) == (10.0, 2.0, 0.3)
+def test_retreat_keeps_the_side_and_moves_out_beyond_the_margin():
+    """At least safe_eta_b + margin_b on the command's own side (config/link.yaml: 1.5 + 0.2 b)."""
+    params = load_link().retreat
+    least = params.safe_eta_b + params.margin_b
+    assert least == 1.7
+    assert retreat(SeparationPoint(10.0, 1.0, -0.1), params) == (10.0, least, -0.1)
+    assert retreat(SeparationPoint(10.0, -1.2, 0.0), params) == (10.0, -least, 0.0)
+    assert retreat(SeparationPoint(10.0, 1.6, 0.0), params) == (10.0, least, 0.0)     # beyond 1.5, not 1.7
+    assert retreat(SeparationPoint(10.0, 2.0, 0.3), params) == (10.0, 2.0, 0.3)
+    assert retreat(SeparationPoint(10.0, 0.0, 0.3), dataclasses.replace(params, margin_b=0.0)) == (10.0, 1.5, 0.3)
 
 
 def test_report_counts_the_receivers_lost_statuses():
