@@ -17,8 +17,8 @@ from collections import defaultdict
 import zstandard
 from mcap.data_stream import RecordBuilder
 from mcap.opcode import Opcode
-from mcap.records import (Channel, Chunk, ChunkIndex, DataEnd, Footer, Header, MessageIndex, Metadata, MetadataIndex,
-                          Schema, Statistics, SummaryOffset)
+from mcap.records import (Channel, Chunk, ChunkIndex, DataEnd, Footer, Header, Metadata, MetadataIndex, Schema,
+                          Statistics, SummaryOffset)
 from mcap.writer import MCAP0_MAGIC
 
 __all__ = ["ChunkWriter"]
@@ -26,6 +26,12 @@ __all__ = ["ChunkWriter"]
 #: a Message record's opcode, length, channel id, sequence, log time and publish time
 _MESSAGE = struct.Struct("<BQHIQQ")
 _MESSAGE_FIELDS_SIZE = 2 + 4 + 8 + 8
+
+
+def _message_index(channel_id: int, entries: list) -> bytes:
+    """A MessageIndex record (mcap.records.MessageIndex's bytes) of [log time, offset, ...] in one call."""
+    n = len(entries)
+    return struct.pack(f"<BQHI{n}Q", Opcode.MESSAGE_INDEX, 2 + 4 + 8 * n, channel_id, 8 * n, *entries)
 
 
 class ChunkWriter:
@@ -59,7 +65,7 @@ class ChunkWriter:
     def _new_chunk(self) -> None:
         self._parts: list = []          # the open chunk's records, as bytes
         self._size = 0                  # their length
-        self._index: dict[int, list] = {}   # channel id -> [(log time, offset in the chunk)]
+        self._index: dict[int, list] = {}   # channel id -> [log time, offset in the chunk, log time, ...]
         self._messages = 0
         self._start = self._end = 0
 
@@ -116,7 +122,8 @@ class ChunkWriter:
         index = self._index.get(channel_id)
         if index is None:
             index = self._index[channel_id] = []
-        index.append((log_time, self._size))
+        index.append(log_time)
+        index.append(self._size)
         self._messages += 1
         parts = self._parts
         parts.append(_MESSAGE.pack(Opcode.MESSAGE, _MESSAGE_FIELDS_SIZE + len(data), channel_id, sequence, log_time,
@@ -151,11 +158,12 @@ class ChunkWriter:
                                    message_end_time=self._end, uncompressed_crc=zlib.crc32(records),
                                    uncompressed_size=len(records)))
         start = self.size
-        offsets, indexes = {}, RecordBuilder()
+        offsets, indexes, at = {}, [], start + len(chunk)
         for channel_id, entries in self._index.items():
-            offsets[channel_id] = start + len(chunk) + indexes.count
-            MessageIndex(channel_id=channel_id, records=entries).write(indexes)
-        index_data = indexes.end()
+            offsets[channel_id] = at
+            indexes.append(_message_index(channel_id, entries))
+            at += len(indexes[-1])
+        index_data = b"".join(indexes)
         index, n, first, last = self._index, self._messages, self._start, self._end
         self._new_chunk()               # written or lost, the next message opens a new chunk
         self._emit(chunk, index_data)
@@ -165,7 +173,7 @@ class ChunkWriter:
         stats.message_end_time = max(last, stats.message_end_time)
         stats.message_count += n
         for channel_id, entries in index.items():
-            stats.channel_message_counts[channel_id] += len(entries)
+            stats.channel_message_counts[channel_id] += len(entries) // 2
         self._chunk_indexes.append(ChunkIndex(
             message_start_time=first, message_end_time=last, chunk_start_offset=start,
             chunk_length=len(chunk), message_index_offsets=offsets, message_index_length=len(index_data),
