@@ -219,9 +219,8 @@ class MessageType:
     def packer(self, frame_id: str, names, constants=None):
         """``pack(sec, nanosec, values)``: the CDR bytes :meth:`pack` gives, of the fields ``names`` with
         ``values`` in that order, and of ``constants`` ({field: value}: the same in every message, e.g. an
-        aircraft's name), with this frame id. Every field is placed by name once, here; when every
-        string field is a constant, the layout and its padding are bound here too (the fast write of the
-        nodes' outputs)."""
+        aircraft's name), with this frame id. Every field is placed by name once, here, and the layout
+        and its padding bound once per set of string lengths (the fast write of the nodes' outputs)."""
         constants = dict(constants or {})
         names = tuple(names)
         given = names + tuple(constants)
@@ -231,38 +230,65 @@ class MessageType:
             raise FflightError(f"{self.name}: " + (f"no field '{unknown[0]}'" if unknown else
                                                    f"no value for '{missing[0]}'" if missing else
                                                    "a field named twice"))
-        where = {n: i for i, n in enumerate(given)}
-        fixed_values = tuple(constants.values())
-        if any(self.field_names[i] not in constants for i in self._string_idx):
-            in_order = itemgetter(*(where[f] for f in self.field_names))
-            return lambda sec, nanosec, values: self.pack(sec, nanosec, frame_id, in_order((*values, *fixed_values)))
-        # the Struct's arguments, picked from (sec, nanosec, *values, *fixed): fixed holds the
-        # encapsulation, the frame and each string as (length + 1, bytes), and the numeric constants
+        where = {n: i for i, n in enumerate(names)}
+        variable = [name for ftype, name in self.fields if ftype == "string" and name in where]
+        # the Struct's arguments, picked from (sec, nanosec, *values, *strings, *fixed): strings holds
+        # each variable string as (length + 1, bytes); fixed the encapsulation, the frame, each constant
+        # string as (length + 1, bytes) and the numeric constants
+        first_fixed = 2 + len(names) + 2 * len(variable)
         fixed: list = []
 
         def fix(value) -> int:
             fixed.append(value)
-            return 2 + len(names) + len(fixed) - 1
+            return first_fixed + len(fixed) - 1
         frame = frame_id.encode()
         args = [fix(_CDR_LE), 0, 1, fix(len(frame) + 1), fix(frame)]
-        strings = []
+        lengths: list = [len(frame)]         # the layout's string lengths (None: a variable string's)
         for ftype, name in self.fields:
-            if name in names:
-                args.append(2 + where[name])
+            if ftype == "string" and name in where:
+                at = 2 + len(names) + 2 * variable.index(name)
+                args += [at, at + 1]
+                lengths.append(None)
             elif ftype == "string":
                 data = str(constants[name]).encode()
-                strings.append(data)
                 args += [fix(len(data) + 1), fix(data)]
+                lengths.append(len(data))
+            elif name in where:
+                args.append(2 + where[name])
             else:
                 args.append(fix(constants[name]))
-        layout = self._layout((len(frame), *map(len, strings)))
-        packed = struct.Struct(f"{layout.format}{-layout.size % 4}x").pack   # padded as _pad4 pads
         arguments = itemgetter(*args)
         fixed_tuple = tuple(fixed)
+        if not variable:
+            packed = self._padded(tuple(lengths))
 
-        def pack(sec: int, nanosec: int, values) -> bytes:
-            return packed(*arguments((sec, nanosec, *values, *fixed_tuple)))
-        return pack
+            def pack(sec: int, nanosec: int, values) -> bytes:
+                return packed(*arguments((sec, nanosec, *values, *fixed_tuple)))
+            return pack
+        slots = [i for i, n in enumerate(lengths) if n is None]
+        in_values = [where[name] for name in variable]
+        layouts: dict = {}
+
+        def pack_strings(sec: int, nanosec: int, values) -> bytes:
+            strings, key = [], []
+            for i in in_values:
+                data = values[i].encode()
+                strings += (len(data) + 1, data)
+                key.append(len(data))
+            key = tuple(key)
+            packed = layouts.get(key)
+            if packed is None:
+                full = list(lengths)
+                for slot, n in zip(slots, key):
+                    full[slot] = n
+                packed = layouts[key] = self._padded(tuple(full))
+            return packed(*arguments((sec, nanosec, *values, *strings, *fixed_tuple)))
+        return pack_strings
+
+    def _padded(self, lengths):
+        """``Struct.pack`` of the layout for these string lengths, padded to 4 bytes as :func:`_pad4` pads."""
+        layout = self._layout(lengths)
+        return struct.Struct(f"{layout.format}{-layout.size % 4}x").pack
 
     def pack_fields(self, sec: int, nanosec: int, frame_id: str, fields) -> bytes:
         """CDR bytes from a mapping of field name (``field_names``) to value."""
