@@ -3,6 +3,7 @@ import json
 import os
 import subprocess
 import sys
+from pathlib import Path
 
 import numpy as np
 
@@ -36,3 +37,16 @@ def test_jit_matches_python():
     assert compiled["jit"] and not plain["jit"]
     # 10 s of flight in gusts and wake: no fastmath, so the compiled code rounds as Python does
     np.testing.assert_array_equal(compiled["x"], plain["x"])
+
+
+def test_recordings_identical_with_and_without_jit(tmp_path):
+    """A whole run (turbulence, wake, every controller, the recorder) gives the same bytes either way."""
+    fflight = Path(sys.executable).with_name("fflight")
+    bags = {}
+    for jit in ("1", "0"):
+        bags[jit] = tmp_path / f"jit{jit}" / "run.mcap"    # one file name: the rosbag2 metadata holds it
+        bags[jit].parent.mkdir()
+        subprocess.run([str(fflight), "run", "hold_light", "--in-process", "--duration", "20", "--quiet",
+                        "--bag", str(bags[jit])], env=dict(os.environ, FFLIGHT_JIT=jit), check=True,
+                       capture_output=True)
+    assert bags["1"].read_bytes() == bags["0"].read_bytes()

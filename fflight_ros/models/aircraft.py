@@ -11,15 +11,16 @@ import math
 from dataclasses import dataclass, field
 from typing import NamedTuple
 
-from ..config import ConfigError, field_range, load
-from .actuators import SurfaceActuators
 import numpy as np
 
+from ..config import ConfigError, field_range, load
+from ._jit import njit
+from .actuators import SurfaceActuators, move
 from .aerodynamics import air_data, stability_coefficients
 from .dynamics import NO_GUST, NO_WAKE_VECTOR, Plant, derivatives, rk4
-from .engine import EngineSet
+from .engine import ENGINE_STATE, EngineSet, engine_pair_step
 
-__all__ = ["Commands", "State", "Integration", "Aircraft", "load_integration"]
+__all__ = ["Commands", "State", "Integration", "Aircraft", "load_integration", "advance", "report"]
 
 
 class Commands(NamedTuple):
@@ -88,6 +89,60 @@ def load_integration(directory=None, overrides=None) -> Integration:
     return load(Integration, "sim.yaml", section="integration", directory=directory, overrides=overrides)
 
 
+_FF = ENGINE_STATE.index("fuel_flow_kg_s")
+
+
+@njit
+def advance(c, x, u, surfaces, e, engines, de_c, da_c, dr_c, Th_c, dT_c, gust, wake, dt, substeps):
+    """One tick of one aircraft; returns the new state (12,) and whether it is finite.
+
+    The commands drive the actuators (``surfaces``, actuators.move) and the engines
+    (``engines``, engine.engine_pair_step), both updated in place, whose outputs, written
+    into ``u`` (5,), are held while the rigid body takes ``substeps`` RK4 steps over ``dt`` [s].
+    """
+    u[0] = move(surfaces[0], de_c, dt)
+    u[1] = move(surfaces[1], da_c, dt)
+    u[2] = move(surfaces[2], dr_c, dt)
+    u[3], u[4] = engine_pair_step(e, engines, Th_c, dT_c)
+    x = rk4(c, x, u, gust, wake, dt / substeps, substeps)
+    return x, math.isfinite(np.sum(x))
+
+
+@njit
+def report(c, x, u, engines, gust, wake, sensed_gusts):
+    """The values of a :class:`State`, shape (24,), in its field order, for state ``x`` and controls ``u``.
+
+    ``engines``: the engine set's states (the fuel flow); ``sensed_gusts``: body velocities
+    and rates relative to the air instead of the rigid body's.
+    """
+    xdot, alpha_dot = derivatives(c, x, u, gust, wake)
+    U, V, W, P, Q, R, phi, theta = x[0], x[1], x[2], x[3], x[4], x[5], x[6], x[7]
+    sph, cph, sth, cth = math.sin(phi), math.cos(phi), math.sin(theta), math.cos(theta)
+    # inertial acceleration in body axes = body-frame derivative + omega x v
+    ax = xdot[0] + Q * W - R * V
+    ay = xdot[1] + R * U - P * W
+    az = xdot[2] + P * V - Q * U
+    Ur, Vr, Wr = U - gust[0], V - gust[1], W - gust[2]
+    Vt = math.sqrt(Ur * Ur + Vr * Vr + Wr * Wr)
+    alpha, beta = math.atan2(Wr, Ur), math.asin(Vr / Vt)
+    CL = stability_coefficients(c, Vt, alpha, beta, P - gust[3], Q - gust[4], R - gust[5],
+                                alpha_dot, u[0], u[1], u[2])[0]
+    if sensed_gusts:
+        U, V, W = Ur, Vr, Wr
+        P, Q, R = P - gust[3], Q - gust[4], R - gust[5]
+    out = np.empty(24)
+    out[0], out[1], out[2] = x[9], x[10], x[11]
+    out[3], out[4], out[5], out[6], out[7], out[8] = U, V, W, P, Q, R
+    out[9], out[10], out[11] = phi, theta, x[8]
+    out[12] = xdot[11]
+    out[13] = -sth * ax + cth * sph * ay + cth * cph * az
+    out[14], out[15], out[16] = Vt, alpha, beta
+    out[17], out[18], out[19], out[20], out[21] = u[0], u[1], u[2], u[3], u[4]
+    out[22] = 2.0 * (engines[0, _FF] + engines[1, _FF])
+    out[23] = CL
+    return out
+
+
 class Aircraft:
     """A 747 with actuators and engines, started from a trim.
 
@@ -115,10 +170,9 @@ class Aircraft:
         self.plant = plant
         self.sensed_gusts = sensed_gusts
         self.dt = dt
-        self.h = dt / substeps
         self.substeps = substeps
         self.x = np.array(trim.state(position=position, heading=heading))
-        self.surfaces = SurfaceActuators(airframe.actuators, (trim.delta_e, trim.delta_a, trim.delta_r))
+        self.surfaces = SurfaceActuators(airframe.actuators, (trim.delta_e, trim.delta_a, trim.delta_r), dt)
         self.engines = EngineSet(engine, dt, trim.T_h, trim.delta_T)
         self.u = np.array(trim.controls)
 
@@ -128,35 +182,17 @@ class Aircraft:
         gust : ndarray (6,), body-axis air motion; wake : ndarray (8,), WakeLoads.vector().
         Returns the new state, ndarray (12,).
         """
-        de, da, dr = self.surfaces.step(cmd.delta_e, cmd.delta_a, cmd.delta_r, self.dt)
-        Th, dT = self.engines.step(cmd.T_h, cmd.delta_T)
-        self.u = u = np.array((de, da, dr, Th, dT))
-        x = rk4(self.plant.c, self.x, u, gust, wake, self.h, self.substeps)
-        if not math.isfinite(x.sum()):
+        x, finite = advance(self.plant.c, self.x, self.u, self.surfaces.rows, self.engines.e, self.engines.states,
+                    cmd[0], cmd[1], cmd[2], cmd[3], cmd[4], gust, wake, self.dt, self.substeps)
+        if not finite:
             raise FloatingPointError("aircraft state diverged (non-finite)")
         self.x = x
         return x
 
     def measure(self, gust=NO_GUST, wake=NO_WAKE_VECTOR) -> State:
         """The state report of this tick (before integrating it), in the gusts and wake acting now."""
-        x, u = self.x, self.u
-        xdot, alpha_dot = derivatives(self.plant.c, x, u, gust, wake)
-        U, V, W, P, Q, R, phi, theta = (float(v) for v in x[:8])
-        sph, cph, sth, cth = math.sin(phi), math.cos(phi), math.sin(theta), math.cos(theta)
-        # inertial acceleration in body axes = body-frame derivative + omega x v
-        ax = xdot[0] + Q * W - R * V
-        ay = xdot[1] + R * U - P * W
-        az = xdot[2] + P * V - Q * U
-        Vt, alpha, beta = air_data(U - gust[0], V - gust[1], W - gust[2])
-        CL = stability_coefficients(self.plant.c, Vt, alpha, beta, P - gust[3], Q - gust[4], R - gust[5],
-                                    alpha_dot, u[0], u[1], u[2])[0]
-        if self.sensed_gusts:
-            U, V, W = U - float(gust[0]), V - float(gust[1]), W - float(gust[2])
-            P, Q, R = P - float(gust[3]), Q - float(gust[4]), R - float(gust[5])
-        return State(float(x[9]), float(x[10]), float(x[11]), U, V, W, P, Q, R, phi, theta, float(x[8]),
-                     float(xdot[11]), float(-sth * ax + cth * sph * ay + cth * cph * az), Vt, alpha, beta,
-                     float(u[0]), float(u[1]), float(u[2]), float(u[3]), float(u[4]), self.engines.fuel_flow,
-                     float(CL))
+        return State._make(report(self.plant.c, self.x, self.u, self.engines.states, gust, wake,
+                                  self.sensed_gusts).tolist())
 
     def air(self, gust=NO_GUST):
         """(airspeed [m/s], alpha [rad], beta [rad]) relative to the air."""
