@@ -40,6 +40,61 @@ def _fixed_pairs(items):
     return out
 
 
+def _value(text: str):
+    """A command-line value as YAML reads it: 1.5 a number, light a string, true a boolean."""
+    import yaml
+    try:
+        return yaml.safe_load(text) if text.strip() else text
+    except yaml.YAMLError:
+        return text
+
+
+def _assignment(text: str) -> tuple[str, object]:
+    """--set KEY=VALUE: a dotted scenario key and its value."""
+    key, sep, value = text.partition("=")
+    if not sep or not key.strip():
+        raise FflightError(f"--set expects KEY=VALUE (a dotted scenario key), found '{text}'")
+    return key.strip(), _value(value)
+
+
+def _grid(text: str) -> tuple[str, tuple]:
+    """--grid KEY=START:STOP:STEP (STOP included) or KEY=V1,V2,...: a key and its values."""
+    key, sep, spec = text.partition("=")
+    key = key.strip()
+    if not sep or not key or not spec.strip():
+        raise FflightError(f"--grid expects KEY=START:STOP:STEP or KEY=V1,V2,..., found '{text}'")
+    if "," in spec or ":" not in spec:
+        return key, tuple(_value(v) for v in spec.split(","))
+    parts = spec.split(":")
+    try:
+        start, stop, step = (float(v) for v in parts)
+    except ValueError:
+        raise FflightError(f"--grid {key}: '{spec}' is not START:STOP:STEP numbers") from None
+    if not all(map(math.isfinite, (start, stop, step))) or step == 0.0 or (stop - start) / step < 0.0:
+        raise FflightError(f"--grid {key}: '{spec}' does not step from START to STOP")
+    n = int(math.floor((stop - start) / step + 1e-9)) + 1
+    if n > 10000:
+        raise FflightError(f"--grid {key}: '{spec}' gives {n} values (at most 10000)")
+    integral = not any(c in spec.lower() for c in ".e")
+    values = tuple(int(round(start + i * step)) if integral else round(start + i * step, 12) for i in range(n))
+    return key, values
+
+
+def _seeds(text: str) -> tuple[int, ...]:
+    """--seeds 1-50 or 1,4,7-9: turbulence seeds, each once, in order."""
+    seeds = []
+    for part in text.split(","):
+        lo, dash, hi = part.strip().partition("-")
+        try:
+            first, last = int(lo), int(hi if dash else lo)
+        except ValueError:
+            raise FflightError(f"--seeds expects FIRST-LAST or a list like 1,4,7-9, found '{text}'") from None
+        if first < 0 or last < first:
+            raise FflightError(f"--seeds: '{part.strip()}' is not a range of seeds >= 0")
+        seeds.extend(range(first, last + 1))
+    return tuple(dict.fromkeys(seeds))
+
+
 def _warn_validity(eta: float) -> None:
     if abs(eta) < 1.0:
         print(f"fflight: warning: |eta| = {abs(eta):g} < 1: the wake model is valid only outside one span "
@@ -197,8 +252,15 @@ def _scenario(args, m):
     """The scenario named on the command line, with --seed and --duration applied."""
     import dataclasses
 
-    from .sim.scenario import load_scenario
-    scen = load_scenario(args.scenario, m.dir)
+    from .sim.scenario import OWN_OPTIONS, load_scenario
+    settings = dict(getattr(args, "set", None) or ())
+    for key in settings:
+        if key in OWN_OPTIONS:
+            raise FflightError(f"--set {key}: '{key}' has an option of its own: {OWN_OPTIONS[key]}")
+    try:
+        scen = load_scenario(args.scenario, m.dir, settings)
+    except FflightError as exc:
+        raise FflightError(f"--set: {exc}" if settings else str(exc)) from None
     if args.seed is not None:
         if args.seed < 0:
             raise FflightError(f"--seed must be >= 0, found {args.seed}")
@@ -366,6 +428,46 @@ def cmd_report(args) -> int:
     return 0
 
 
+def cmd_sweep(args) -> int:
+    """`fflight sweep SCENARIO --out DIR`: the scenario over seeds and settings on Dask (sim/sweep.py)."""
+    from .sim.scenario import load_scenario
+    from .sim.sweep import HEADLINE_KEYS, Sweep, run_sweep
+    if args.workers is not None and args.workers < 1:
+        raise FflightError(f"--workers must be >= 1, found {args.workers}")
+    if args.workers is not None and args.scheduler is not None:
+        raise FflightError("--workers and --scheduler: choose one (a scheduler has its own workers)")
+    if args.from_ < 0.0 or (args.duration is not None and args.from_ >= args.duration):
+        raise FflightError(f"--from {args.from_:g}: outside the run")
+    seeds = args.seeds or (load_scenario(args.scenario, args.config_dir).seed,)
+    sweep = Sweep(args.scenario, seeds, tuple(args.set or ()), tuple(args.grid or ()), args.duration, args.from_,
+                  args.bag)
+    out = run_sweep(sweep, args.out, args.workers, args.scheduler, args.config_dir, progress=not args.quiet)
+    summary = out["summary"]
+    where = f"scheduler {args.scheduler}" if args.scheduler else f"{args.workers or os.cpu_count()} workers"
+    print(f"{out['cases']} cases ({out['ran']} run now on {where}, {out['kept']} kept): "
+          f"{out['ok']} ok, {out['failed']} failed"
+          + (f"; {out['cases_per_minute']:.1f} cases per minute" if out["ran"] else ""))
+    if args.keys:
+        unknown = [k for k in args.keys if k not in summary["keys"]]
+        if unknown:
+            raise FflightError(f"--keys: '{unknown[0]}' is not a numeric report key (the rows are kept; "
+                               f"the keys: {', '.join(summary['keys'])})")
+    keys = [k for k in (args.keys or HEADLINE_KEYS) if summary["keys"].get(k, {}).get("n")]
+    if keys:
+        width = max(20, *map(len, keys))
+        print(f"{'key':>{width}s}  {'mean':>9s}  {'std':>9s}  {'min':>9s}  {'p5':>9s}  {'median':>9s}  "
+              f"{'p95':>9s}  {'max':>9s}")
+        for k in keys:
+            st = summary["keys"][k]
+            print(f"{k:>{width}s}  " + "  ".join(f"{st[c]:9.4g}" for c in ("mean", "std", "min", "p5", "median", "p95",
+                                                                       "max")))
+        for group, stats in summary.get("groups", {}).items():
+            means = ", ".join(f"{k} {stats[k]['mean']:.4g}" for k in keys if stats.get(k, {}).get("n"))
+            print(f"  {group}: {means or 'no case ok'}")
+    print(f"wrote {args.out}/cases.csv, summary.json, summary.png")
+    return 0
+
+
 def _bench_compare(args) -> int:
     """`fflight bench ... --compare REV`: the same benchmark here and on REV, alternately."""
     from .compare import bench_compare
@@ -411,6 +513,12 @@ def cmd_bench(args) -> int:
             print(f"fflight: soak failed: {result['failed_because']}", file=sys.stderr)
         return 0 if result["passed"] else 1
     args.duration = args.duration or 120.0
+    if args.sweep:
+        from .sim.bench import bench_sweep
+        result = bench_sweep(args.scenario or "es_light", args.duration, args.cases, args.config_dir,
+                             progress=not args.json)
+        _print(result, args.json, width=28, decimals=2)
+        return 0
     if args.distributed:
         from .nodes.bench import bench_distributed
         result = bench_distributed(m, args.scenario or "es_nominal", args.duration, progress=not args.json)
@@ -509,9 +617,29 @@ def build_parser() -> argparse.ArgumentParser:
                         "/leader/state /follower/state /follower/separation /follower/command)")
     r.add_argument("--params-file", type=Path, metavar="FILE",
                    help="a ROS params file: each node's section sets its component's parameters")
+    r.add_argument("--set", action="append", type=_assignment, metavar="KEY=VALUE",
+                   help="change a scenario key (dotted: initial.eta_b=1.2, extremum_seeking.period_s=40)")
     r.add_argument("--json", action="store_true")
     r.add_argument("--quiet", action="store_true", help="no progress bar")
     r.set_defaults(func=cmd_run)
+
+    sw = sub.add_parser("sweep", help="run a scenario over seeds and settings on Dask; a table of the reports")
+    sw.add_argument("scenario")
+    sw.add_argument("--seeds", type=_seeds, help="turbulence seeds: 1-50 or 1,4,7-9 (default: the scenario's)")
+    sw.add_argument("--set", action="append", type=_assignment, metavar="KEY=VALUE",
+                    help="a scenario key for every case (dotted: initial.eta_b=1.2)")
+    sw.add_argument("--grid", action="append", type=_grid, metavar="KEY=START:STOP:STEP",
+                    help="a scenario key over values (STOP included, or V1,V2,...); several: their product")
+    sw.add_argument("--duration", type=_positive, help="simulated seconds of each case (default: the scenario's)")
+    sw.add_argument("--from", dest="from_", type=_finite, default=0.0, help="each report's window start [s]")
+    sw.add_argument("--workers", type=int, help="LocalCluster worker processes (default: one per core)")
+    sw.add_argument("--scheduler", metavar="ADDRESS", help="a running Dask scheduler, e.g. tcp://host:8786")
+    sw.add_argument("--bag", action="store_true", help="keep each case's MCAP under OUT/bags")
+    sw.add_argument("--keys", type=lambda t: [k.strip() for k in t.split(",") if k.strip()], metavar="K1,K2",
+                    help="the report keys of the printed table (default: the savings, eta_min_b, ES convergence)")
+    sw.add_argument("--out", type=Path, required=True, help="folder of the tables (a re-run resumes)")
+    sw.add_argument("--quiet", action="store_true", help="no progress bar")
+    sw.set_defaults(func=cmd_sweep)
 
     la = sub.add_parser("launch", help="run a scenario distributed: every node its own process, recorded")
     la.add_argument("scenario", nargs="?", default="es_nominal", help="default: es_nominal")
@@ -575,6 +703,9 @@ def build_parser() -> argparse.ArgumentParser:
     b.add_argument("--soak", action="store_true",
                    help="the scenario (default es_light) distributed in lockstep for hours: lost or reordered "
                         "messages, node memory growth (exit 1 if any)")
+    b.add_argument("--sweep", action="store_true",
+                   help="cases per minute of `fflight sweep` (seeds 1..--cases) on 1 and on 2 workers")
+    b.add_argument("--cases", type=int, default=8, help="with --sweep: cases per sweep")
     b.add_argument("--compare", metavar="REV",
                    help="run the same benchmark on git revision REV too, alternately, and print the ratios")
     b.add_argument("--rounds", type=int, default=4, help="with --compare: runs of each revision")

@@ -5,7 +5,7 @@ import math
 
 import numpy as np
 
-__all__ = ["wake_map", "trim_grid", "trim_map", "es_trim_request", "es_path", "es_signals", "ETA_RANGE",
+__all__ = ["sweep_figure", "wake_map", "trim_grid", "trim_map", "es_trim_request", "es_path", "es_signals", "ETA_RANGE",
            "ZETA_RANGE"]
 
 ETA_RANGE = (0.8, 3.0)
@@ -186,4 +186,32 @@ def es_signals(t, E, ts, S, band_passed, zones):
     ax[4].set_xlabel("time [s]")
     for a in ax:
         a.grid(True, lw=0.3)
+    return fig
+
+
+def sweep_figure(summary: dict, rows: list[dict], groups: list[str]):
+    """Figure: the distributions over a sweep's ok cases of the headline report keys it has
+    (sim/sweep.HEADLINE_KEYS), one histogram per grid point; None when no case is ok."""
+    from .sim.sweep import HEADLINE_KEYS
+    keys = [k for k in HEADLINE_KEYS if summary["keys"].get(k, {}).get("n")]
+    if not keys:
+        return None
+    plt = _pyplot()
+    fig, axes = plt.subplots(1, len(keys), figsize=(4.2 * len(keys), 3.6), constrained_layout=True, squeeze=False)
+    labels = list(dict.fromkeys(groups))
+    for ax, key in zip(axes[0], keys):
+        per = {label: [r[key] for r, g in zip(rows, groups)
+                       if g == label and r["status"] == "ok" and r.get(key) is not None] for label in labels}
+        every = [v for x in per.values() for v in x]
+        edges = np.histogram_bin_edges(every, bins=min(30, max(8, len(every))))   # one set of bins for all
+        for label, x in per.items():
+            if x:
+                ax.hist(x, bins=edges, histtype="step", linewidth=1.5, label=label or None)
+        ax.set_xlabel(key)
+        s = summary["keys"][key]
+        ax.set_title(f"{key}\nmean {s['mean']:.3g}, p5-p95 {s['p5']:.3g}-{s['p95']:.3g}", fontsize=9)
+        ax.set_ylabel("cases")
+    if len(labels) > 1 and len(labels) <= 8:
+        axes[0][0].legend(fontsize=7)
+    fig.suptitle(f"{summary['scenario']}: {summary['ok']} of {summary['cases']} cases ok", fontsize=10)
     return fig

@@ -10,7 +10,7 @@ from ..models.aircraft import Aircraft, Commands
 from ..models.separation import course, effective, separation, time_separation
 from ..models.turbulence import FrozenField, Turbulence
 
-__all__ = ["bench_physics", "bench_scenario"]
+__all__ = ["bench_physics", "bench_scenario", "bench_sweep"]
 
 #: benchmark formation: far enough out that the open-loop follower stays near trim
 BENCH_SEPARATION_B = (10.0, 4.0, 1.0)
@@ -90,3 +90,22 @@ def bench_scenario(models, scenario, duration_s: float) -> dict:
             "tick_us": 1e6 * bare["wall_s"] / max(bare["ticks"], 1),
             "tick_us_recording": 1e6 * recorded["wall_s"] / max(recorded["ticks"], 1),
             "recording_MB_per_sim_hour": size / 1e6 * 3600.0 / recorded["sim_s"]}
+
+
+def bench_sweep(scenario: str, duration_s: float, cases: int, directory=None, progress: bool = True) -> dict:
+    """Cases per minute of a sweep of ``scenario`` over seeds 1..``cases`` (sim/sweep.py) on a
+    LocalCluster of one worker, then of two (each into a fresh folder, cluster start-up excluded)."""
+    import tempfile
+
+    from ..config import FflightError
+    from .sweep import Sweep, run_sweep
+    if cases < 2:
+        raise FflightError(f"--cases must be >= 2, found {cases}")
+    sweep = Sweep(scenario, tuple(range(1, cases + 1)), duration_s=duration_s)
+    out = {"cases": float(cases), "sim_seconds_per_case": duration_s}
+    for workers in (1, 2):
+        with tempfile.TemporaryDirectory() as tmp:
+            res = run_sweep(sweep, tmp, workers=workers, directory=directory, progress=progress)
+        out[f"cases_per_minute_{workers}_worker{'s' if workers > 1 else ''}"] = res["cases_per_minute"]
+    out["speedup_2_workers"] = out["cases_per_minute_2_workers"] / out["cases_per_minute_1_worker"]
+    return out

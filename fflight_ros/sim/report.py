@@ -10,12 +10,14 @@ import numpy as np
 from ..config import FflightError
 from .messages import PACKAGE, message_type
 
-__all__ = ["SUMMARY_TOPICS", "open_recording", "read_topics", "summarize", "plot_run", "es_figures"]
+__all__ = ["SUMMARY_TOPICS", "REPORT_TOPICS", "open_recording", "read_topics", "summarize", "plot_run", "es_figures"]
 
 #: the topics `summarize` needs (it also reads the ES status and the link diagnostics when recorded)
 SUMMARY_TOPICS = _NEEDED = ("/leader/state", "/follower/state", "/follower/separation", "/follower/command")
 _ES = "/follower/es_status"
 _LINK = "/follower/link_diagnostics"
+#: every topic the report reads
+REPORT_TOPICS = (*_NEEDED, _ES, _LINK)
 #: control.link_receiver.LOST_STATUSES, not imported: that import would pull the numba kernels into
 #: `fflight report` (0.45 s); tests/test_link.py checks the two agree
 _LOST_STATUSES = ("lost", "recovering")
@@ -115,7 +117,7 @@ def read_topics(path, topics=None, t_from: float = 0.0, t_to: float = math.inf) 
 
 def summarize(path, t_from: float = 0.0, t_to: float = math.inf) -> dict:
     """The report of a run between t_from and t_to [s] (JSON keys: a contract)."""
-    data = read_topics(path, [*_NEEDED, _ES, _LINK], t_from, t_to)
+    data = read_topics(path, REPORT_TOPICS, t_from, t_to)
     missing = [t for t in _NEEDED if t not in data or len(data[t][0]) == 0]
     if missing:
         raise FflightError(f"{path}: no messages on {missing[0]} in the window")

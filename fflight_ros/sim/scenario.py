@@ -9,7 +9,10 @@ from ..config import ConfigError, FflightError, build, config_dir, field_range, 
 from ..models.link import LinkFaults
 
 __all__ = ["SeparationPoint", "SeparationShift", "FilterChoice", "Scenario", "scenario_path", "load_scenario",
-           "scenario_names"]
+           "scenario_names", "OWN_OPTIONS"]
+
+#: scenario keys with options of their own on the command line (``--seed``/``--seeds``, ``--duration``)
+OWN_OPTIONS = {"seed": "--seed", "duration_s": "--duration"}
 
 
 @dataclass(frozen=True)
@@ -101,11 +104,40 @@ def scenario_path(name_or_path: str, directory: Path | None = None) -> Path:
     return path
 
 
-def load_scenario(name_or_path: str, directory: Path | None = None) -> Scenario:
-    """A scenario by name (config/scenarios/NAME.yaml) or path; errors name the file and key."""
+def _set(data: dict, key: str, value) -> None:
+    """Put ``value`` at the dotted ``key`` of the raw scenario ``data`` (a list index as a number:
+    ``commands.0.eta_b``); a missing section is created, an extremum_seeking one disabled."""
+    parts = key.split(".")
+    node = data
+    for i, part in enumerate(parts):
+        here = ".".join(parts[:i + 1])
+        last = i == len(parts) - 1
+        if isinstance(node, list):
+            if not part.isdigit() or int(part) >= len(node):
+                raise ConfigError(f"'{key}': '{here}' has items 0 to {len(node) - 1}")
+            part = int(part)
+        elif not isinstance(node, dict):
+            raise ConfigError(f"'{key}': '{'.'.join(parts[:i])}' is a value, not a section")
+        if last:
+            node[part] = value
+        else:
+            if isinstance(node, dict) and node.get(part) is None:
+                # a section the file does not have: setting one of its keys must not switch ES on
+                node[part] = {"enabled": False} if here == "extremum_seeking" else {}
+            node = node[part]
+
+
+def load_scenario(name_or_path: str, directory: Path | None = None, overrides: dict | None = None) -> Scenario:
+    """A scenario by name (config/scenarios/NAME.yaml) or path; errors name the file and key.
+
+    ``overrides``: {dotted key: value} put into the file's data before it is checked, e.g.
+    {"initial.eta_b": 1.2, "extremum_seeking.period_s": 40.0, "turbulence": "moderate"}.
+    """
     path = scenario_path(name_or_path, directory)
     data = read_yaml(path)
     where = str(path)
+    for key, value in (overrides or {}).items():
+        _set(data, key, value)
     commands = data.pop("commands", [])
     if not isinstance(commands, list):
         raise ConfigError(f"{where}: 'commands' must be a list of separations with time_s")
@@ -121,12 +153,12 @@ def load_scenario(name_or_path: str, directory: Path | None = None) -> Scenario:
         enabled = es_data.pop("enabled", True)
         if not isinstance(enabled, bool):
             raise ConfigError(f"{where}: extremum_seeking: 'enabled' must be true or false")
-        if enabled:
-            from ..control.extremum_seeking import load_es
-            try:
-                es = load_es(directory or config_dir(), overrides=es_data)
-            except ConfigError as exc:
-                raise ConfigError(f"{where}: extremum_seeking: {exc}") from None
+        from ..control.extremum_seeking import load_es
+        try:    # checked even when disabled, so that a bad value is never silently ignored
+            es = load_es(directory or config_dir(), overrides=es_data)
+        except ConfigError as exc:
+            raise ConfigError(f"{where}: extremum_seeking: {exc}") from None
+        es = es if enabled else None
     scen = build(Scenario, data, where)
     cmds = tuple(build(SeparationPoint, c, f"{where}: commands[{i}]") for i, c in enumerate(commands))
     if [c.time_s for c in cmds] != sorted(c.time_s for c in cmds):
