@@ -500,6 +500,8 @@ SOAK_DURATION_S = 7200.0
 def cmd_bench(args) -> int:
     """`fflight bench`: real-time factor of the two aircraft models, or of a whole scenario."""
     from .sim.bench import bench_physics, bench_scenario
+    if args.breakdown and (not args.scenario or args.distributed or args.soak or args.sweep):
+        raise FflightError("--breakdown times an in-process --scenario (not --distributed, --soak or --sweep)")
     if args.compare is not None:
         return _bench_compare(args)
     m = _models(args)
@@ -524,7 +526,12 @@ def cmd_bench(args) -> int:
         result = bench_distributed(m, args.scenario or "es_nominal", args.duration, progress=not args.json)
     elif args.scenario:
         from .sim.scenario import load_scenario
-        result = bench_scenario(m, load_scenario(args.scenario, m.dir), args.duration)
+        scen = load_scenario(args.scenario, m.dir)
+        if args.breakdown:
+            from .sim.bench import bench_breakdown
+            result = bench_breakdown(m, scen, args.duration)
+        else:
+            result = bench_scenario(m, scen, args.duration)
     else:
         result = bench_physics(m, args.duration, args.turbulence, seed=args.seed)
     _print(result, args.json, width=24, decimals=2)
@@ -703,6 +710,8 @@ def build_parser() -> argparse.ArgumentParser:
     b.add_argument("--soak", action="store_true",
                    help="the scenario (default es_light) distributed in lockstep for hours: lost or reordered "
                         "messages, node memory growth (exit 1 if any)")
+    b.add_argument("--breakdown", action="store_true",
+                   help="with --scenario: microseconds per tick of each component, in-process")
     b.add_argument("--sweep", action="store_true",
                    help="cases per minute of `fflight sweep` (seeds 1..--cases) on 1 and on 2 workers")
     b.add_argument("--cases", type=int, default=8, help="with --sweep: cases per sweep")

@@ -10,7 +10,7 @@ from ..models.aircraft import Aircraft, Commands
 from ..models.separation import course, effective, separation, time_separation
 from ..models.turbulence import FrozenField, Turbulence
 
-__all__ = ["bench_physics", "bench_scenario", "bench_sweep"]
+__all__ = ["bench_physics", "bench_scenario", "bench_breakdown", "bench_sweep", "timed_ticks"]
 
 #: benchmark formation: far enough out that the open-loop follower stays near trim
 BENCH_SEPARATION_B = (10.0, 4.0, 1.0)
@@ -108,4 +108,60 @@ def bench_sweep(scenario: str, duration_s: float, cases: int, directory=None, pr
             res = run_sweep(sweep, tmp, workers=workers, directory=directory, progress=progress)
         out[f"cases_per_minute_{workers}_worker{'s' if workers > 1 else ''}"] = res["cases_per_minute"]
     out["speedup_2_workers"] = out["cases_per_minute_2_workers"] / out["cases_per_minute_1_worker"]
+    return out
+
+
+#: the stages of a tick, in Formation.tick's order (the component each one times)
+STAGES = ("turbulence", "leader_report", "leader_integrate", "link", "follower_report", "es_supervisor",
+          "formation_hold", "complementary_filter", "follower_integrate")
+
+
+def timed_ticks(formation, ticks: int) -> dict:
+    """Step ``formation`` (runner.Formation) ``ticks`` ticks as Formation.tick does, timing each
+    stage; {stage: total seconds}. The same calls in the same order: the final state is tick()'s."""
+    clock = time.perf_counter
+    total = dict.fromkeys(STAGES, 0.0)
+    f = formation
+    for _ in range(ticks):
+        k = f.k
+        t0 = clock()
+        g_l = f.turbulence.step()
+        t1 = clock()
+        s_l, _ = f.leader.report(k, g_l)
+        t2 = clock()
+        f.leader.integrate()
+        t3 = clock()
+        link = f.link.step(k, s_l)
+        t4 = clock()
+        rep = f.follower.report(k, g_l, s_l)
+        t5 = clock()
+        sep_cmd, _ = f.es.step(k, rep.sep, rep.state, f._link_status)
+        t6 = clock()
+        demand, diag = f.hold.step(k, rep.state, link, f._sep_cmd)
+        t7 = clock()
+        cmd = f.cf.step(demand)
+        f.es.observe(cmd)
+        t8 = clock()
+        f.follower.integrate(cmd)
+        t9 = clock()
+        f._link_status, f._sep_cmd = diag.status, sep_cmd
+        f.k += 1
+        for name, a, b in zip(STAGES, (t0, t1, t2, t3, t4, t5, t6, t7, t8), (t1, t2, t3, t4, t5, t6, t7, t8, t9)):
+            total[name] += b - a
+    return total
+
+
+def bench_breakdown(models, scenario, duration_s: float) -> dict:
+    """Microseconds per tick of each component of ``scenario`` in-process (:func:`timed_ticks`, after
+    one untimed simulated second), their sum, and the real-time factor of that sum."""
+    import dataclasses
+
+    from .runner import Formation
+    f = Formation(models, dataclasses.replace(scenario, warmup_s=0.0, duration_s=duration_s + 1.0))
+    timed_ticks(f, int(round(1.0 / f.dt)))      # JIT load, caches
+    n = int(round(duration_s / f.dt))
+    total = timed_ticks(f, n)
+    out = {f"{name}_us": 1e6 * t / n for name, t in total.items()}
+    out["components_us"] = sum(out.values())
+    out["components_real_time_factor"] = f.dt / (out["components_us"] * 1e-6)
     return out
