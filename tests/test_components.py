@@ -8,8 +8,7 @@ from fflight_ros.models.actuators import Actuator
 from fflight_ros.models.aircraft import Aircraft, Commands
 from fflight_ros.models.dynamics import NO_GUST, NO_WAKE_VECTOR, derivatives
 from fflight_ros.models.engine import Engine, EngineSet
-from fflight_ros.models.separation import (course, effective, ned_velocity, separation, state_course,
-                                          time_separation)
+from fflight_ros.models.separation import course, effective, ned_velocity, separation, state_course, time_separation
 from fflight_ros.models.thrust import combine, distribute, thrust_gains
 
 

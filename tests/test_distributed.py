@@ -92,7 +92,7 @@ def test_recording_opens_in_independent_readers(distributed):
     """rosbags and mcap + mcap_ros2 read every message; rosbag2 metadata, QoS, every node said ready."""
     from mcap_ros2.decoder import DecoderFactory
     from rosbags.rosbag2 import Reader
-    from rosbags.typesys import Stores, get_typestore, get_types_from_msg
+    from rosbags.typesys import Stores, get_types_from_msg, get_typestore
     _, bag = distributed
     with open(bag, "rb") as fh:
         reader = make_reader(fh, decoder_factories=[DecoderFactory()])

@@ -15,8 +15,8 @@ import pytest
 
 from fflight_ros.nodes.graph import RECORDED_TOPICS
 
-from runs import count, record
 from processes import messages
+from runs import count, record
 
 FFLIGHT = str(Path(sys.executable).parent / "fflight")
 LEADER_SIDE = "clock,turbulence,leader,state_link,recorder"

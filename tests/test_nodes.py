@@ -20,8 +20,16 @@ from fflight_ros.nodes.clock import ClockNode
 from fflight_ros.nodes.control import ComplementaryFilterNode, FormationHoldNode
 from fflight_ros.sim.components import HoldSide, LeaderSide, Setup, complementary_filter
 from fflight_ros.sim.scenario import SeparationPoint
-from fflight_ros.sim.topics import (CLOCK_TOPIC, EVENTS_TOPIC, RECORDED_PROGRESS_TOPIC, decode, encode, encode_event,
-                                   header_ns, topic_type)
+from fflight_ros.sim.topics import (
+    CLOCK_TOPIC,
+    EVENTS_TOPIC,
+    RECORDED_PROGRESS_TOPIC,
+    decode,
+    encode,
+    encode_event,
+    header_ns,
+    topic_type,
+)
 
 
 @pytest.fixture

@@ -14,8 +14,14 @@ from fflight_ros.models.aircraft import State
 from fflight_ros.models.separation import leader_track, separation
 from fflight_ros.models.wake import vortex_lines
 from fflight_ros.sim.report import read_topics
-from fflight_ros.sim.standard import (VIEWER_EVERY_TICKS, MarkerPacker, MarkerScene, markers_message, odometry,
-                                      odometry_message)
+from fflight_ros.sim.standard import (
+    VIEWER_EVERY_TICKS,
+    MarkerPacker,
+    MarkerScene,
+    markers_message,
+    odometry,
+    odometry_message,
+)
 
 from runs import record
 

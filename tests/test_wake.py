@@ -4,8 +4,7 @@ import math
 import numpy as np
 import pytest
 
-from fflight_ros.models.wake import (circulation, in_vortex_core, increments, influence,
-                                     influence_quadrature, wake_loads)
+from fflight_ros.models.wake import circulation, in_vortex_core, increments, influence, influence_quadrature, wake_loads
 
 CL = 0.64842  # digest §11.6 evaluates with C_L^j = C_L^k = 0.64842
 

@@ -142,8 +142,10 @@ def eta_floor(params: ESParams, dither_scale: float = 1.0) -> float:
 
 
 def _butter_ss(order: int, band, btype: str):
-    from scipy.signal import tf2ss
-    from scipy.signal import butter  # here, not at the top: nodes without ES start faster
+    from scipy.signal import (
+        butter,  # here, not at the top: nodes without ES start faster
+        tf2ss,
+    )
     b, a = butter(order, band, btype=btype, analog=True)
     return tf2ss(b, a)
 

@@ -24,8 +24,17 @@ import math
 import numpy as np
 
 from ._jit import njit
-from .aerodynamics import (AERO_CONSTANTS, K_S, K_CL_ad, K_Cm_ad, K_b, K_cbar, K_rho, aero_constants,
-                           stability_coefficients)
+from .aerodynamics import (
+    AERO_CONSTANTS,
+    K_S,
+    K_b,
+    K_cbar,
+    K_CL_ad,
+    K_Cm_ad,
+    K_rho,
+    aero_constants,
+    stability_coefficients,
+)
 from .thrust import thrust_gains
 
 __all__ = ["STATE_NAMES", "NO_GUST", "NO_WAKE_VECTOR", "Plant", "derivatives", "rk4"]

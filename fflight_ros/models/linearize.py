@@ -11,8 +11,8 @@ coordinates, and neglects the sideslip in eta-dot, which this model keeps, G24).
 from __future__ import annotations
 
 import math
-from typing import NamedTuple
 from collections.abc import Callable
+from typing import NamedTuple
 
 import numpy as np
 

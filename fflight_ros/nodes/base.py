@@ -31,8 +31,17 @@ from ..config import FflightError, RecordingFailed
 from ..sim.components import RunStopped, Setup, stop_reason
 from ..sim.parameters import to_json
 from ..sim.qos import DATA_DEPTH, RELIABILITY, durability
-from ..sim.topics import (CLOCK_TOPIC, EVENT_TYPE, EVENTS_TOPIC, decode, decode_event, encode, encode_event,
-                          header_ns, topic_type)
+from ..sim.topics import (
+    CLOCK_TOPIC,
+    EVENT_TYPE,
+    EVENTS_TOPIC,
+    decode,
+    decode_event,
+    encode,
+    encode_event,
+    header_ns,
+    topic_type,
+)
 from .graph import GRAPH, PREVIOUS_TICK, expected_subscribers
 
 __all__ = ["DATA_QOS", "EVENT_QOS", "ROSOUT_QOS", "offer", "ros_name", "check_messages", "BUILD_MESSAGES",

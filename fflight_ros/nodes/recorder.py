@@ -15,8 +15,20 @@ from ..sim.qos import offered_qos
 from ..sim.recorder import McapRecorder
 from ..sim.runner import run_metadata
 from ..sim.standard import MARKERS_TOPIC
-from ..sim.topics import (CLOCK_TOPIC, EVENT_TYPE, EVENTS_TOPIC, RECORDED_PROGRESS_TOPIC, ROSOUT_TOPIC, ROSOUT_TYPE,
-                          TOPICS, decode_event, encode_event, header_ns, message_ns, topic_type)
+from ..sim.topics import (
+    CLOCK_TOPIC,
+    EVENT_TYPE,
+    EVENTS_TOPIC,
+    RECORDED_PROGRESS_TOPIC,
+    ROSOUT_TOPIC,
+    ROSOUT_TYPE,
+    TOPICS,
+    decode_event,
+    encode_event,
+    header_ns,
+    message_ns,
+    topic_type,
+)
 from .base import EVENT_QOS, ROSOUT_QOS, FlightNode, entry_point, msg_class, offer, ros_name
 from .graph import RECORDED_TOPICS, TICK_TOPICS
 

@@ -131,7 +131,7 @@ def schema(type_name: str) -> tuple[str, str]:
     if type_name in _EXTERNAL:
         return type_name, _EXTERNAL[type_name]
     if "/msg/" in type_name and not type_name.startswith(PACKAGE + "/"):
-        from .standard import standard_schema     # nav_msgs, visualization_msgs: their Kilted definitions
+        from .standard import standard_schema  # nav_msgs, visualization_msgs: their Kilted definitions
         return type_name, standard_schema(type_name)
     return message_type(type_name).full_name, schema_text(type_name)
 

@@ -16,8 +16,18 @@ from __future__ import annotations
 import time
 from dataclasses import dataclass
 
-from .components import (EsSide, FollowerSide, HoldSide, LeaderSide, Link, RunStopped, Setup, TurbulenceSource,
-                         complementary_filter, stop_reason)
+from .components import (
+    EsSide,
+    FollowerSide,
+    HoldSide,
+    LeaderSide,
+    Link,
+    RunStopped,
+    Setup,
+    TurbulenceSource,
+    complementary_filter,
+    stop_reason,
+)
 from .parameters import OWNED, to_json
 from .standard import MARKERS_TOPIC, STANDARD_TOPICS, VIEWER_EVERY_TICKS, MarkerView
 from .topics import CLOCK_TOPIC, TOPICS, check_topics, encode_clock, stamp_ns, tick_messages, topic_type

@@ -7,8 +7,8 @@ from functools import cached_property
 from pathlib import Path
 
 from ..config import ConfigError, FflightError, config_dir, field_range, load
-from ..models.airframe import load_airframe
 from ..models.aircraft import load_integration
+from ..models.airframe import load_airframe
 from ..models.atmosphere import load_atmosphere
 from ..models.dynamics import Plant
 from ..models.engine import load_engine
