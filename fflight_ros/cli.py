@@ -156,16 +156,12 @@ def cmd_linearize(args) -> int:
     if args.eta is None:
         if args.zeta is not None:
             raise FflightError("--zeta needs --eta (the follower's lateral separation)")
-        model = linearize(m.plant, m.leader_trim, span=m.span)
+        model = linearize(m.plant, m.leader_trim, m.span)
     else:
         zeta = 0.0 if args.zeta is None else args.zeta
         _warn_validity(args.eta)
         tr = m.follower_trim(args.eta, zeta, args.mode)
-
-        def wake_at(eta, z):
-            return m.wake_at(eta, z)
-        wake_at.eta, wake_at.zeta = args.eta, zeta
-        model = linearize(m.plant, tr, wake_at, span=m.span)
+        model = linearize(m.plant, tr, m.span, m.wake_at, (args.eta, zeta))
     modes = identify_modes(model)
     if args.json:
         print(json.dumps(modes, indent=2))
@@ -297,11 +293,11 @@ def cmd_run(args) -> int:
     if not args.in_process:
         raise FflightError("`fflight run` runs in-process only (say --in-process); the distributed run is "
                            "`fflight launch`")
-    from .sim.components import Setup
+    from .sim.components import RunSetup
     from .sim.topics import check_definitions, check_topics
     m = _models(args)
     scen = _scenario(args, m)
-    s = Setup(m, scen)              # bad separations, gains or link parameters: refused before the file exists
+    s = RunSetup(m, scen)              # bad separations, gains or link parameters: refused before the file exists
     parameters = _parameters(args, s)   # ... and a bad params file
     check_definitions()             # ... and unreadable message definitions
     topics = None if args.topics is None else check_topics(args.topics)   # ... and unknown topics
@@ -326,7 +322,7 @@ def _parameters(args, setup, namespace: str = "") -> dict:
 def cmd_launch(args) -> int:
     """`fflight launch SCENARIO`: every node its own process (or --composed), recorded, then the report."""
     from .nodes.launch import Launch, check_namespace, check_nodes
-    from .sim.components import Setup
+    from .sim.components import RunSetup
     from .sim.topics import check_definitions
     nodes = check_nodes(args.nodes.split(",")) if args.nodes is not None else None
     namespace = check_namespace(args.namespace)
@@ -334,7 +330,7 @@ def cmd_launch(args) -> int:
         raise FflightError("--nodes and --composed exclude each other")
     m = _models(args)
     scen = _scenario(args, m)
-    s = Setup(m, scen)              # bad separations, missing gains: refused before anything starts
+    s = RunSetup(m, scen)              # bad separations, missing gains: refused before anything starts
     _parameters(args, s, namespace)  # ... and a bad params file
     check_definitions()
     from .nodes.base import check_messages

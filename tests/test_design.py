@@ -48,8 +48,8 @@ def test_loop_settling(designed, loop, ts, os_max):
 def test_dpdr_steps(models, designed):
     gains, rep = designed
     assert rep["DPDR (LQR)"].settling_time_s <= 4.4 and rep["DPDR (LQR)"].overshoot_pct < 0.5  # roll step, L1584
-    lin = linearize(models.plant, models.leader_trim, span=models.span)
-    sys = lateral_loop(lin, gains, "dpdr")
+    lin = linearize(models.plant, models.leader_trim, models.span)
+    sys = lateral_loop(lin, gains, "dpdr", gravity=models.plant.g)
     T = np.linspace(0, 60, 6001)
     # (L1591's peak sideslip < 0.06 deg for a 1 deg roll step is 0.068 deg here with the thesis'
     # weights: a known deviation of this lateral model, docs/controller-design.md)

@@ -67,11 +67,11 @@ def test_never_commands_the_inner_wake():
     es, status, (eta, _), _ = _run((0.78, 0.0), (1.3, 0.2), statuses=statuses)
     assert status.mode == "optimum_hold"          # pinned on the boundary = converged
     dithering = [s for s in statuses if s.mode in ("coarse", "fine")]
-    assert min(s.eta_hat_b - s.dither_scale * es.p.amplitude_eta_b for s in dithering) >= 1.0 - 1e-12
+    assert min(s.eta_hat_b - s.dither_scale * es.params.amplitude_eta_b for s in dithering) >= 1.0 - 1e-12
     first = next(s for s in statuses if s.mode == "optimum_hold")
-    assert first.eta_hat_b == pytest.approx(es.p.zones.no_fly_eta_b + es.p.hold_margin_start_eta_b)
+    assert first.eta_hat_b == pytest.approx(es.params.zones.no_fly_eta_b + es.params.hold_margin_start_eta_b)
     assert status.dither_scale == 0.0
-    assert eta == pytest.approx(es.p.zones.no_fly_eta_b + es.p.hold_margin_min_eta_b, abs=1e-4)
+    assert eta == pytest.approx(es.params.zones.no_fly_eta_b + es.params.hold_margin_min_eta_b, abs=1e-4)
 
 
 @pytest.mark.parametrize("sigma_b", [0.0005, 0.004])
@@ -142,6 +142,6 @@ def test_separation_demodulation_sees_through_the_axes_coupling():
             es._k = k
             grad = es._demodulate(*signals(k * DT), k * DT)
         got[mode] = grad
-    half = 0.5 * es.p.amplitude_eta_b, 0.5 * es.p.amplitude_zeta_b
+    half = 0.5 * es.params.amplitude_eta_b, 0.5 * es.params.amplitude_zeta_b
     assert got["separation"] == pytest.approx([g[0] * half[0], g[1] * half[1]], rel=1e-6)
     assert got["decoupled"][1] > 0.0

@@ -14,7 +14,7 @@ REFERENCE = {
 
 
 def test_isolated_modes(models, leader):
-    modes = identify_modes(linearize(models.plant, leader, span=models.span))
+    modes = identify_modes(linearize(models.plant, leader, models.span))
     for name, ref in REFERENCE.items():
         poles = [complex(*p) for p in modes[name]]
         assert all(p.real < 0 for p in poles), name  # L1100-L1104: all stable, spiral too
@@ -25,11 +25,7 @@ def test_isolated_modes(models, leader):
 
 def _wake_roll_growth(models, eta):
     tr = models.follower_trim(eta, 0.0)
-
-    def wake_at(e, z):
-        return models.wake_at(e, z)
-    wake_at.eta, wake_at.zeta = eta, 0.0
-    modes = identify_modes(linearize(models.plant, tr, wake_at, span=models.span))
+    modes = identify_modes(linearize(models.plant, tr, models.span, models.wake_at, (eta, 0.0)))
     return max((p[0] for p in modes["wake_roll"]), default=-1.0), modes
 
 

@@ -18,7 +18,7 @@ from fflight_ros.nodes.aircraft import LeaderNode
 from fflight_ros.nodes.base import DATA_QOS, EVENT_QOS, msg_class
 from fflight_ros.nodes.clock import ClockNode
 from fflight_ros.nodes.control import ComplementaryFilterNode, FormationHoldNode
-from fflight_ros.sim.components import HoldSide, LeaderSide, Setup, complementary_filter
+from fflight_ros.sim.components import LeaderWithAutopilot, LinkedFormationHold, RunSetup, complementary_filter
 from fflight_ros.sim.scenario import SeparationPoint
 from fflight_ros.sim.topics import (
     CLOCK_TOPIC,
@@ -82,7 +82,7 @@ def test_complementary_filter_node_is_its_component(models, ros):
     pub = probe.create_publisher(msg_class("ActuatorCommand"), "/follower/demand", DATA_QOS)
     _wait_matched(executor, [pub])
     from fflight_ros.sim.scenario import load_scenario
-    s = Setup(models, load_scenario("es_nominal"))
+    s = RunSetup(models, load_scenario("es_nominal"))
     reference = complementary_filter(s)
     trim = s.follower_trim
     rng = np.random.default_rng(3)
@@ -102,7 +102,7 @@ def test_formation_hold_pairs_inputs_by_tick(models, ros):
     _add(ros, FormationHoldNode(context=context, cli_args=ARGS))
     out = _collect(probe, "/follower/demand")
     from fflight_ros.sim.scenario import load_scenario
-    s = Setup(models, load_scenario("es_nominal"))
+    s = RunSetup(models, load_scenario("es_nominal"))
     lead, fol = s.initial_reports
     cmds = [SeparationPoint(10.0, 1.45 - 0.2 * k, -0.45 + 0.2 * k) for k in range(3)]
     pubs = {t: probe.create_publisher(msg_class(topic_type(t)), t, DATA_QOS)
@@ -118,13 +118,13 @@ def test_formation_hold_pairs_inputs_by_tick(models, ros):
     for k in range(3):
         pubs["/follower/state"].publish(encode("/follower/state", k, s.dt_ns, fol))
     assert _spin_until(executor, lambda: len(out) == 3)
-    reference = HoldSide(s)
+    reference = LinkedFormationHold(s)
     expected = [encode("/follower/demand", k, s.dt_ns,
                        reference.step(k, fol, frames[k], cmds[k - 1] if k else None)[0]) for k in range(3)]
     assert [decode("/follower/demand", data)[0] for data in out] == [0, 1, 2]
     assert out == expected
     # with the command of the same tick the demands would differ (the shift is what the node does)
-    same_tick = HoldSide(s)
+    same_tick = LinkedFormationHold(s)
     assert [encode("/follower/demand", k, s.dt_ns, same_tick.step(k, fol, frames[k], cmds[k])[0])
             for k in range(3)] != out
 
@@ -136,8 +136,8 @@ def test_leader_node_is_its_component(models, ros):
     pub = probe.create_publisher(msg_class("Gust"), "/leader/gust", DATA_QOS)
     _wait_matched(executor, [pub])
     from fflight_ros.sim.scenario import load_scenario
-    s = Setup(models, load_scenario("es_nominal"))
-    reference = LeaderSide(s)
+    s = RunSetup(models, load_scenario("es_nominal"))
+    reference = LeaderWithAutopilot(s)
     gusts = np.random.default_rng(5).normal(0.0, 0.5, (20, 6)) * [1, 1, 1, 0.001, 0.001, 0.001]
     for k, g in enumerate(gusts):
         pub.publish(encode("/leader/gust", k, s.dt_ns, g))

@@ -16,7 +16,7 @@ import yaml
 
 from fflight_ros.config import ConfigError, FflightError, config_dir
 from fflight_ros.nodes.params import params_file_values
-from fflight_ros.sim.components import Setup
+from fflight_ros.sim.components import RunSetup
 from fflight_ros.sim.parameters import OWNED
 from fflight_ros.sim.report import read_topics, recording_metadata
 from fflight_ros.sim.runner import Formation
@@ -57,7 +57,7 @@ def _flat(prefix, value):
 
 @pytest.fixture(scope="module")
 def setup(models):
-    return Setup(models, load_scenario("es_nominal", models.dir))
+    return RunSetup(models, load_scenario("es_nominal", models.dir))
 
 
 def test_every_default_is_the_yaml_value(setup):
@@ -113,7 +113,7 @@ def test_a_bad_params_file_is_one_line(setup, tmp_path, text, problem):
     path = tmp_path / "p.yaml"
     path.write_text(text)
     with pytest.raises(FflightError, match=problem.replace("(", r"\(").replace(")", r"\)")):
-        params_file_values(path, Setup(setup.m, setup.scenario))
+        params_file_values(path, RunSetup(setup.models, setup.scenario))
 
 
 def test_launch_refuses_an_out_of_range_value_before_starting(tmp_path):
@@ -154,7 +154,7 @@ def green_runs(models, tmp_path_factory):
     d = tmp_path_factory.mktemp("params")
     scenario, params = d / "green.yaml", d / "params.yaml"
     scenario.write_text(GREEN)
-    k_xi = Setup(models, load_scenario(str(scenario))).config("formation_hold", "gains")["K_xi"]
+    k_xi = RunSetup(models, load_scenario(str(scenario))).config("formation_hold", "gains")["K_xi"]
     params.write_text(PARAMS.format(k_xi=1.5 * k_xi))
     runs = {}
     for name, extra in (("default", []), ("in_process", ["--params-file", str(params)])):

@@ -30,6 +30,20 @@ _T_LONG = np.linspace(0.0, 600.0, 3001)
 _T_MID = np.linspace(0.0, 300.0, 3001)
 _T_FAST = np.linspace(0.0, 60.0, 3001)
 
+#: a designed loop meets its spec when it settles within this fraction of the specified time ...
+SETTLING_TOLERANCE = 0.1
+#: ... and overshoots at most this many percentage points above the specified bound (the
+#: overshoot is read off a sampled step response)
+OVERSHOOT_MARGIN_PCT = 0.5
+#: the overshoot bound [%] of the loops specified with none: cross-track velocity and P, the roll step
+NO_OVERSHOOT_PCT = 0.5
+#: the DPDR roll step's settling time [s]: the thesis' "about 4 s"
+_ROLL_SETTLING_S = 4.0
+#: where Nelder-Mead starts the climb-rate and auto-thrust search (K_zdot [1/s], K_v_p [N s/m],
+#: K_v_i [1/s]; in log space): the order of each gain for the 747 at cruise, so that the simplex
+#: starts inside the stable region
+_CLIMB_AUTOTHRUST_START = {"K_zdot": 0.3, "K_v_p": 3.0e4, "K_v_i": 0.04}
+
 
 @dataclass(frozen=True)
 class _DQSpec:
@@ -117,6 +131,12 @@ def _damping(poles) -> float:
     return -(reals[0] + reals[1]) / (2.0 * math.sqrt(reals[0] * reals[1]))
 
 
+def _meets(ts: float, os_: float, ts_spec: float, os_max: float) -> bool:
+    """The acceptance rule: settling time ``ts`` [s] within SETTLING_TOLERANCE of ``ts_spec`` and
+    overshoot ``os_`` [%] within OVERSHOOT_MARGIN_PCT of ``os_max``."""
+    return abs(ts - ts_spec) <= SETTLING_TOLERANCE * ts_spec and os_ <= os_max + OVERSHOOT_MARGIN_PCT
+
+
 def _info(sys, T):
     """(5 % settling time [s], overshoot [%]) of the unit step; inf for a response that never settles."""
     try:
@@ -199,7 +219,7 @@ def _design_climb_and_autothrust(lin, V, g, climb, at):
                 + ((ts2 - at.settling_time_s) / at.settling_time_s) ** 2
                 + max(0.0, os1 - climb.max_overshoot_pct) ** 2 + max(0.0, os2 - at.max_overshoot_pct) ** 2)
 
-    res = minimize(cost, np.log([0.3, 3.0e4, 0.04]), method="Nelder-Mead",
+    res = minimize(cost, np.log(list(_CLIMB_AUTOTHRUST_START.values())), method="Nelder-Mead",
                    options={"xatol": 1e-3, "fatol": 1e-7, "maxiter": 400})
     g = dict(g, K_zdot=math.exp(res.x[0]), K_v_p=math.exp(res.x[1]), K_v_i=math.exp(res.x[2]))
     sys = longitudinal_loop(lin, V, g)
@@ -208,12 +228,9 @@ def _design_climb_and_autothrust(lin, V, g, climb, at):
     ts2, os2 = _info(sys[0, 1], _T_LONG)
     reps = [
         LoopReport("climb rate", f"t_s {climb.settling_time_s:g} s, OS < {climb.max_overshoot_pct:g} %", poles,
-                   _damping(poles), ts1, os1,
-                   abs(ts1 - climb.settling_time_s) <= 0.1 * climb.settling_time_s
-                   and os1 <= climb.max_overshoot_pct + 0.5),
+                   _damping(poles), ts1, os1, _meets(ts1, os1, climb.settling_time_s, climb.max_overshoot_pct)),
         LoopReport("auto-thrust", f"t_s {at.settling_time_s:g} s, OS < {at.max_overshoot_pct:g} %", poles,
-                   _damping(poles), ts2, os2,
-                   abs(ts2 - at.settling_time_s) <= 0.1 * at.settling_time_s and os2 <= at.max_overshoot_pct + 0.5),
+                   _damping(poles), ts2, os2, _meets(ts2, os2, at.settling_time_s, at.max_overshoot_pct)),
     ]
     return g, reps
 
@@ -266,20 +283,21 @@ def _design_altitude(lin, V, g, spec):
     spec_txt = f"t_s {spec.settling_time_s:g} s, OS < {spec.max_overshoot_pct:g} %"
     return g, [
         LoopReport("altitude P", spec_txt, p_poles, _damping(p_poles), ts_p, os_p,
-                   ts_p <= 1.1 * spec.settling_time_s and os_p <= spec.max_overshoot_pct + 0.5),
+                   ts_p <= (1.0 + SETTLING_TOLERANCE) * spec.settling_time_s
+                   and os_p <= spec.max_overshoot_pct + OVERSHOOT_MARGIN_PCT),
         LoopReport("altitude PID", spec_txt, poles, _damping(poles), ts, os_,
-                   abs(ts - spec.settling_time_s) <= 0.1 * spec.settling_time_s
-                   and os_ <= spec.max_overshoot_pct + 0.5),
+                   _meets(ts, os_, spec.settling_time_s, spec.max_overshoot_pct)),
     ]
 
 
 # ---------------------------------------------------------------------------- lateral
 
-def lateral_loop(lin, g: dict, outer: str = "velocity", gravity: float = 9.81):
+def lateral_loop(lin, g: dict, outer: str = "velocity", *, gravity: float):
     """The closed lateral cascade (linear), cross-track y [m] starboard +, with gains ``g``.
 
     outer = 'dpdr': inputs (phi_c, beta_c), outputs (phi, beta); 'velocity': input ydot_c;
     'track': input r_y (P loop); 'track_pid': input y_c. Outputs ydot (and y for the track loops).
+    ``gravity`` [m/s^2] turns bank into the track's turn rate.
     """
     A, B = lin.A_lat, lin.B_lat[:, :2]
     K = np.array(g["K_dpdr"])
@@ -310,7 +328,7 @@ def lateral_loop(lin, g: dict, outer: str = "velocity", gravity: float = 9.81):
     return ct.interconnect(blocks, inputs=inputs, outputs=outputs)
 
 
-def _design_dpdr(lin, spec):
+def _design_dpdr(lin, spec, gravity):
     A, B = lin.A_lat, lin.B_lat[:, :2]
     q = 1.0 / math.radians(spec.max_state_deg) ** 2
     r = 1.0 / math.radians(spec.max_input_deg) ** 2
@@ -331,13 +349,14 @@ def _design_dpdr(lin, spec):
     if dr is None:
         raise FflightError("DPDR design: the closed loop has no oscillatory (Dutch-roll) pair")
     decay = -poles[dr].real
-    sys = lateral_loop(lin, g, "dpdr")
+    sys = lateral_loop(lin, g, "dpdr", gravity=gravity)
     ts_roll, os_roll = _info(sys[0, 0], _T_FAST)
     target = spec.dutch_roll_decay_rate_1_s
     return g, LoopReport("DPDR (LQR)", f"Q 1/{spec.max_state_deg:g} deg^2, R 1/{spec.max_input_deg:g} deg^2; "
-                         f"roll step t_s about 4 s, no overshoot; Dutch roll -Re p {decay:.2f} 1/s "
+                         f"roll step t_s about {_ROLL_SETTLING_S:g} s, no overshoot; Dutch roll -Re p {decay:.2f} 1/s "
                          f"(about {target:g}, L1584)", poles, zeta, ts_roll, os_roll,
-                         ts_roll <= 4.4 and os_roll <= 0.5 and abs(decay - target) <= 0.1 * target)
+                         ts_roll <= (1.0 + SETTLING_TOLERANCE) * _ROLL_SETTLING_S and os_roll <= NO_OVERSHOOT_PCT
+                         and abs(decay - target) <= SETTLING_TOLERANCE * target)
 
 
 def roll_disturbance_loop(lin, g: dict, observer: bool = True):
@@ -392,36 +411,37 @@ def _design_roll_observer(lin, g, spec):
                          f"{spec.roll_observer_washout_s:g} s: bank 5 s after a unit roll-acceleration step "
                          f"{bank[True]:.3f} rad (the law alone {bank[False]:.3f}); roll step as DPDR",
                          poles, _damping(poles), ts, os_,
-                         abs(bank[True]) < 0.5 * abs(bank[False]) and os_ <= 0.5 and all(p.real < 0 for p in poles))
+                         abs(bank[True]) < 0.5 * abs(bank[False]) and os_ <= NO_OVERSHOOT_PCT
+                         and all(p.real < 0 for p in poles))
 
 
-def _design_cross_track(lin, g, spec):
-    Kyd = _scalar_design(lambda k: lateral_loop(lin, dict(g, K_ydot=k), "velocity")[0, 0],
-                         spec.velocity_settling_time_s, 0.5, _T_MID, 1e-4, 1.0)
+def _design_cross_track(lin, g, spec, gravity):
+    Kyd = _scalar_design(lambda k: lateral_loop(lin, dict(g, K_ydot=k), "velocity", gravity=gravity)[0, 0],
+                         spec.velocity_settling_time_s, NO_OVERSHOOT_PCT, _T_MID, 1e-4, 1.0)
     g = dict(g, K_ydot=Kyd)
-    v_sys = lateral_loop(lin, g, "velocity")
+    v_sys = lateral_loop(lin, g, "velocity", gravity=gravity)
     ts_v, os_v = _info(v_sys[0, 0], _T_MID)
-    Ky = _scalar_design(lambda k: lateral_loop(lin, dict(g, K_y=k), "track")[1, 0],
-                        spec.settling_time_s, 0.5, _T_LONG, 1e-3, 2.0)
+    Ky = _scalar_design(lambda k: lateral_loop(lin, dict(g, K_y=k), "track", gravity=gravity)[1, 0],
+                        spec.settling_time_s, NO_OVERSHOOT_PCT, _T_LONG, 1e-3, 2.0)
     g = dict(g, K_y=Ky)
-    p_sys = lateral_loop(lin, g, "track")
+    p_sys = lateral_loop(lin, g, "track", gravity=gravity)
     ts_p, os_p = _info(p_sys[1, 0], _T_LONG)
 
     kp, kd = _pid_zeros(list(np.linalg.eigvals(p_sys.A)), spec.pid_zero_lead)
     ki = _scalar_design(lambda k: lateral_loop(lin, dict(g, K_y_pid_i=k, K_y_pid_p=kp, K_y_pid_d=kd),
-                                               "track_pid")[1, 0],
+                                               "track_pid", gravity=gravity)[1, 0],
                         spec.settling_time_s, spec.max_overshoot_pct, _T_LONG, 1e-4, 10.0)
     g = dict(g, K_y_pid_i=ki, K_y_pid_p=kp, K_y_pid_d=kd)
-    sys = lateral_loop(lin, g, "track_pid")
+    sys = lateral_loop(lin, g, "track_pid", gravity=gravity)
     ts, os_ = _info(sys[1, 0], _T_LONG)
     reps = []
     for name, s, t, o, target, os_max in (
-            ("cross-track velocity", v_sys, ts_v, os_v, spec.velocity_settling_time_s, 0.5),
-            ("cross-track P", p_sys, ts_p, os_p, spec.settling_time_s, 0.5),
+            ("cross-track velocity", v_sys, ts_v, os_v, spec.velocity_settling_time_s, NO_OVERSHOOT_PCT),
+            ("cross-track P", p_sys, ts_p, os_p, spec.settling_time_s, NO_OVERSHOOT_PCT),
             ("cross-track PID", sys, ts, os_, spec.settling_time_s, spec.max_overshoot_pct)):
         poles = list(np.linalg.eigvals(s.A))
         reps.append(LoopReport(name, f"t_s {target:g} s, OS < {os_max:g} %", poles, _damping(poles), t, o,
-                               abs(t - target) <= 0.1 * target and o <= os_max + 0.5))
+                               _meets(t, o, target, os_max)))
     return g, reps
 
 
@@ -460,7 +480,7 @@ def _design_xi(lin, V, g, span, spec):
                          f"K_xi = {K_xi / gm:.3f} x the P law's ultimate gain {gm:.4g} 1/s (thesis 0.125), "
                          f"relative-speed term T_xi_d {T_d:g} s",
                          poles, _damping(poles), ts, os_,
-                         abs(ts - spec.xi_settling_time_s) <= 0.1 * spec.xi_settling_time_s
+                         abs(ts - spec.xi_settling_time_s) <= SETTLING_TOLERANCE * spec.xi_settling_time_s
                          and os_ <= spec.xi_max_overshoot_pct)
 
 
@@ -468,7 +488,7 @@ def design(models, specs: DesignSpecs | None = None):
     """Design every gain; returns (gains dict, list of LoopReport)."""
     specs = specs or load_specs(models.dir)
     trim = models.leader_trim
-    lin = linearize(models.plant, trim, span=models.span)
+    lin = linearize(models.plant, trim, models.span)
     V = trim.airspeed
     g, rep = _design_dq(lin, V, specs.dq)
     reports = [rep]
@@ -476,11 +496,11 @@ def design(models, specs: DesignSpecs | None = None):
     reports += reps
     g, reps = _design_altitude(lin, V, g, specs.altitude)
     reports += reps
-    gl, rep = _design_dpdr(lin, specs.dpdr)
+    gl, rep = _design_dpdr(lin, specs.dpdr, models.plant.g)
     reports.append(rep)
     gl, rep = _design_roll_observer(lin, gl, specs.dpdr)
     reports.append(rep)
-    gl, reps = _design_cross_track(lin, gl, specs.cross_track)
+    gl, reps = _design_cross_track(lin, gl, specs.cross_track, models.plant.g)
     reports += reps
     g, rep = _design_xi(lin, V, g, models.span, specs.formation)
     reports.append(rep)

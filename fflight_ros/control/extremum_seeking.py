@@ -39,7 +39,8 @@ __all__ = ["Zones", "ESParams", "load_es", "PitchObserver", "EsStatus", "Extremu
 #: the approach counts as settled once eta and zeta moved less than this over a dither period [b]
 SETTLED_B = 0.01
 
-#: "link_lost": the supervisor above the ES stopped it while the air-to-air link is lost (sim/components.EsSide)
+#: "link_lost": the supervisor above the ES stopped it while the air-to-air link is lost
+#: (sim/components.SeparationCommander)
 MODES = ("disengaged", "approach", "phase_sync", "coarse", "fine", "optimum_hold", "no_fly", "link_lost")
 
 
@@ -182,18 +183,18 @@ class BoundaryHold:
     the first (the dither's decay): the slow settling the hold itself corrects is not spread, and the
     steps of the hold's first periods are forgotten."""
 
-    __slots__ = ("p", "n", "k", "variances", "s1", "s2")
+    __slots__ = ("params", "n", "k", "variances", "s1", "s2")
 
     def __init__(self, params: ESParams, n_period: int):
-        self.p, self.n = params, n_period
+        self.params, self.n = params, n_period
         self.start()
 
     def start(self) -> float:
         """Reset the statistics; the estimate [b] to hold first."""
         self.k = 0
         self.s1 = self.s2 = 0.0
-        self.variances = deque(maxlen=self.p.hold_sigma_periods)
-        return self.p.zones.no_fly_eta_b + self.p.hold_margin_start_eta_b
+        self.variances = deque(maxlen=self.params.hold_sigma_periods)
+        return self.params.zones.no_fly_eta_b + self.params.hold_margin_start_eta_b
 
     @property
     def sigma_b(self) -> float:
@@ -201,7 +202,7 @@ class BoundaryHold:
 
     def margin_b(self) -> float:
         """The margin the flown eta is brought to [b]."""
-        return max(self.p.hold_margin_sigmas * self.sigma_b, self.p.hold_margin_min_eta_b)
+        return max(self.params.hold_margin_sigmas * self.sigma_b, self.params.hold_margin_min_eta_b)
 
     def step(self, eta: float, eta_hat: float) -> float:
         """The held estimate [b] after this tick's flown ``eta`` [b]."""
@@ -216,7 +217,7 @@ class BoundaryHold:
         mean = self.s1 / self.n
         self.variances.append(max(self.s2 / self.n - mean * mean, 0.0))
         self.s1 = self.s2 = 0.0
-        z = self.p.zones
+        z = self.params.zones
         target = z.no_fly_eta_b + self.margin_b()
         return min(max(eta_hat + 0.5 * (target - (eta_hat + mean)), z.no_fly_eta_b), z.green_eta_max_b)
 
@@ -231,7 +232,7 @@ class ExtremumSeeker:
     """
 
     def __init__(self, params: ESParams, lin, trim, dt: float):
-        p = self.p = params
+        p = self.params = params
         self.dt = dt
         self.w = 2.0 * math.pi / p.period_s
         self.n_period = int(round(p.period_s / dt))
@@ -253,7 +254,7 @@ class ExtremumSeeker:
         self.eta_hat = self.zeta_hat = 0.0
         self.phase = [0.0, 0.0]
         self.grad = [0.0, 0.0]
-        self.s_a = self.s_K = 0.0
+        self.dither_scale = self.gain_scale = 0.0
         self._pitch = _PeriodMean(self.n_period)
         self._objective = _PeriodMean(self.n_period)
         self._hold = 0          # ticks a pitch condition has held
@@ -281,8 +282,8 @@ class ExtremumSeeker:
         self.mode = mode
         self._hold = 0
         self._pinned = 0        # a new mode's boundary stop needs a full pinned period of its own
-        p = self.p
-        self.s_a, self.s_K = {"coarse": (1.0, 1.0), "fine": (p.fine_dither_scale, p.fine_scale),
+        p = self.params
+        self.dither_scale, self.gain_scale = {"coarse": (1.0, 1.0), "fine": (p.fine_dither_scale, p.fine_scale),
                               "phase_sync": (1.0, 0.0)}.get(mode, (0, 0))
 
     def _restart_window(self) -> None:
@@ -295,21 +296,21 @@ class ExtremumSeeker:
     def _widen(self, eta: float) -> None:
         """The wake moved (the objective jumped) or the follower is at the boundary: step the
         estimate outward, then learn the phases in the new wake before seeking again."""
-        z = self.p.zones
-        self.eta_hat = min(max(self.eta_hat, eta) + self.p.shift_widen_eta_b, z.green_eta_max_b)
+        z = self.params.zones
+        self.eta_hat = min(max(self.eta_hat, eta) + self.params.shift_widen_eta_b, z.green_eta_max_b)
         self._sync = []
         self._restart_window()
         self._set_mode("phase_sync")
 
     def _eta_floor(self) -> float:
-        return eta_floor(self.p, self.s_a)
+        return eta_floor(self.params, self.dither_scale)
 
     def _learn_phases(self) -> None:
         """Phase lags from the last period of the sync window (digest §6.4; Eq. 7.3 as an option)."""
         rows = np.array(self._sync[-self.n_period:])   # columns: t', y_J, y_eta, y_zeta
         arg = self.w * rows[:, 0]
         refs = (np.sin(arg), np.cos(arg))
-        if self.p.phase_mode == "separation_based":
+        if self.params.phase_mode == "separation_based":
             for i, y in enumerate((rows[:, 2], rows[:, 3])):
                 I, Q = float(y @ refs[i]), float(y @ (np.cos(arg) if i == 0 else -np.sin(arg)))
                 self.phase[i] = math.atan2(-Q, I)
@@ -336,10 +337,10 @@ class ExtremumSeeker:
         """
         wt = self.w * tp
         s, c = math.sin(wt), math.cos(wt)
-        if self.p.demodulation == "per_axis":
+        if self.params.demodulation == "per_axis":
             m = (math.sin(wt - self.phase[0]), math.cos(wt - self.phase[1]))
             return [self.lpf[i].step(y * m[i]) for i in range(2)]
-        if self.p.demodulation == "separation":
+        if self.params.demodulation == "separation":
             row = np.array((y * s, y * c, y_eta * s, y_eta * c, y_zeta * s, y_zeta * c))
             i = self._k % self.n_period
             self._prod_sum += row - self._prod[i]
@@ -352,8 +353,8 @@ class ExtremumSeeker:
             # separations moving nearly in phase leave the axes indistinguishable: bound the gain
             det = math.copysign(max(abs(det), 0.2 * norm), det)
             g = ((a * zc - b * zs) / det, (es * b - ec * a) / det)      # [deg / b]
-            half = 0.5 * self.s_a
-            return [g[0] * half * self.p.amplitude_eta_b, g[1] * half * self.p.amplitude_zeta_b]
+            half = 0.5 * self.dither_scale
+            return [g[0] * half * self.params.amplitude_eta_b, g[1] * half * self.params.amplitude_zeta_b]
         a = self.lpf[0].step(y * s)
         b = self.lpf[1].step(y * c)
         pe, pz = self.phase
@@ -373,7 +374,7 @@ class ExtremumSeeker:
         wake_alpha : the angle of attack the wake's lift saves [rad] (models.lift_balance; the
         objective when ``objective`` is ``wake_lift``).
         """
-        p, z = self.p, self.p.zones
+        p, z = self.params, self.params.zones
         self._k += 1
         if p.objective == "wake_lift":
             J = -math.degrees(wake_alpha)
@@ -442,21 +443,21 @@ class ExtremumSeeker:
                 self._restart_window()
         if self.mode in ("coarse", "fine", "phase_sync"):
             self.grad = self._demodulate(y_J, y_eta, y_zeta, tp)
-            if self.s_K > 0.0:
+            if self.gain_scale > 0.0:
                 # the estimate moves slowly (ES is the slowest of the three time scales, L2213); the
                 # bound keeps a gust-driven spike of the objective from throwing the follower about
                 r = p.estimate_rate_max_b_s * self.dt
-                self.eta_hat -= min(max(self.s_K * p.gain_eta_b_per_deg_s * self.grad[0] * self.dt, -r), r)
-                self.zeta_hat -= min(max(self.s_K * p.gain_zeta_b_per_deg_s * self.grad[1] * self.dt, -r), r)
+                self.eta_hat -= min(max(self.gain_scale * p.gain_eta_b_per_deg_s * self.grad[0] * self.dt, -r), r)
+                self.zeta_hat -= min(max(self.gain_scale * p.gain_zeta_b_per_deg_s * self.grad[1] * self.dt, -r), r)
                 # never into the inner wake, dither included; stay in the green box (digest §8.4)
                 self.eta_hat = min(max(self.eta_hat, self._eta_floor()), z.green_eta_max_b)
                 self.zeta_hat = min(max(self.zeta_hat, -z.green_zeta_max_b), z.green_zeta_max_b)
         if self.mode == "approach":
             cmd = (schedule.xi_b, schedule.eta_b, schedule.zeta_b)
         else:
-            d_eta = self.s_a * p.amplitude_eta_b * math.sin(self.w * tp)
-            d_zeta = self.s_a * p.amplitude_zeta_b * math.cos(self.w * tp)
+            d_eta = self.dither_scale * p.amplitude_eta_b * math.sin(self.w * tp)
+            d_zeta = self.dither_scale * p.amplitude_zeta_b * math.cos(self.w * tp)
             cmd = (schedule.xi_b, max(self.eta_hat + d_eta, z.no_fly_eta_b), self.zeta_hat + d_zeta)
         status = EsStatus(self.mode, self.phase[0], self.phase[1], self.grad[0], self.grad[1],
-                          self.eta_hat, self.zeta_hat, J, mean, self.s_a, self.s_K)
+                          self.eta_hat, self.zeta_hat, J, mean, self.dither_scale, self.gain_scale)
         return cmd, status

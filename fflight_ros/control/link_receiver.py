@@ -101,7 +101,7 @@ class LeaderReceiver:
     """
 
     def __init__(self, params: ReceiverParams, dt: float, initial: State):
-        self.p, self.dt = params, dt
+        self.params, self.dt = params, dt
         self.last, self.last_tick = initial, 0
         self._linked = False        # a state of the link accepted yet (else ``last`` is the briefing's)
         self.velocity = state_ned_velocity(initial)
@@ -133,7 +133,7 @@ class LeaderReceiver:
         expected = self.predict(sent_tick)
         jump = math.dist((s.north_m, s.east_m, s.down_m), (expected.north_m, expected.east_m, expected.down_m))
         gap = abs(sent_tick - self.last_tick) * self.dt
-        allowed = self.p.max_position_jump_m + self.p.position_jump_growth_m_s * gap
+        allowed = self.params.max_position_jump_m + self.params.position_jump_growth_m_s * gap
         if jump > allowed:
             return "rejected_range", f"tick {k}: position {jump:.0f} m from where it was expected (> {allowed:.0f} m)"
         # content first, so a corrupt frame counts as corrupt even when it also arrived late
@@ -147,7 +147,7 @@ class LeaderReceiver:
             last = self.last
             measured = ((s.north_m - last.north_m) / span, (s.east_m - last.east_m) / span,
                         (s.down_m - last.down_m) / span)
-            a = 1.0 - math.exp(-span / self.p.velocity_time_constant_s)
+            a = 1.0 - math.exp(-span / self.params.velocity_time_constant_s)
             self.velocity = tuple(v + a * (m - v) for v, m in zip(self.velocity, measured))
         self.last, self.last_tick, self._linked = s, sent_tick, True
 
@@ -168,7 +168,7 @@ class LeaderReceiver:
         else:
             c["missing"] += 1
         age = (k - self.last_tick) * self.dt
-        fresh = age <= self.p.lost_after_s + 1e-9
+        fresh = age <= self.params.lost_after_s + 1e-9
         if not fresh:
             self.status, self._good_ticks = "lost", 0
         elif self.status in LOST_STATUSES:

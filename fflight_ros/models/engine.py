@@ -154,17 +154,17 @@ class Engine:
     ``state``: its ENGINE_STATE array (a row of an EngineSet's, or its own).
     """
 
-    __slots__ = ("p", "e", "state")
+    __slots__ = ("params", "e", "state")
 
     def __init__(self, params: EngineParams, dt: float, thrust_N: float, state=None):
-        self.p = params
+        self.params = params
         self.e = engine_vector(params, dt)
         self.state = np.empty(len(ENGINE_STATE)) if state is None else state
         self.reset(thrust_N)
 
     def reset(self, thrust_N: float) -> None:
         """Put the engine in steady state at ``thrust_N`` (clamped to its range)."""
-        self.state[:] = engine_state(self.p, thrust_N)
+        self.state[:] = engine_state(self.params, thrust_N)
 
     def step(self, thrust_command_N: float) -> float:
         """Advance one tick (of the dt the engine was discretised for); returns the thrust [N]."""

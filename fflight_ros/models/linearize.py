@@ -48,23 +48,26 @@ def _body(z):
     return [Vt * math.cos(a) * math.cos(b), Vt * math.sin(b), Vt * math.sin(a) * math.cos(b), *z[3:12]]
 
 
-def linearize(plant: Plant, trim, wake_at: Callable | None = None, span: float = 59.7) -> LinearModel:
+def linearize(plant: Plant, trim, span: float, wake_at: Callable | None = None,
+              separation: tuple[float, float] | None = None) -> LinearModel:
     """Linear models about ``trim``.
 
     Parameters
     ----------
     plant : Plant
     trim : TrimResult
+    span : float
+        Wingspan [m], to express the separation states in spans.
     wake_at : callable (eta, zeta) -> WakeLoads, optional
         For the follower: the wake at a (perturbed) separation. The leader flies
         north at E = D = 0, so eta = E / b and zeta = D / b.
-    span : float
-        Wingspan [m], to express the separation states in spans.
+    separation : (eta, zeta) [b], with ``wake_at``
+        The follower's separation the trim is for.
     """
     follower = wake_at is not None
-    eta0 = zeta0 = 0.0
-    if follower:
-        eta0, zeta0 = wake_at.eta, wake_at.zeta
+    if follower != (separation is not None):
+        raise ValueError("linearize: the follower needs both wake_at and its separation")
+    eta0, zeta0 = separation if follower else (0.0, 0.0)
     x0 = trim.state(position=(0.0, eta0 * span, zeta0 * span))
     z0 = np.array(_polar(x0))
     u0 = np.array(trim.controls)

@@ -1,7 +1,7 @@
 """The leader node (aircraft and its own autopilot) and the follower node (aircraft in the wake)."""
 from __future__ import annotations
 
-from ..sim.components import FollowerSide, LeaderSide
+from ..sim.components import FollowerInWake, LeaderWithAutopilot
 from ..sim.standard import VIEWER_EVERY_TICKS
 from .base import TickNode, entry_point
 
@@ -15,7 +15,7 @@ class LeaderNode(TickNode):
     NAME = "leader"
 
     def build(self, setup):
-        self.leader = LeaderSide(setup)
+        self.leader = LeaderWithAutopilot(setup)
 
     def on_tick(self, k, gust):
         state, cmd = self.leader.report(k, gust)
@@ -35,7 +35,7 @@ class FollowerNode(TickNode):
     NAME = "follower"
 
     def build(self, setup):
-        self.follower = FollowerSide(setup)
+        self.follower = FollowerInWake(setup)
 
     def on_arrival(self, topic, k, obj):
         # command(k) is the end of tick k's chain, so the report of tick k is out before it comes

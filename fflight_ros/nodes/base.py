@@ -28,7 +28,7 @@ from rclpy.time import Time
 from rosbags.interfaces import Qos, QosDurability, QosHistory, QosLiveliness, QosReliability, QosTime
 
 from ..config import FflightError, RecordingFailed
-from ..sim.components import RunStopped, Setup, stop_reason
+from ..sim.components import RunSetup, RunStopped, stop_reason
 from ..sim.parameters import to_json
 from ..sim.qos import DATA_DEPTH, RELIABILITY, durability
 from ..sim.topics import (
@@ -186,9 +186,9 @@ class FlightNode(Node):
         return models, dataclasses.replace(scenario, **changes)
 
     def load_setup(self):
-        """(Models, Scenario, Setup) of this run, this node's tunables declared and applied."""
+        """(Models, Scenario, RunSetup) of this run, this node's tunables declared and applied."""
         models, scenario = self.load_run()
-        setup = Setup(models, scenario)
+        setup = RunSetup(models, scenario)
         self.declare_tunables(setup)
         return models, scenario, setup
 
@@ -301,7 +301,7 @@ class TickNode(FlightNode):
         self.start_handshake()
 
     def build(self, setup) -> None:  # pragma: no cover - every node defines it
-        """Make the node's component from the run's Setup."""
+        """Make the node's component from the run's RunSetup."""
         raise NotImplementedError
 
     def add_input(self, topic: str, shift: int = 0) -> None:

@@ -7,7 +7,7 @@ import tempfile
 from pathlib import Path
 
 from ..sim.bench import bench_scenario
-from ..sim.components import Setup
+from ..sim.components import RunSetup
 from ..sim.scenario import load_scenario, scenario_path
 from .launch import Launch
 
@@ -22,7 +22,7 @@ def bench_distributed(models, scenario_ref: str, duration_s: float, progress: bo
     source = scenario_path(scenario_ref, models.dir)
     scen = dataclasses.replace(load_scenario(str(source), models.dir), warmup_s=0.0, duration_s=duration_s)
     inproc = bench_scenario(models, scen, duration_s)
-    s = Setup(models, scen)
+    s = RunSetup(models, scen)
     out = {"sim_seconds": duration_s, "exchange_rate_hz": models.integration.exchange_rate_hz,
            "in_process_rtf": inproc["real_time_factor"],
            "in_process_recording_rtf": inproc["real_time_factor_recording"]}

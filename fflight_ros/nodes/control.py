@@ -1,7 +1,7 @@
 """The follower's controllers as nodes: formation-hold, the complementary filter, the ES supervisor."""
 from __future__ import annotations
 
-from ..sim.components import EsSide, HoldSide, complementary_filter
+from ..sim.components import LinkedFormationHold, SeparationCommander, complementary_filter
 from ..sim.standard import MARKERS_TOPIC, MarkerView
 from .base import TickNode, entry_point
 
@@ -16,7 +16,7 @@ class FormationHoldNode(TickNode):
     NAME = "formation_hold"
 
     def build(self, setup):
-        self.hold = HoldSide(setup)
+        self.hold = LinkedFormationHold(setup)
         self.link_status = None
 
     def on_tick(self, k, own, frame, previous_command):
@@ -47,7 +47,7 @@ class EsSupervisorNode(TickNode):
     NAME = "es_supervisor"
 
     def build(self, setup):
-        self.es = EsSide(setup)
+        self.es = SeparationCommander(setup)
         self.markers = MarkerView(setup)
         self.mode = None
 

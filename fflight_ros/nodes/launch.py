@@ -185,7 +185,7 @@ class Launch:
             listener = _listener(context, self)
             executor = EventsExecutor(context=context)
             executor.add_node(listener)
-            bar = _bar(self) if self.progress else None
+            bar = _ProgressBar(self) if self.progress else None
             t0 = time.monotonic()
             previous = signal.signal(signal.SIGINT, _raise_interrupt)
             try:
@@ -302,7 +302,7 @@ def _listener(context, launch: Launch):
     return node
 
 
-class _bar:
+class _ProgressBar:
     """Progress on stderr: sim time and real-time factor (tqdm)."""
 
     def __init__(self, launch: Launch):

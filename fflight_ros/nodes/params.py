@@ -35,7 +35,7 @@ def _section(path: Path, fqn: str) -> dict:
 
 def params_file_values(path, setup, namespace: str = "") -> dict:
     """node -> {parameter: value} of the tunables ``path`` sets for each node of the run, checked
-    against ``setup`` (sim/components.Setup: names, types, ranges) and applied to it."""
+    against ``setup`` (sim/components.RunSetup: names, types, ranges) and applied to it."""
     import yaml
     path = Path(path)
     if not path.is_file():

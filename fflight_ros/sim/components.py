@@ -5,14 +5,14 @@ in its tick order; they hold no rclpy. Each takes only what travels on the topic
 (decoded messages) plus its own configuration, so the distributed system and the
 in-process runner compute the same numbers with the same code.
 
-Tick k: :class:`TurbulenceSource` gives the leader's gusts; :class:`LeaderSide`
+Tick k: :class:`TurbulenceSource` gives the leader's gusts; :class:`LeaderWithAutopilot`
 reports state(k) and its autopilot's command, then integrates to k+1;
 :class:`Link` carries the leader's state through the (possibly faulty) channel;
-:class:`FollowerSide` reports its state(k), separation and wake loads (it applies the
+:class:`FollowerInWake` reports its state(k), separation and wake loads (it applies the
 frozen-field delay itself, since t* depends on its own position and airspeed) and
-integrates with command(k) when that arrives; :class:`EsSide` answers with the
+integrates with command(k) when that arrives; :class:`SeparationCommander` answers with the
 separation command (retreating while the receiver of tick k-1 said the link is lost);
-:class:`HoldSide` validates and dead-reckons what the link delivered and answers with
+:class:`LinkedFormationHold` validates and dead-reckons what the link delivered and answers with
 formation-hold's demand and the link diagnostics; the complementary filter turns the
 demand into command(k).
 """
@@ -39,12 +39,22 @@ from ..models.turbulence import FrozenField, Turbulence
 from .parameters import check_overrides, configure, tunables
 from .scenario import SeparationPoint
 
-__all__ = ["IDLE_STATUS", "LOSS_OF_CONTROL_BANK_DEG", "RunStopped", "Setup", "TurbulenceSource", "LeaderSide",
-           "Link", "FollowerReport", "FollowerSide", "EsSide", "HoldSide", "formation_hold",
-           "complementary_filter", "load_gains", "stop_reason", "LINK_SEED_STREAM"]
+__all__ = ["IDLE_STATUS", "LOSS_OF_CONTROL_BANK_DEG", "RunStopped", "RunSetup", "TurbulenceSource",
+           "LeaderWithAutopilot", "Link", "FollowerReport", "FollowerInWake", "SeparationCommander",
+           "LinkedFormationHold", "formation_hold", "complementary_filter", "load_gains", "stop_reason",
+           "LINK_SEED_STREAM"]
 
 #: bank angle [deg] beyond which a run counts as out of control and stops
 LOSS_OF_CONTROL_BANK_DEG = 60.0
+#: the formation is lost (the run stops) when the follower is within this of the leader's tail [b] ...
+FORMATION_MIN_XI_B = 1.0
+#: ... or further behind than this times the farthest xi the scenario commands ...
+FORMATION_MAX_XI_FACTOR = 2.0
+#: ... or this far to the side or vertically [b]: 2.5 times the farthest separation a command may ask
+FORMATION_MAX_OFFSET_B = 50.0
+#: the frozen field's delay line holds the farthest xi's time separation and this much more [s], for
+#: the airspeed's dips
+DELAY_MARGIN_S = 5.0
 
 #: the link channel draws from its own stream, seeded by (scenario seed, this), so faults never move the gusts
 LINK_SEED_STREAM = 1
@@ -76,15 +86,15 @@ def load_gains(directory=None) -> dict:
     return gains
 
 
-class Setup:
+class RunSetup:
     """What every component of one run starts from: models, scenario, gains, trims, initial reports.
 
-    Each node builds its own Setup from the same files; the trims are deterministic,
+    Each node builds its own RunSetup from the same files; the trims are deterministic,
     so every node starts from the same numbers.
     """
 
     def __init__(self, models, scenario, gains: dict | None = None, parameters: dict | None = None):
-        self.m = models
+        self.models = models
         self.scenario = scenario
         gains = gains if gains is not None else load_gains(models.dir)
         self.dt = models.integration.dt
@@ -137,20 +147,20 @@ class Setup:
 
     @property
     def leader_trim(self):
-        return self.m.leader_trim
+        return self.models.leader_trim
 
     @cached_property
     def follower_trim(self):
         init = self.scenario.initial
-        return self.m.follower_trim(init.eta_b, init.zeta_b)
+        return self.models.follower_trim(init.eta_b, init.zeta_b)
 
     def leader_aircraft(self) -> Aircraft:
-        m = self.m
+        m = self.models
         return Aircraft(m.plant, m.airframe, m.engine, self.leader_trim, self.dt, m.integration.rk4_substeps,
                         sensed_gusts=self.sensed_gusts)
 
     def follower_aircraft(self) -> Aircraft:
-        m, init, b = self.m, self.scenario.initial, self.m.span
+        m, init, b = self.models, self.scenario.initial, self.models.span
         return Aircraft(m.plant, m.airframe, m.engine, self.follower_trim, self.dt, m.integration.rk4_substeps,
                         position=(-init.xi_b * b, init.eta_b * b, init.zeta_b * b),
                         sensed_gusts=self.sensed_gusts)
@@ -160,15 +170,16 @@ class Setup:
         """(leader, follower) state reports of tick 0 without gusts (for bumpless start)."""
         init = self.scenario.initial
         return (self.leader_aircraft().measure(),
-                self.follower_aircraft().measure(wake=self.m.wake_at(init.eta_b, init.zeta_b).vector()))
+                self.follower_aircraft().measure(wake=self.models.wake_at(init.eta_b, init.zeta_b).vector()))
 
 
 class TurbulenceSource:
     """Von Karman gusts at the leader, one draw per tick (seeded by the scenario)."""
 
-    def __init__(self, s: Setup):
+    def __init__(self, s: RunSetup):
         rng = np.random.default_rng(s.scenario.seed)
-        self.turbulence = Turbulence(s.m.turbulence, s.scenario.turbulence, s.m.airspeed, s.m.span, s.dt, rng)
+        m = s.models
+        self.turbulence = Turbulence(m.turbulence, s.scenario.turbulence, m.airspeed, m.span, s.dt, rng)
 
     def step(self) -> np.ndarray:
         """Gust of this tick, ndarray (6,): u, v, w [m/s], p, q, r [rad/s]."""
@@ -180,19 +191,19 @@ def _check_bank(name: str, x, t: float) -> None:
         raise RunStopped(f"{name} lost control at t = {t:.1f} s (bank {math.degrees(x[6]):.0f} deg)")
 
 
-class LeaderSide:
+class LeaderWithAutopilot:
     """The leader and its own conventional autopilot: report, command, integrate.
 
     ``step(k, gust)`` is ``report(k, gust)`` then ``integrate()``; the leader node publishes
     between the two, so the integration is off the tick's critical path.
     """
 
-    def __init__(self, s: Setup):
+    def __init__(self, s: RunSetup):
         self.dt = s.dt
         self.aircraft = s.leader_aircraft()
         self.autopilot = ConventionalAutopilot(s.config("leader", "gains"), s.config("leader", "autopilot"),
-                                               s.leader_trim, s.m.airframe,
-                                               s.m.engine, s.dt, self.aircraft.x)
+                                               s.leader_trim, s.models.airframe,
+                                               s.models.engine, s.dt, self.aircraft.x)
         self._pending = None
 
     def report(self, k: int, gust) -> tuple[State, Commands]:
@@ -221,7 +232,7 @@ class LeaderSide:
 class Link:
     """The air-to-air link: what of the leader's state reaches the follower, tick by tick (models/link.py)."""
 
-    def __init__(self, s: Setup):
+    def __init__(self, s: RunSetup):
         rng = np.random.default_rng([s.scenario.seed, LINK_SEED_STREAM])
         self.channel = Channel(s.scenario.link, s.dt, rng)
 
@@ -241,17 +252,17 @@ class FollowerReport:
     wake: object             # WakeLoads
 
 
-class FollowerSide:
+class FollowerInWake:
     """The follower in the leader's wake; the frozen field t* behind the leader's gusts.
 
     ``report(k, leader_gust, leader_state)`` then ``integrate(command)`` once per tick.
     """
 
-    def __init__(self, s: Setup):
-        self.m, self.dt = s.m, s.dt
+    def __init__(self, s: RunSetup):
+        self.models, self.dt = s.models, s.dt
         self.aircraft = s.follower_aircraft()
-        b, V = s.m.span, s.m.airspeed
-        self.field = FrozenField(s.dt, 2.0 * s.max_xi * b / V + 5.0)
+        b, V = s.models.span, s.models.airspeed
+        self.field = FrozenField(s.dt, FORMATION_MAX_XI_FACTOR * s.max_xi * b / V + DELAY_MARGIN_S)
         self.max_xi = s.max_xi
         self.scenario = s.scenario
         self.track = s.scenario.separation_track
@@ -259,13 +270,14 @@ class FollowerSide:
 
     def report(self, k: int, leader_gust, leader: State) -> FollowerReport:
         """The follower's report of tick k; raises RunStopped when control or the formation is lost."""
-        m, b, t = self.m, self.m.span, k * self.dt
+        m, b, t = self.models, self.models.span, k * self.dt
         self.field.push(leader_gust)
         x = self.aircraft.x
         sep = separation((leader.north_m, leader.east_m, leader.down_m), leader_track(leader, self.track),
                          x[9:12], b)
         _check_bank("follower", x, t)
-        if sep.xi <= 1.0 or sep.xi > 2.0 * self.max_xi or abs(sep.eta) > 50.0 or abs(sep.zeta) > 50.0:
+        if (sep.xi <= FORMATION_MIN_XI_B or sep.xi > FORMATION_MAX_XI_FACTOR * self.max_xi
+                or abs(sep.eta) > FORMATION_MAX_OFFSET_B or abs(sep.zeta) > FORMATION_MAX_OFFSET_B):
             raise RunStopped(f"follower lost the formation at t = {t:.1f} s "
                              f"(xi {sep.xi:.2f}, eta {sep.eta:.2f}, zeta {sep.zeta:.2f} b)")
         t_star = time_separation(sep.xi, b, self.aircraft.air()[0])
@@ -288,7 +300,7 @@ class FollowerSide:
         self.aircraft.step(cmd, g_f, wv)
 
 
-class EsSide:
+class SeparationCommander:
     """The scenario's separation schedule, and the extremum-seeking supervisor when the scenario runs it.
 
     ``step(k, sep, theta, link_status)`` answers tick k; ``observe(cmd)`` feeds the follower's
@@ -298,7 +310,7 @@ class EsSide:
     when the link is back, a fresh ES approaches the optimum it had estimated and seeks again.
     """
 
-    def __init__(self, s: Setup):
+    def __init__(self, s: RunSetup):
         self.dt = s.dt
         self.scenario = s.scenario
         self.retreat = s.config("es_supervisor", "link").retreat
@@ -308,9 +320,9 @@ class EsSide:
         self._es_args = None
         if self.params is not None:
             from ..models.linearize import linearize
-            self._es_args = (self.params, linearize(s.m.plant, s.leader_trim, span=s.m.span), s.leader_trim, s.dt)
-        plant, af = s.m.plant, s.m.airframe
-        self._lift_constants = (plant.m, plant.g, s.m.atmosphere.rho, af.geometry.wing_area_m2,
+            self._es_args = (self.params, linearize(s.models.plant, s.leader_trim, s.models.span), s.leader_trim, s.dt)
+        plant, af = s.models.plant, s.models.airframe
+        self._lift_constants = (plant.m, plant.g, s.models.atmosphere.rho, af.geometry.wing_area_m2,
                                 af.aerodynamics.CL_alpha)
         self.es = self._new_es()
         self._resume_at: SeparationPoint | None = None     # where a resumed ES approaches
@@ -350,7 +362,7 @@ class EsSide:
             return self._last
         if self._resume_at is not None:
             schedule = SeparationPoint(schedule.xi_b, self._resume_at.eta_b, self._resume_at.zeta_b)
-        wake_alpha = wake_lift_alpha(state, *self._lift_constants) if self.es.p.objective == "wake_lift" else 0.0
+        wake_alpha = wake_lift_alpha(state, *self._lift_constants) if self.es.params.objective == "wake_lift" else 0.0
         c, status = self.es.step(sep, state.theta_rad, *self.last_cmd, schedule, wake_alpha)
         self._last = (SeparationPoint(*c), status)
         return self._last
@@ -359,7 +371,7 @@ class EsSide:
         self.last_cmd = (cmd.delta_e, cmd.T_h)
 
 
-class HoldSide:
+class LinkedFormationHold:
     """The follower's link receiver and formation-hold: what the link delivered and own state of
     tick k, and the separation command of tick k-1 -> formation-hold's demand and the link
     diagnostics of tick k.
@@ -369,7 +381,7 @@ class HoldSide:
     distributed graph it runs beside formation-hold (docs/distributed.md).
     """
 
-    def __init__(self, s: Setup):
+    def __init__(self, s: RunSetup):
         self.receiver = LeaderReceiver(s.config("formation_hold", "link").receiver, s.dt, s.initial_reports[0])
         self.hold = formation_hold(s)
         self.initial_command = s.scenario.initial
@@ -381,19 +393,19 @@ class HoldSide:
         return self.hold.step(own, leader, command), diag
 
 
-def formation_hold(s: Setup) -> FormationHold:
+def formation_hold(s: RunSetup) -> FormationHold:
     """The follower's formation-hold autopilot, started bumpless at its trim."""
     hold = FormationHold(s.config("formation_hold", "gains"), s.config("formation_hold", "autopilot"), s.leader_trim,
-                         s.m.airframe, s.m.engine, s.m.span, s.dt,
+                         s.models.airframe, s.models.engine, s.models.span, s.dt,
                          s.scenario.initial, s.scenario.separation_track)
     s_l, s_f = s.initial_reports
     hold.initialize(s_f, s_l, s.follower_trim)
     return hold
 
 
-def complementary_filter(s: Setup) -> ComplementaryFilter:
+def complementary_filter(s: RunSetup) -> ComplementaryFilter:
     """The follower's complementary filter with the scenario's stages and differential-thrust limit."""
-    m, cf = s.m, s.scenario.complementary_filter
+    m, cf = s.models, s.scenario.complementary_filter
     settings = s.config("complementary_filter", "autopilot").complementary_filter
     gains = s.config("complementary_filter", "gains")   # the DPDR gains: the design's (not its tunables)
     K_ar = rudder_gearing(m.airframe.aerodynamics)

@@ -115,8 +115,18 @@ def read_topics(path, topics=None, t_from: float = 0.0, t_to: float = math.inf) 
     return out
 
 
-def summarize(path, t_from: float = 0.0, t_to: float = math.inf) -> dict:
-    """The report of a run between t_from and t_to [s] (JSON keys: a contract)."""
+#: the report's ``controlled``: the follower never banked beyond this [deg], the normal limit of
+#: an airliner in cruise (a run itself stops only at components.LOSS_OF_CONTROL_BANK_DEG)
+CONTROLLED_BANK_DEG = 30.0
+
+
+def summarize(path, t_from: float = 0.0, t_to: float = math.inf, config_dir=None) -> dict:
+    """The report of a run between t_from and t_to [s] (JSON keys: a contract).
+
+    ``config_dir``: the config folder whose airframe the run flew (the aileron's limits).
+    """
+    from ..models.airframe import load_airframe
+    aileron = load_airframe(config_dir).actuators.aileron
     data = read_topics(path, REPORT_TOPICS, t_from, t_to)
     missing = [t for t in _NEEDED if t not in data or len(data[t][0]) == 0]
     if missing:
@@ -127,7 +137,8 @@ def summarize(path, t_from: float = 0.0, t_to: float = math.inf) -> dict:
     b = _span(data)
     stopped = data.get("__metadata__", {}).get("fflight_outcome", {}).get("stopped", "")
     deg = np.degrees
-    sat = np.abs(F["aileron_rad"]) >= math.radians(20.0) - 1e-9
+    da = F["aileron_rad"]
+    sat = (da >= math.radians(aileron.max_deg) - 1e-9) | (da <= math.radians(aileron.min_deg) + 1e-9)
     lt, ft = L["thrust_n"].mean() / 1e3, F["thrust_n"].mean() / 1e3
     lf, ff = L["fuel_flow_kg_s"].mean(), F["fuel_flow_kg_s"].mean()
     bank = float(np.max(np.abs(deg(F["phi_rad"]))))
@@ -155,7 +166,7 @@ def summarize(path, t_from: float = 0.0, t_to: float = math.inf) -> dict:
         "follower_thrust_std_kN": float(F["thrust_n"].std() / 1e3),
         "aileron_saturated_pct": float(100.0 * sat.mean()),
         "follower_max_bank_deg": bank,
-        "controlled": bool(bank < 30.0 and not stopped),
+        "controlled": bool(bank < CONTROLLED_BANK_DEG and not stopped),
         "stopped": stopped,
         # the leader flies the conventional autopilot in isolated flight (Table 5.2)
         "leader_altitude_std_b": float(L["down_m"].std() / b),

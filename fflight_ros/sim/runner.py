@@ -17,13 +17,13 @@ import time
 from dataclasses import dataclass
 
 from .components import (
-    EsSide,
-    FollowerSide,
-    HoldSide,
-    LeaderSide,
+    FollowerInWake,
+    LeaderWithAutopilot,
     Link,
+    LinkedFormationHold,
+    RunSetup,
     RunStopped,
-    Setup,
+    SeparationCommander,
     TurbulenceSource,
     complementary_filter,
     stop_reason,
@@ -57,14 +57,14 @@ class Formation:
 
     def __init__(self, models, scenario, gains: dict | None = None, parameters: dict | None = None):
         """``parameters``: node -> {ROS parameter: value} set for that node's component (sim/parameters.py)."""
-        self.setup = s = Setup(models, scenario, gains, parameters)
+        self.setup = s = RunSetup(models, scenario, gains, parameters)
         self.dt, self.dt_ns = s.dt, s.dt_ns
         self.turbulence = TurbulenceSource(s)
-        self.leader = LeaderSide(s)
+        self.leader = LeaderWithAutopilot(s)
         self.link = Link(s)
-        self.follower = FollowerSide(s)
-        self.es = EsSide(s)
-        self.hold = HoldSide(s)
+        self.follower = FollowerInWake(s)
+        self.es = SeparationCommander(s)
+        self.hold = LinkedFormationHold(s)
         self.cf = complementary_filter(s)
         self.k = 0
         self._link_status = None     # the receiver's status of the previous tick (the ES sees it)

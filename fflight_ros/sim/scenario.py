@@ -9,10 +9,14 @@ from ..config import ConfigError, FflightError, build, config_dir, field_range, 
 from ..models.link import LinkFaults
 
 __all__ = ["SeparationPoint", "SeparationShift", "FilterChoice", "Scenario", "scenario_path", "load_scenario",
-           "scenario_names", "OWN_OPTIONS"]
+           "scenario_names", "OWN_OPTIONS", "SEPARATION_LIMIT_B"]
 
 #: scenario keys with options of their own on the command line (``--seed``/``--seeds``, ``--duration``)
 OWN_OPTIONS = {"seed": "--seed", "duration_s": "--duration"}
+
+
+#: the largest |eta| and |zeta| [b] of a command or a trim: the wake model's reach (sim/setup.py)
+SEPARATION_LIMIT_B = 20.0
 
 
 @dataclass(frozen=True)
@@ -20,8 +24,8 @@ class SeparationPoint:
     """A separation [b] (xi behind +, eta starboard +, zeta below +), from ``time_s`` on for a command."""
 
     xi_b: float = field(metadata=field_range(1.0, 100.0))
-    eta_b: float = field(metadata=field_range(-20.0, 20.0))
-    zeta_b: float = field(metadata=field_range(-20.0, 20.0))
+    eta_b: float = field(metadata=field_range(-SEPARATION_LIMIT_B, SEPARATION_LIMIT_B))
+    zeta_b: float = field(metadata=field_range(-SEPARATION_LIMIT_B, SEPARATION_LIMIT_B))
     time_s: float = field(default=0.0, metadata=field_range(0.0))
 
 

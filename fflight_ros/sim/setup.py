@@ -15,11 +15,9 @@ from ..models.engine import load_engine
 from ..models.trim import TrimResult, parse_fixed, trim
 from ..models.turbulence import load_turbulence
 from ..models.wake import WakeGeometry, in_vortex_core, load_wake, wake_loads
+from .scenario import SEPARATION_LIMIT_B
 
 __all__ = ["TrimConfig", "Models", "SEPARATION_LIMIT_B"]
-
-#: largest |eta|, |zeta| accepted [b]; beyond it the follower is not in formation
-SEPARATION_LIMIT_B = 20.0
 
 
 @dataclass(frozen=True)

@@ -275,7 +275,7 @@ class MarkerView:
     command and estimate and takes the leader's state for the rest)."""
 
     def __init__(self, setup):
-        m, scenario = setup.m, setup.scenario
+        m, scenario = setup.models, setup.scenario
         self.dt, self.dt_ns, self.span = setup.dt, setup.dt_ns, m.span
         self.scenario = scenario
         #: the trailing vortices drawn as far aft as the formation reaches [b]

@@ -101,7 +101,7 @@ class Sweep:
 
         Raises FflightError naming the setting and the problem.
         """
-        from .components import Setup
+        from .components import RunSetup
         from .setup import Models
         for key, _ in (*self.settings, *self.grid):
             if key in OWN_OPTIONS:
@@ -121,7 +121,7 @@ class Sweep:
         for case in cases[:len(cases) // len(self.seeds)]:   # one seed's cases: the seed changes nothing checked
             scen = _load(self.scenario, directory, case.settings, f"case {case.id}")
             try:
-                Setup(models, _with(scen, case.seed, self.duration_s))
+                RunSetup(models, _with(scen, case.seed, self.duration_s))
             except FflightError as exc:
                 raise FflightError(f"case {case.id}: {exc}") from None
 
