@@ -44,3 +44,16 @@ def summary(path, t_from: float = 0.0, t_to: float = float("inf")) -> dict:
     """sim.report.summarize, once per recording and window (several tests read the same run)."""
     from fflight_ros.sim.report import summarize
     return summarize(path, t_from, t_to)
+
+
+#: E1's box: where every ES run must stop, around the optimum on the no-fly boundary (the still-air
+#: E1 of the thesis, Figs. 7.11-7.14, L2375-L2421, with the margins of docs/extremum-seeking.md S9): eta [b] ...
+E1_BOX_ETA_B = (0.98, 1.15)
+#: ... and |zeta| [b]
+E1_BOX_ZETA_B = 0.15
+
+
+def assert_in_e1_box(rep: dict) -> None:
+    """The report's final separation (``final_eta_b``, ``final_zeta_b``) lies in E1's box."""
+    eta, zeta = rep["final_eta_b"], rep["final_zeta_b"]
+    assert E1_BOX_ETA_B[0] <= eta <= E1_BOX_ETA_B[1] and abs(zeta) <= E1_BOX_ZETA_B, (eta, zeta)

@@ -10,7 +10,7 @@ import pytest
 from fflight_ros.sim.report import read_topics, summarize
 from fflight_ros.sim.runner import TOPICS
 
-from runs import record, record_all
+from runs import assert_in_e1_box, record, record_all
 
 
 def _run(tmp_path_factory, name, **changes):
@@ -132,7 +132,7 @@ def test_extremum_seeking_nominal(recorded):
     path, stats = recorded("es_nominal")
     rep = summarize(path)
     assert not stats["stopped"] and rep["es_converged"]
-    assert 0.98 <= rep["final_eta_b"] <= 1.15 and abs(rep["final_zeta_b"]) <= 0.15
+    assert_in_e1_box(rep)
     assert rep["eta_min_b"] >= 1.0 and rep["aileron_saturated_pct"] == 0.0
     assert rep["diff_thrust_mean_kN"] <= 0.10 * rep["follower_thrust_mean_kN"] + 1e-6
     assert 21.5 <= rep["es_thrust_saving_pct"] <= 28.5

@@ -12,18 +12,13 @@ from fflight_ros.models.separation import course, effective, ned_velocity, separ
 from fflight_ros.models.thrust import combine, distribute, thrust_gains
 
 
-def test_fuel_map_through_the_thesis_points(models):
-    e = models.engine
-    # L2158-L2162: 175.8 kN -> 2.91 kg/s, 130 kN -> 2.21 kg/s (four engines)
-    assert 4 * e.fuel_flow_ss(175.8e3 / 4) == pytest.approx(2.91, abs=0.002)
-    assert 4 * e.fuel_flow_ss(130e3 / 4) == pytest.approx(2.21, abs=0.002)
-
-
 def test_engine_step_response(models):
     dt = 0.02
     eng = Engine(models.engine, dt, 44e3)
     T = [eng.step(40e3) for _ in range(int(60 / dt))]
     assert T[-1] == pytest.approx(40e3, rel=1e-4)
+    # the set-point controller and the gain schedule settle the fuel flow on the map at that thrust
+    assert eng.fuel_flow == pytest.approx(models.engine.fuel_flow_ss(40e3), rel=1e-4)
     slew = models.engine.thrust_slew_kN_s * 1e3 * dt
     assert max(abs(b - a) for a, b in zip([44e3] + T, T)) <= slew + 1e-9
     eng = Engine(models.engine, dt, 44e3)

@@ -8,7 +8,7 @@ import pytest
 
 from fflight_ros.sim.report import SUMMARY_TOPICS, read_topics
 
-from runs import record_all, summary
+from runs import assert_in_e1_box, record_all, summary
 
 E4_SEEDS = (1, 2, 3)
 DIFF_THRUST_LIMIT = 0.10        # delta_T limit of the ES runs (L2410)
@@ -41,7 +41,7 @@ def test_light_turbulence_converges_on_every_seed(runs, seed):
     wake, differential thrust within its limit."""
     rep = summary(runs[f"es_light_seed{seed}"])
     assert rep["controlled"] and rep["es_converged"]
-    assert 0.98 <= rep["final_eta_b"] <= 1.15 and abs(rep["final_zeta_b"]) <= 0.15
+    assert_in_e1_box(rep)
     assert 21.0 <= rep["es_thrust_saving_pct"] <= 29.0
     assert rep["eta_min_b"] >= 1.0 and rep["aileron_saturated_pct"] == 0.0
     assert rep["diff_thrust_mean_kN"] <= DIFF_THRUST_LIMIT * rep["follower_thrust_mean_kN"]
@@ -63,7 +63,7 @@ def test_held_out_starts_reach_the_same_optimum(runs, name):
     turbulence) the ES stops in E1's box with E4's saving, out of the inner wake."""
     rep = summary(runs[name])
     assert rep["controlled"] and rep["es_converged"]
-    assert 0.98 <= rep["final_eta_b"] <= 1.15 and abs(rep["final_zeta_b"]) <= 0.15
+    assert_in_e1_box(rep)
     assert rep["eta_min_b"] >= 1.0 and rep["aileron_saturated_pct"] == 0.0
     _assert_held_at_the_boundary(rep)
 

@@ -10,7 +10,7 @@ import pytest
 
 from fflight_ros.sim.report import SUMMARY_TOPICS, read_topics
 
-from runs import record_all, summary
+from runs import assert_in_e1_box, record_all, summary
 
 TUNING = ("es_tuning_a", "es_tuning_b", "es_tuning_c")
 DIFF_THRUST_LIMIT = 0.10        # delta_T limit of the ES runs (L2410)
@@ -40,7 +40,7 @@ def _assert_stopped_in_box(path):
     the inner wake, no aileron saturation, delta_T within its 10 %; the report."""
     rep = summary(path)
     assert rep["controlled"] and rep["es_converged"] and rep["es_final_mode"] == "optimum_hold"
-    assert 0.98 <= rep["final_eta_b"] <= 1.15 and abs(rep["final_zeta_b"]) <= 0.15
+    assert_in_e1_box(rep)
     assert rep["eta_min_b"] >= 1.0 and rep["aileron_saturated_pct"] == 0.0
     assert rep["diff_thrust_mean_kN"] <= DIFF_THRUST_LIMIT * rep["follower_thrust_mean_kN"] + 1e-6
     return rep

@@ -8,7 +8,7 @@ import pytest
 
 from fflight_ros.sim.report import SUMMARY_TOPICS, read_topics
 
-from runs import record_all, summary
+from runs import assert_in_e1_box, record_all, summary
 
 SCENARIOS = ("link_latency", "link_dropouts", "link_blackout", "link_loss")
 SAFE_ETA_B = 1.5       # config/link.yaml retreat.safe_eta_b
@@ -48,7 +48,7 @@ def test_latency_is_dead_reckoned_and_seeking_converges(runs):
     assert rep["link_max_data_age_s"] == pytest.approx(0.26) and rep["link_lost_s"] == 0.0
     assert rep["link_rejected_stale"] > 0                     # jitter reorders; late ones refused
     assert rep["es_converged"]
-    assert 0.98 <= rep["final_eta_b"] <= 1.15 and abs(rep["final_zeta_b"]) <= 0.15
+    assert_in_e1_box(rep)
 
 
 def test_dropouts_and_corruption_are_rejected_never_used(runs):
