@@ -20,8 +20,8 @@ from __future__ import annotations
 
 import dataclasses
 import math
-from dataclasses import dataclass
 from functools import cached_property
+from typing import NamedTuple
 
 import numpy as np
 
@@ -240,9 +240,8 @@ class Link:
         return self.channel.step(k, leader)
 
 
-@dataclass(frozen=True)
-class FollowerReport:
-    """What the follower reports at one tick."""
+class FollowerReport(NamedTuple):
+    """What the follower reports at one tick (a tuple: one is made every tick)."""
 
     state: State
     sep: Separation          # exact (xi, eta, zeta) [b]

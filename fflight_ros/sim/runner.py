@@ -14,7 +14,7 @@ tick is handed to the recorder with the tick's sim time.
 from __future__ import annotations
 
 import time
-from dataclasses import dataclass
+from typing import NamedTuple
 
 from .components import (
     FollowerInWake,
@@ -35,9 +35,8 @@ from .topics import CLOCK_TOPIC, TOPICS, check_topics, encode_clock, stamp_ns, t
 __all__ = ["Formation", "run", "run_metadata", "parameters_metadata"]
 
 
-@dataclass
-class TickOutput:
-    """Everything one tick produced (what the nodes publish)."""
+class TickOutput(NamedTuple):
+    """Everything one tick produced (what the nodes publish; a tuple: one is made every tick)."""
 
     tick: int
     gust_leader: object
