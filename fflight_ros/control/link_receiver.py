@@ -124,9 +124,10 @@ class LeaderReceiver:
 
     def _reject_reason(self, k: int, sent_tick: int, s: State) -> tuple[str, str] | None:
         """(counter, reason) when the frame must be rejected, else None."""
-        for name, value in zip(State._fields, s):
-            if not math.isfinite(value):
-                return "rejected_nonfinite", f"tick {k}: {name} is {value}"
+        if not math.isfinite(sum(s)):     # a NaN or an infinity makes the sum one (or it overflowed)
+            for name, value in zip(State._fields, s):
+                if not math.isfinite(value):
+                    return "rejected_nonfinite", f"tick {k}: {name} is {value}"
         for i, lo, hi in self._limits:
             if not lo <= s[i] <= hi:
                 return "rejected_range", f"tick {k}: {State._fields[i]} = {s[i]:g} outside [{lo:g}, {hi:g}]"

@@ -21,6 +21,7 @@ from typing import NamedTuple
 import numpy as np
 
 from ..config import field_range, load
+from ._jit import njit
 
 __all__ = [
     "WakeParams", "WakeGeometry", "Influence", "WakeLoads", "Increments",
@@ -30,6 +31,9 @@ __all__ = [
 
 _Q = math.pi / 4.0      # leader bound-vortex span / b: vortices at +/- pi/8
 _E = math.pi / 8.0
+# Python's pi ** n, fixed here: compiled code would form its own powers, a last bit apart
+_PI2 = math.pi ** 2
+_PI3 = math.pi ** 3
 
 
 def vortex_lines(length_b: float, eta_b: float = 0.0, zeta_b: float = 0.0) -> np.ndarray:
@@ -138,10 +142,12 @@ class Increments(NamedTuple):
 NO_WAKE = WakeLoads(0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, False)
 
 
+@njit
 def _A(y: float, z: float, mu2: float) -> float:
     return y * y + z * z + mu2
 
 
+@njit
 def influence(eta: float, zeta: float, geo: WakeGeometry) -> Influence:
     """Closed-form influence factors (Eq. 3.16, with the squares restored) at (eta, zeta) [b]."""
     mu2 = geo.mu * geo.mu
@@ -187,17 +193,18 @@ def influence_quadrature(eta: float, zeta: float, geo: WakeGeometry) -> Influenc
     return Influence(sigma, tau, sigma_f, sigma_w)
 
 
+@njit
 def wake_loads(eta: float, zeta: float, CL_leader: float, geo: WakeGeometry) -> WakeLoads:
     """Eq. 3.17 (corrected) at effective separation (eta*, zeta*) for leader lift coefficient C_L^j."""
     f = influence(eta, zeta, geo)
     pi = math.pi
     AR = geo.aspect_ratio
-    k_drag = 2.0 * CL_leader / (pi ** 3 * AR)          # times C_L^k
-    k_lift = geo.cl_alpha * CL_leader / (2.0 * pi ** 2 * AR)
+    k_drag = 2.0 * CL_leader / (_PI3 * AR)          # times C_L^k
+    k_lift = geo.cl_alpha * CL_leader / (2.0 * _PI2 * AR)
     k_fin = 2.0 * CL_leader / (pi * AR * geo.zeta_f)
     dCL = -k_lift * f.sigma_jk
     dCm = (dCL * geo.h_minus_h0
-           + geo.tail_volume * 2.0 * geo.a1 * CL_leader / (pi ** 3 * geo.eta_h * AR) * geo.one_minus_deps * f.sigma_jkw)
+           + geo.tail_volume * 2.0 * geo.a1 * CL_leader / (_PI3 * geo.eta_h * AR) * geo.one_minus_deps * f.sigma_jkw)
     return WakeLoads(
         dCD_per_CLk=k_drag * f.sigma_jk,
         dCL=dCL,
