@@ -23,6 +23,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ..config import ConfigError, field_range, load
+from ._jit import njit
 
 __all__ = ["TurbulenceParams", "forming_filters", "Turbulence", "FrozenField", "load_turbulence"]
 
@@ -72,6 +73,12 @@ def forming_filters(sigma: float, L: float, V: float, b: float):
     Hq = -(s / V) / (1 + 4.0 * b / (math.pi * V) * s) * Hw
     Hr = (s / V) / (1 + 3.0 * b / (math.pi * V) * s) * Hv
     return {"u": (Hu, 0), "v": (Hv, 1), "w": (Hw, 2), "p": (Hp, 3), "q": (Hq, 2), "r": (Hr, 1)}
+
+
+@njit
+def _shaping_step(A, B, C, D, x, n, sigma):
+    """One tick of the forming filters: gusts sigma (C x + D n) and the next state A x + B n."""
+    return sigma * (C @ x + D @ n), A @ x + B @ n
 
 
 class Turbulence:
@@ -129,8 +136,7 @@ class Turbulence:
             self._next = 0
         n = self._noise[self._next]
         self._next += 1
-        y = self.sigma * (self.C @ self.x + self.D @ n)
-        self.x = self.A @ self.x + self.B @ n
+        y, self.x = _shaping_step(self.A, self.B, self.C, self.D, self.x, n, self.sigma)
         return y
 
 
