@@ -3,6 +3,8 @@ from __future__ import annotations
 
 import math
 
+from ..models._jit import njit
+
 __all__ = ["clamp", "RateLimiter", "LowPass", "DiscreteFilter"]
 
 
@@ -43,6 +45,12 @@ class LowPass:
         return self.value
 
 
+@njit
+def _lti_step(Ad, Bd, C, D, x, u):
+    """y = C x + D u of this tick and the next state Ad x + Bd u (a SISO filter)."""
+    return C @ x + D * u, Ad @ x + Bd * u
+
+
 class DiscreteFilter:
     """A continuous LTI filter (A, B, C, D), SISO, discretised exactly for an input held over the tick.
 
@@ -57,14 +65,14 @@ class DiscreteFilter:
         from scipy.signal import cont2discrete
         Ad, Bd, Cd, Dd, _ = cont2discrete((np.atleast_2d(A), np.atleast_2d(B), np.atleast_2d(C),
                                            np.atleast_2d(D)), dt, method="zoh")
-        self.Ad, self.Bd = Ad, Bd[:, 0]
-        self.C, self.D = Cd[0], float(Dd[0, 0])
+        # contiguous copies: the compiled step takes one array layout
+        self.Ad, self.Bd = np.ascontiguousarray(Ad), np.ascontiguousarray(Bd[:, 0])
+        self.C, self.D = np.ascontiguousarray(Cd[0]), float(Dd[0, 0])
         self.x = np.zeros(Ad.shape[0])
 
     def step(self, u: float) -> float:
-        y = float(self.C @ self.x) + self.D * u
-        self.x = self.Ad @ self.x + self.Bd * u
-        return y
+        y, self.x = _lti_step(self.Ad, self.Bd, self.C, self.D, self.x, u)
+        return float(y)
 
     def settle(self, u: float) -> None:
         import numpy as np
