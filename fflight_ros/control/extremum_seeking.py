@@ -31,6 +31,7 @@ from typing import NamedTuple
 import numpy as np
 
 from ..config import field_range, load
+from ..models._jit import njit
 from .blocks import DiscreteFilter, LowPass
 
 __all__ = ["Zones", "ESParams", "load_es", "PitchObserver", "EsStatus", "ExtremumSeeker", "band_pass", "eta_floor",
@@ -156,6 +157,16 @@ def band_pass(period_s: float, dt: float) -> DiscreteFilter:
     w = 2 pi / period_s [rad/s], discretised for the tick dt [s]."""
     w = 2.0 * math.pi / period_s
     return DiscreteFilter(*_butter_ss(3, [0.5 * w, 2.0 * w], "bandpass"), dt)
+
+
+@njit
+def _slide(prod, total, i, *row):
+    """Put ``row`` into the ring ``prod`` at ``i`` and update its running sum ``total`` (both in
+    place); returns the sum's items."""
+    for j in range(len(row)):
+        total[j] += row[j] - prod[i, j]
+        prod[i, j] = row[j]
+    return total[0], total[1], total[2], total[3], total[4], total[5]
 
 
 class _PeriodMean:
@@ -341,11 +352,8 @@ class ExtremumSeeker:
             m = (math.sin(wt - self.phase[0]), math.cos(wt - self.phase[1]))
             return [self.lpf[i].step(y * m[i]) for i in range(2)]
         if self.params.demodulation == "separation":
-            row = np.array((y * s, y * c, y_eta * s, y_eta * c, y_zeta * s, y_zeta * c))
-            i = self._k % self.n_period
-            self._prod_sum += row - self._prod[i]
-            self._prod[i] = row
-            a, b, es, ec, zs, zc = self._prod_sum
+            a, b, es, ec, zs, zc = _slide(self._prod, self._prod_sum, self._k % self.n_period,
+                                          y * s, y * c, y_eta * s, y_eta * c, y_zeta * s, y_zeta * c)
             det = es * zc - zs * ec
             norm = math.hypot(es, ec) * math.hypot(zs, zc)
             if norm < 1e-300:
