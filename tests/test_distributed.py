@@ -276,17 +276,15 @@ def test_two_formations_share_one_domain_under_namespaces(in_process, models, tm
              "--quiet", "--namespace", ns, *extra] for ns, extra in (("f1", []), ("f2", ["--seed", "2", "--composed"]))]
     procs = [subprocess.Popen(c, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True) for c in cmds]
     outs = [p.communicate(timeout=600) for p in procs]
-    assert [p.returncode for p in procs] == [0, 0], [e[-1000:] for _, e in outs]
+    # whole: the clock's start-up timeout names the nodes it still waits for
+    assert [p.returncode for p in procs] == [0, 0], "\n".join(
+        f"--- /{ns}: exit {p.returncode}, stderr:\n{err}" for ns, p, (_, err) in zip(("f1", "f2"), procs, outs))
     for ns, reference in (("f1", in_process), ("f2", other)):
         got = messages(tmp_path / f"{ns}.mcap")
         for topic in RECORDED_TOPICS:
             assert got[f"/{ns}{topic}"] == reference[topic], (ns, topic)
         loggers = {deserialize_message(d, msg_class("rcl_interfaces/msg/Log")).name for _, d in got["/rosout"]}
         assert loggers == {f"{ns}.{n}" for n in GRAPH}, ns
-
-
-
-
 
 
 def test_topic_tools_on_a_live_graph(distributed):
