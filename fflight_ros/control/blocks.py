@@ -8,7 +8,6 @@ from ..models._jit import njit
 __all__ = ["clamp", "RateLimiter", "LowPass", "DiscreteFilter"]
 
 
-@njit
 def clamp(value: float, lo: float, hi: float) -> tuple[float, bool]:
     """``value`` limited to [lo, hi], and whether the limit was active."""
     if value > hi:
