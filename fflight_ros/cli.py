@@ -281,7 +281,7 @@ def _finish_run(path, stats, args) -> int:
     if missing:
         print(f"no report: it needs {', '.join(missing)} recorded", file=sys.stderr)
     elif stats["ticks"] and path.is_file():
-        _print(summarize(path), args.json, width=28)
+        _print(summarize(path, config_dir=args.config_dir), args.json, width=28)
     return 1 if stats["stopped"] else 0
 
 
@@ -413,7 +413,7 @@ def cmd_report(args) -> int:
     t_to = math.inf if args.to is None else args.to
     if args.from_ < 0 or t_to <= args.from_:
         raise FflightError(f"--from {args.from_:g} --to {t_to:g}: empty window")
-    rep = summarize(args.run, args.from_, t_to)
+    rep = summarize(args.run, args.from_, t_to, args.config_dir)
     if args.table is not None:
         _print_table(args.table, rep, recording_metadata(args.run).get("fflight", {}), args.json)
         return 0

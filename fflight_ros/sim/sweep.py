@@ -169,7 +169,7 @@ def run_case(scenario: str, case: Case, duration_s: float | None, from_s: float,
         if stats["stopped"]:
             row.update(status="failed", reason=stats["stopped"])
         try:
-            row.update(summarize(path, from_s))
+            row.update(summarize(path, from_s, config_dir=models.dir))
         except FflightError as exc:      # stopped before the window: the reason says why
             if row["status"] == "ok":
                 row.update(status="failed", reason=str(exc))
