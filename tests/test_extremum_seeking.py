@@ -11,7 +11,13 @@ from types import SimpleNamespace
 
 import pytest
 
-from fflight_ros.control.extremum_seeking import ExtremumSeeker, load_es
+from fflight_ros.control.extremum_seeking import (
+    DecoupledDemodulator,
+    ExtremumSeeker,
+    PerAxisDemodulator,
+    SeparationDemodulator,
+    load_es,
+)
 from fflight_ros.models.separation import Separation
 
 DT = 0.02
@@ -99,23 +105,20 @@ def test_boundary_hold_keeps_the_flown_mean_sigmas_outside(sigma_b):
 
 def test_per_axis_demodulation_leaks_between_axes():
     """A purely lateral gradient seen through unequal lags (161 and 114 deg, the formation-hold loops' at
-    the 30 s dither): the thesis' per-axis demodulation leaks it into the zeta estimate by
-    sin(phi_zeta - phi_eta) (digest §5.3); the decoupled one keeps zeta's at zero."""
+    the 30 s dither): the thesis' per-axis demodulation (L2274) leaks it into the zeta estimate by
+    sin(phi_zeta - phi_eta); the decoupled one keeps zeta's at zero."""
     w = 2 * math.pi / 30.0
-    lags = (math.radians(161.0), math.radians(114.0))
+    lags = [math.radians(161.0), math.radians(114.0)]
     got = {}
-    for mode in ("decoupled", "per_axis"):
-        es = ExtremumSeeker(dataclasses.replace(load_es(), objective="pitch", observer="none", demodulation=mode), None,
-                            SimpleNamespace(theta=THETA_TRIM, delta_e=0.0, T_h=0.0), DT)
-        es.phase = list(lags)
+    for name, demodulator in (("decoupled", DecoupledDemodulator), ("per_axis", PerAxisDemodulator)):
+        demod = demodulator(w, DT, lags)
         n = int(30.0 / DT)
-        grads = [es._demodulate(math.sin(w * k * DT - lags[0]), 0.0, 0.0, k * DT) for k in range(20 * n)]
-        got[mode] = [sum(g[i] for g in grads[-n:]) / n for i in range(2)]
+        grads = [demod.step(math.sin(w * k * DT - lags[0]), 0.0, 0.0, w * k * DT, k, 1.0) for k in range(20 * n)]
+        got[name] = [sum(g[i] for g in grads[-n:]) / n for i in range(2)]
     eta, zeta = got["decoupled"]
     assert eta == pytest.approx(0.5, rel=0.02) and abs(zeta) < 0.01
     eta, zeta = got["per_axis"]
     assert eta == pytest.approx(0.5, rel=0.02) and zeta == pytest.approx(0.5 * math.sin(lags[1] - lags[0]), abs=0.02)
-
 
 
 def test_separation_demodulation_sees_through_the_axes_coupling():
@@ -131,17 +134,15 @@ def test_separation_demodulation_sees_through_the_axes_coupling():
         zeta = 0.05 * math.sin(w * t - 2.0) + 0.36 * math.cos(w * t - 2.25)
         return g[0] * eta + g[1] * zeta, eta, zeta
 
+    p = load_es()
+    n = int(round(p.period_s / DT))
+    demodulators = {"separation": SeparationDemodulator(n, (p.amplitude_eta_b, p.amplitude_zeta_b)),
+                    "decoupled": DecoupledDemodulator(w, DT, [2.6, 2.25])}   # each commanded axis' own lag
     got = {}
-    for mode in ("separation", "decoupled"):
-        es = ExtremumSeeker(dataclasses.replace(load_es(), objective="pitch", observer="none", demodulation=mode), None,
-                            SimpleNamespace(theta=THETA_TRIM, delta_e=0.0, T_h=0.0), DT)
-        es._set_mode("coarse")
-        es.phase = [2.6, 2.25]                      # each commanded axis' own lag
-        n = int(30.0 / DT)
+    for mode, demod in demodulators.items():
         for k in range(6 * n):
-            es._k = k
-            grad = es._demodulate(*signals(k * DT), k * DT)
+            grad = demod.step(*signals(k * DT), w * k * DT, k, 1.0)
         got[mode] = grad
-    half = 0.5 * es.params.amplitude_eta_b, 0.5 * es.params.amplitude_zeta_b
-    assert got["separation"] == pytest.approx([g[0] * half[0], g[1] * half[1]], rel=1e-6)
+    half = 0.5 * p.amplitude_eta_b, 0.5 * p.amplitude_zeta_b
+    assert got["separation"] == pytest.approx((g[0] * half[0], g[1] * half[1]), rel=1e-6)
     assert got["decoupled"][1] > 0.0

@@ -26,6 +26,7 @@ from __future__ import annotations
 import math
 from collections import deque
 from dataclasses import dataclass, field
+from enum import Enum
 from typing import NamedTuple
 
 import numpy as np
@@ -35,15 +36,11 @@ from ..models._jit import njit
 from .blocks import DiscreteFilter, LowPass
 
 __all__ = ["Zones", "ESParams", "load_es", "PitchObserver", "EsStatus", "ExtremumSeeker", "band_pass", "eta_floor",
-           "MODES"]
+           "Mode", "MODES", "SeparationDemodulator", "PerAxisDemodulator", "DecoupledDemodulator",
+           "OptimumEstimate", "BoundaryHold"]
 
 #: the approach counts as settled once eta and zeta moved less than this over a dither period [b]
 SETTLED_B = 0.01
-
-#: "link_lost": the supervisor above the ES stopped it while the air-to-air link is lost
-#: (sim/components.SeparationCommander)
-MODES = ("disengaged", "approach", "phase_sync", "coarse", "fine", "optimum_hold", "no_fly", "link_lost")
-
 
 @dataclass(frozen=True)
 class Zones:
@@ -233,12 +230,148 @@ class BoundaryHold:
         return min(max(eta_hat + 0.5 * (target - (eta_hat + mean)), z.no_fly_eta_b), z.green_eta_max_b)
 
 
+class Mode(Enum):
+    """The supervisor's modes: Table 7.1's zones as the states of its logic controller (Fig. 7.9).
+
+    The value is the EsStatus message's ``mode`` string.
+    """
+
+    DISENGAGED = "disengaged"       # the scenario runs no ES (sim/components.SeparationCommander)
+    APPROACH = "approach"           # flying the schedule until settled in the green zone
+    PHASE_SYNC = "phase_sync"       # dither on, estimate still: learning each axis' lag (L2309-L2311)
+    COARSE = "coarse"               # green zone: full gains and amplitudes
+    FINE = "fine"                   # yellow zone (mean pitch below 4.1 deg): gains scaled (L2358)
+    OPTIMUM_HOLD = "optimum_hold"   # red zone (below 3.9 deg) or stopped on the boundary: dither off
+    LINK_LOST = "link_lost"         # stopped by the supervisor above while the air-to-air link is lost
+
+
+#: the modes' message strings, in the order plots stack them
+MODES = tuple(m.value for m in Mode)
+#: the modes in which the gradient is demodulated (the estimate moves in the seeking ones only)
+SEEKING = frozenset({Mode.COARSE, Mode.FINE})
+DEMODULATING = SEEKING | {Mode.PHASE_SYNC}
+#: the modes in which a jump of the objective or the follower inside the boundary restarts the search
+WATCHED = SEEKING | {Mode.OPTIMUM_HOLD}
+
+
+class SeparationDemodulator:
+    """Gradient in the flown separations (docs/extremum-seeking.md S3, the default).
+
+    Over the last dither period, the quadrature components at the dither frequency of the band-passed
+    objective (y ~ a sin wt + b cos wt) and of both band-passed separations give two real equations
+    J = g_eta eta + g_zeta zeta for the gradient in the separations the follower actually flies: no
+    lag enters, nor the follower's coupling between the axes (near eta = 1 a zeta command moves eta
+    more than zeta). A one-period mean, a ring of products and its running sum, forms the components:
+    it is free of the 2w ripple a low-pass leaves, which the ratio of two estimates would amplify.
+    """
+
+    def __init__(self, n_period: int, amplitudes_b: tuple[float, float]):
+        self.n = n_period
+        self.amplitudes_b = amplitudes_b
+        self._prod = np.zeros((n_period, 6))
+        self._sum = np.zeros(6)
+
+    def restart(self) -> None:
+        """Forget the window (its products are from before a stop or a wake shift)."""
+        self._prod[:] = 0.0
+        self._sum[:] = 0.0
+
+    def step(self, y: float, y_eta: float, y_zeta: float, wt: float, k: int, dither_scale: float):
+        """(A_eta g_eta / 2, A_zeta g_zeta / 2) [deg] at tick ``k``, dither phase ``wt`` [rad]; A the
+        dither command amplitudes in force (``dither_scale`` times the configured ones)."""
+        s, c = math.sin(wt), math.cos(wt)
+        a, b, es, ec, zs, zc = _slide(self._prod, self._sum, k % self.n,
+                                      y * s, y * c, y_eta * s, y_eta * c, y_zeta * s, y_zeta * c)
+        det = es * zc - zs * ec
+        norm = math.hypot(es, ec) * math.hypot(zs, zc)
+        if norm < 1e-300:
+            return (0.0, 0.0)
+        # separations moving nearly in phase leave the axes indistinguishable: bound the gain
+        det = math.copysign(max(abs(det), 0.2 * norm), det)
+        g = ((a * zc - b * zs) / det, (es * b - ec * a) / det)      # [deg / b]
+        half = 0.5 * dither_scale
+        return (g[0] * half * self.amplitudes_b[0], g[1] * half * self.amplitudes_b[1])
+
+
+class _LagDemodulator:
+    """A demodulation referenced to the dither commands, each axis delayed by its learned lag
+    ``phase`` (a list the phase synchronisation writes [rad]), low-passed (3rd-order Butterworth at w)."""
+
+    def __init__(self, w: float, dt: float, phase: list):
+        lpf = _butter_ss(3, w, "lowpass")
+        self.lpf = (DiscreteFilter(*lpf, dt), DiscreteFilter(*lpf, dt))
+        self.phase = phase
+
+    def restart(self) -> None:
+        """The low-passes forget by themselves."""
+
+
+class PerAxisDemodulator(_LagDemodulator):
+    """The thesis' demodulation (L2274): each axis multiplies by its own dither delayed by its lag.
+    The other axis leaks in as sin(phi_zeta - phi_eta), which does not vanish when the lateral and
+    vertical loops lag differently at the one dither frequency."""
+
+    def step(self, y: float, y_eta: float, y_zeta: float, wt: float, k: int, dither_scale: float):
+        """Gradient estimates (A_eta g_eta / 2, A_zeta g_zeta / 2) [deg] from the band-passed objective ``y``."""
+        m = (math.sin(wt - self.phase[0]), math.cos(wt - self.phase[1]))
+        return (self.lpf[0].step(y * m[0]), self.lpf[1].step(y * m[1]))
+
+
+class DecoupledDemodulator(_LagDemodulator):
+    """The command-referenced demodulation with the cross-talk of the two lags solved: each estimate
+    carries only its own commanded axis."""
+
+    def step(self, y: float, y_eta: float, y_zeta: float, wt: float, k: int, dither_scale: float):
+        """Gradient estimates (A_eta g_eta / 2, A_zeta g_zeta / 2) [deg] from the band-passed objective ``y``."""
+        a = self.lpf[0].step(y * math.sin(wt))
+        b = self.lpf[1].step(y * math.cos(wt))
+        pe, pz = self.phase
+        # a = G_eta cos(pe) + G_zeta sin(pz);  b = -G_eta sin(pe) + G_zeta cos(pz)   (times 1/2)
+        det = math.cos(pe - pz)
+        # lags near 90 deg apart leave the axes indistinguishable: bound the inversion's gain
+        det = math.copysign(max(abs(det), 0.2), det)
+        return ((a * math.cos(pz) - b * math.sin(pz)) / det, (a * math.sin(pe) + b * math.cos(pe)) / det)
+
+
+class OptimumEstimate:
+    """The estimated optimum (eta, zeta) [b]: the gradient's integral (L2274), at most
+    ``estimate_rate_max_b_s`` fast, kept in the green box and out of the inner wake."""
+
+    __slots__ = ("params", "dt", "eta", "zeta")
+
+    def __init__(self, params: ESParams, dt: float):
+        self.params, self.dt = params, dt
+        self.eta = self.zeta = 0.0
+
+    def start(self, eta: float, zeta: float) -> None:
+        """Start at the flown separation, clipped to the green box."""
+        z = self.params.zones
+        self.eta = min(max(eta, z.no_fly_eta_b), z.green_eta_max_b)
+        self.zeta = min(max(zeta, -z.green_zeta_max_b), z.green_zeta_max_b)
+
+    def integrate(self, grad, gain_scale: float, eta_min_b: float) -> None:
+        """One tick down the gradient ``grad`` [deg] with the gains times ``gain_scale``; never below
+        ``eta_min_b`` (the boundary plus the dither in force)."""
+        p, z = self.params, self.params.zones
+        # the estimate moves slowly (ES is the slowest of the three time scales, L2213); the bound
+        # keeps a gust-driven spike of the objective from throwing the follower about
+        r = p.estimate_rate_max_b_s * self.dt
+        self.eta -= min(max(gain_scale * p.gain_eta_b_per_deg_s * grad[0] * self.dt, -r), r)
+        self.zeta -= min(max(gain_scale * p.gain_zeta_b_per_deg_s * grad[1] * self.dt, -r), r)
+        self.eta = min(max(self.eta, eta_min_b), z.green_eta_max_b)
+        self.zeta = min(max(self.zeta, -z.green_zeta_max_b), z.green_zeta_max_b)
+
+
+_DEMODULATORS = {"separation": SeparationDemodulator, "per_axis": PerAxisDemodulator,
+                 "decoupled": DecoupledDemodulator}
+
+
 class ExtremumSeeker:
-    """The ES loop and its logic controller; ``step`` once per tick.
+    """The ES loop of Fig. 7.5 and its logic controller (Table 7.1); ``step`` once per tick.
 
     Parameters
     ----------
-    params : ESParams; lin : LinearModel of the isolated trim (observer); trim : TrimResult
+    params : ESParams; lin : LinearModel of the isolated trim (the pitch observer's); trim : TrimResult
     dt : tick [s]
     """
 
@@ -246,78 +379,206 @@ class ExtremumSeeker:
         p = self.params = params
         self.dt = dt
         self.w = 2.0 * math.pi / p.period_s
-        self.n_period = int(round(p.period_s / dt))
-        lpf = _butter_ss(3, self.w, "lowpass")
+        self.n_period = n = int(round(p.period_s / dt))
         self.bpf_J, self.bpf_eta, self.bpf_zeta = (band_pass(p.period_s, dt) for _ in range(3))
-        self.lpf = [DiscreteFilter(*lpf, dt), DiscreteFilter(*lpf, dt)]
-        # separation-referenced demodulation: the last period's products of the objective and both
-        # separations with sin wt and cos wt, a ring and its running sum (a one-period mean is
-        # free of the 2w ripple a low-pass leaves, which the ratio of two estimates would amplify)
-        self._prod = np.zeros((self.n_period, 6))
-        self._prod_sum = np.zeros(6)
-        self.hold = BoundaryHold(p, self.n_period)
-        self._boundary_hold = False
+        self.phase = [0.0, 0.0]
+        if p.demodulation == "separation":
+            self.demodulator = SeparationDemodulator(n, (p.amplitude_eta_b, p.amplitude_zeta_b))
+        else:
+            self.demodulator = _DEMODULATORS[p.demodulation](self.w, dt, self.phase)
+        self.estimate = OptimumEstimate(p, dt)
+        self.hold = BoundaryHold(p, n)
         self.observer = PitchObserver(lin, trim, dt, p.observer_washout_ratio * self.w) \
             if p.objective == "pitch" and p.observer == "model" else None
         self.theta_trim = trim.theta
-        self.mode = "approach"
-        self.k_act = 0
-        self.eta_hat = self.zeta_hat = 0.0
-        self.phase = [0.0, 0.0]
-        self.grad = [0.0, 0.0]
+        #: (dither scale, gain scale) in each mode; none in the others
+        self._scales = {Mode.COARSE: (1.0, 1.0), Mode.FINE: (p.fine_dither_scale, p.fine_scale),
+                        Mode.PHASE_SYNC: (1.0, 0.0)}
+        self.mode = Mode.APPROACH
         self.dither_scale = self.gain_scale = 0.0
-        self._pitch = _PeriodMean(self.n_period)
-        self._objective = _PeriodMean(self.n_period)
-        self._hold = 0          # ticks a pitch condition has held
-        self._sync: list = []
-        self._track = np.zeros((2, self.n_period))   # last period's (eta, zeta), a ring (rows: fast reductions)
-        self._n_track = 0
-        self._pinned = 0
-        self._pin_zeta = 0.0
-        self._fresh_from = 0    # tick from which the demodulation window holds only the current search
-        self._pitch_hold = 0.0
+        self.grad = (0.0, 0.0)
+        self.k_act = 0          # the tick the ES engaged (the dither's time origin)
         self._k = 0
+        self._pitch = _PeriodMean(n)
+        self._objective_mean = _PeriodMean(n)
+        self._track = np.zeros((2, n))   # last period's (eta, zeta), a ring (rows: fast reductions)
+        self._n_track = 0
+        self._sync: list = []            # the phase synchronisation's (t', y_J, y_eta, y_zeta)
+        self._held_ticks = 0             # ticks a zone condition has held
+        self._pinned = 0                 # ticks the estimate has been pinned on the boundary
+        self._pin_zeta = 0.0
+        self._fresh_from = 0             # tick from which the window holds only the current search
+        self._boundary_hold = False
+        self._pitch_hold = 0.0           # the mean pitch the search stopped at [deg]
 
-    # ------------------------------------------------------------------ helpers
-    def _held(self, condition: bool) -> bool:
-        """True once ``condition`` has held for a full dither period (soft boundaries, L2341)."""
-        self._hold = self._hold + 1 if condition else 0
-        return self._hold >= self.n_period
+    # ------------------------------------------------------------------ the tick (Fig. 7.5)
+    def step(self, sep, theta: float, command_e: float, command_T: float, schedule, wake_alpha: float = 0.0):
+        """Separation command (xi, eta, zeta) [b] and EsStatus for this tick.
 
-    def _set_mode(self, mode: str) -> None:
-        # an optimum on the no-fly boundary: without the dither it is held at a margin the flown eta's
-        # spread sets, not one dither amplitude out
-        self._boundary_hold = mode == "optimum_hold" and self.eta_hat <= self._eta_floor() + 1e-9
-        if self._boundary_hold:
-            self.eta_hat = self.hold.start()
-        self.mode = mode
-        self._hold = 0
-        self._pinned = 0        # a new mode's boundary stop needs a full pinned period of its own
+        sep : the true separation (xi, eta, zeta) [b]; theta : measured pitch [rad];
+        command_e, command_T : the follower's last actuator commands (observer);
+        schedule : the scenario's separation command (used until ES engages, and for xi);
+        wake_alpha : the angle of attack the wake's lift saves [rad] (models.lift_balance; the
+        objective when ``objective`` is ``wake_lift``).
+        """
+        self._k += 1
+        J = self._objective(theta, command_e, command_T, wake_alpha)
+        mean = math.degrees(self._pitch.step(theta))
+        J_mean = self._objective_mean.step(J)
+        self._track[:, self._n_track % self.n_period] = (sep.eta, sep.zeta)
+        self._n_track += 1
+        if self.mode is Mode.APPROACH and self._settled_in_green(sep):
+            self._engage(sep, J)
+        tp = (self._k - self.k_act) * self.dt
+        y_J = self.bpf_J.step(J)
+        y_eta, y_zeta = self.bpf_eta.step(sep.eta), self.bpf_zeta.step(sep.zeta)
+        if self.mode is Mode.PHASE_SYNC:
+            self._synchronise(tp, y_J, y_eta, y_zeta)
+        elif self.mode in SEEKING:
+            self._zone_transitions(mean)
+        # after this tick's transitions: a moved wake or the follower inside the boundary widens
+        # and re-learns (S13); else a stopped search may re-engage
+        if self.mode in WATCHED and self._wake_moved(J, J_mean, sep.eta):
+            self._widen(sep.eta)
+        elif self.mode is Mode.OPTIMUM_HOLD:
+            self._hold_step(sep.eta, mean)
+        if self.mode in DEMODULATING:
+            self.grad = self.demodulator.step(y_J, y_eta, y_zeta, self.w * tp, self._k, self.dither_scale)
+            if self.gain_scale > 0.0:
+                self.estimate.integrate(self.grad, self.gain_scale, self._eta_floor())
+        return self._command(schedule, tp), self._status(J, mean)
+
+    # ------------------------------------------------------------------ the loop's pieces
+    def _objective(self, theta: float, command_e: float, command_T: float, wake_alpha: float) -> float:
+        """J [deg]: minus the angle of attack the wake's lift saves (S11), or Eq. 7.2's
+        delta theta_w = Theta - Theta_z."""
+        if self.params.objective == "wake_lift":
+            return -math.degrees(wake_alpha)
+        theta_z = self.observer.step(command_e, command_T) if self.observer else self.theta_trim
+        return math.degrees(theta - theta_z)
+
+    def _command(self, schedule, tp: float) -> tuple[float, float, float]:
+        """The schedule until engaged; then the estimate plus the circular dither (L2270), never
+        commanding the inner wake."""
+        if self.mode is Mode.APPROACH:
+            return (schedule.xi_b, schedule.eta_b, schedule.zeta_b)
         p = self.params
-        self.dither_scale, self.gain_scale = {"coarse": (1.0, 1.0), "fine": (p.fine_dither_scale, p.fine_scale),
-                              "phase_sync": (1.0, 0.0)}.get(mode, (0, 0))
+        d_eta = self.dither_scale * p.amplitude_eta_b * math.sin(self.w * tp)
+        d_zeta = self.dither_scale * p.amplitude_zeta_b * math.cos(self.w * tp)
+        return (schedule.xi_b, max(self.estimate.eta + d_eta, p.zones.no_fly_eta_b), self.estimate.zeta + d_zeta)
 
-    def _restart_window(self) -> None:
-        """The demodulation window's products are from before a stop or a wake shift: start it
-        afresh, and let it stop the search on the boundary only once full."""
-        self._prod[:] = 0.0
-        self._prod_sum[:] = 0.0
-        self._fresh_from = self._k + self.n_period
-
-    def _widen(self, eta: float) -> None:
-        """The wake moved (the objective jumped) or the follower is at the boundary: step the
-        estimate outward, then learn the phases in the new wake before seeking again."""
-        z = self.params.zones
-        self.eta_hat = min(max(self.eta_hat, eta) + self.params.shift_widen_eta_b, z.green_eta_max_b)
-        self._sync = []
-        self._restart_window()
-        self._set_mode("phase_sync")
+    def _status(self, J: float, mean: float) -> EsStatus:
+        return EsStatus(self.mode.value, self.phase[0], self.phase[1], self.grad[0], self.grad[1],
+                        self.estimate.eta, self.estimate.zeta, J, mean, self.dither_scale, self.gain_scale)
 
     def _eta_floor(self) -> float:
         return eta_floor(self.params, self.dither_scale)
 
+    # ------------------------------------------------------------------ the logic controller (Table 7.1)
+    def _enter(self, mode: Mode) -> None:
+        # an optimum on the no-fly boundary: without the dither it is held at a margin the flown eta's
+        # spread sets, not one dither amplitude out (S9)
+        self._boundary_hold = mode is Mode.OPTIMUM_HOLD and self.estimate.eta <= self._eta_floor() + 1e-9
+        if self._boundary_hold:
+            self.estimate.eta = self.hold.start()
+        self.mode = mode
+        self._held_ticks = 0
+        self._pinned = 0        # a new mode's boundary stop needs a full pinned period of its own
+        self.dither_scale, self.gain_scale = self._scales.get(mode, (0, 0))
+
+    def _stop(self, mean: float) -> None:
+        """The optimum is reached: hold the estimate, remembering the mean pitch [deg] it stopped at."""
+        self._enter(Mode.OPTIMUM_HOLD)
+        self._pitch_hold = mean
+
+    def _held(self, condition: bool) -> bool:
+        """True once ``condition`` has held for a full dither period (soft boundaries, L2341)."""
+        self._held_ticks = self._held_ticks + 1 if condition else 0
+        return self._held_ticks >= self.n_period
+
+    def _settled_in_green(self, sep) -> bool:
+        """In the green zone and the approach settled (moved < 0.01 b over a period), so the phase
+        synchronisation sees the dither and not the approach transient."""
+        z = self.params.zones
+        green = z.no_fly_eta_b < sep.eta < z.green_eta_max_b and abs(sep.zeta) < z.green_zeta_max_b
+        return green and self._n_track >= self.n_period and bool(np.all(np.ptp(self._track, axis=1) < SETTLED_B))
+
+    def _engage(self, sep, J: float) -> None:
+        """Approach -> phase synchronisation: the estimate starts where the follower flies."""
+        self.estimate.start(sep.eta, sep.zeta)
+        self.k_act = self._k
+        for f, u in ((self.bpf_J, J), (self.bpf_eta, sep.eta), (self.bpf_zeta, sep.zeta)):
+            f.settle(u)
+        self._enter(Mode.PHASE_SYNC)
+
+    def _synchronise(self, tp: float, y_J: float, y_eta: float, y_zeta: float) -> None:
+        """Collect the band-passed signals; after ``sync_periods`` periods learn the lags and seek."""
+        self._sync.append((tp, y_J, y_eta, y_zeta))
+        if len(self._sync) >= self.params.sync_periods * self.n_period:
+            self._learn_phases()
+            self._enter(Mode.COARSE)
+
+    def _zone_transitions(self, mean: float) -> None:
+        """Coarse and fine: a stop pinned on the boundary, or the mean pitch [deg] crossing Table 7.1's
+        4.1 deg (gains scaled) and 3.9 deg (stop) for a full period."""
+        z = self.params.zones
+        if self._pinned_on_boundary():
+            self._stop(mean)
+        elif self.mode is Mode.COARSE and self._held(mean < z.gain_pitch_deg):
+            self._enter(Mode.FINE)
+        elif self.mode is Mode.FINE:
+            if mean > z.gain_pitch_deg:
+                if self._held(True):
+                    self._enter(Mode.COARSE)
+            elif self._held(mean < z.optimum_pitch_deg):
+                self._stop(mean)
+
+    def _pinned_on_boundary(self) -> bool:
+        """The optimum inside eta >= 1 sits on the no-fly boundary: an estimate pinned there for a full
+        period, the gradient still pointing inward and zeta (the coordinate still free) no longer
+        moving, is converged as surely as the 3.9 deg margin (S9)."""
+        pinned = (self.estimate.eta <= self._eta_floor() + 1e-9 and self.grad[0] > 0.0
+                  and self._k >= self._fresh_from)
+        self._pinned = self._pinned + 1 if pinned else 0
+        if self._pinned == 1:
+            self._pin_zeta = self.estimate.zeta
+        if self._pinned >= self.n_period and abs(self.estimate.zeta - self._pin_zeta) >= SETTLED_B:
+            self._pinned = 0        # zeta still on its way: a new window
+        return self._pinned >= self.n_period
+
+    def _wake_moved(self, J: float, J_mean: float, eta: float) -> bool:
+        """The objective jumped above its period mean (the wake has moved), or the follower is inside
+        the no-fly boundary's guard (S13)."""
+        p = self.params
+        return J > J_mean + p.shift_rise_deg or eta < p.zones.no_fly_eta_b + p.shift_guard_eta_b
+
+    def _widen(self, eta: float) -> None:
+        """Step the estimate outward of the larger of itself and the flown ``eta`` [b], then learn the
+        phases in the new wake before seeking again."""
+        z = self.params.zones
+        self.estimate.eta = min(max(self.estimate.eta, eta) + self.params.shift_widen_eta_b, z.green_eta_max_b)
+        self._sync = []
+        self._restart_window()
+        self._enter(Mode.PHASE_SYNC)
+
+    def _hold_step(self, eta: float, mean: float) -> None:
+        """Optimum hold: keep a boundary stop at its margin; re-engage if the mean pitch [deg] rises
+        past 3.9 deg and past where it settled (S8)."""
+        z = self.params.zones
+        if self._boundary_hold:
+            self.estimate.eta = self.hold.step(eta, self.estimate.eta)
+        if self._held(mean > max(z.optimum_pitch_deg, self._pitch_hold + self.params.reengage_margin_deg)):
+            self._enter(Mode.FINE if mean < z.gain_pitch_deg else Mode.COARSE)
+            # the window's products are from before the stop (and before whatever moved the wake) (S12)
+            self._restart_window()
+
+    def _restart_window(self) -> None:
+        """Start the demodulation afresh; a stop on the boundary waits until its window is full (S12)."""
+        self.demodulator.restart()
+        self._fresh_from = self._k + self.n_period
+
     def _learn_phases(self) -> None:
-        """Phase lags from the last period of the sync window (digest §6.4; Eq. 7.3 as an option)."""
+        """Each axis' lag from the last period of the synchronisation (S2; Eq. 7.3 as an option)."""
         rows = np.array(self._sync[-self.n_period:])   # columns: t', y_J, y_eta, y_zeta
         arg = self.w * rows[:, 0]
         refs = (np.sin(arg), np.cos(arg))
@@ -331,141 +592,3 @@ class ExtremumSeeker:
                 d = refs[i]
                 c = float(d @ y) / max(float(np.linalg.norm(d) * np.linalg.norm(y)), 1e-300)
                 self.phase[i] = math.acos(max(-1.0, min(1.0, c)))
-
-    def _demodulate(self, y: float, y_eta: float, y_zeta: float, tp: float) -> list:
-        """Gradient estimates (A_eta g_eta / 2, A_zeta g_zeta / 2) [deg] from the band-passed objective
-        ``y`` and separations ``y_eta``, ``y_zeta``; A the dither command amplitudes in force.
-
-        separation (default): the objective's and both separations' quadrature components at the
-        dither frequency (y ~ a sin wt + b cos wt) give two real equations J = g_eta eta + g_zeta zeta
-        for the gradient with respect to the separations the follower actually flies. No lag enters,
-        and neither does the follower's coupling between the axes: near eta = 1 a zeta command
-        moves eta more than zeta (docs/extremum-seeking.md S3).
-        per_axis (the thesis, L2274): each axis multiplies by its own dither delayed by its lag; the
-        other axis leaks in as sin(phi_zeta - phi_eta), which does not vanish when the lateral and
-        vertical loops lag differently at the one dither frequency (digest §5.3). decoupled: solve
-        the 2x2 system the two lags define, so each estimate carries only its own commanded axis.
-        """
-        wt = self.w * tp
-        s, c = math.sin(wt), math.cos(wt)
-        if self.params.demodulation == "per_axis":
-            m = (math.sin(wt - self.phase[0]), math.cos(wt - self.phase[1]))
-            return [self.lpf[i].step(y * m[i]) for i in range(2)]
-        if self.params.demodulation == "separation":
-            a, b, es, ec, zs, zc = _slide(self._prod, self._prod_sum, self._k % self.n_period,
-                                          y * s, y * c, y_eta * s, y_eta * c, y_zeta * s, y_zeta * c)
-            det = es * zc - zs * ec
-            norm = math.hypot(es, ec) * math.hypot(zs, zc)
-            if norm < 1e-300:
-                return [0.0, 0.0]
-            # separations moving nearly in phase leave the axes indistinguishable: bound the gain
-            det = math.copysign(max(abs(det), 0.2 * norm), det)
-            g = ((a * zc - b * zs) / det, (es * b - ec * a) / det)      # [deg / b]
-            half = 0.5 * self.dither_scale
-            return [g[0] * half * self.params.amplitude_eta_b, g[1] * half * self.params.amplitude_zeta_b]
-        a = self.lpf[0].step(y * s)
-        b = self.lpf[1].step(y * c)
-        pe, pz = self.phase
-        # a = G_eta cos(pe) + G_zeta sin(pz);  b = -G_eta sin(pe) + G_zeta cos(pz)   (times 1/2)
-        det = math.cos(pe - pz)
-        # lags near 90 deg apart leave the axes indistinguishable: bound the inversion's gain
-        det = math.copysign(max(abs(det), 0.2), det)
-        return [(a * math.cos(pz) - b * math.sin(pz)) / det, (a * math.sin(pe) + b * math.cos(pe)) / det]
-
-    # ------------------------------------------------------------------ the tick
-    def step(self, sep, theta: float, command_e: float, command_T: float, schedule, wake_alpha: float = 0.0):
-        """Separation command (xi, eta, zeta) [b] and EsStatus for this tick.
-
-        sep : the true separation (xi, eta, zeta) [b]; theta : measured pitch [rad];
-        command_e, command_T : the follower's last actuator commands (observer);
-        schedule : the scenario's separation command (used until ES engages, and for xi);
-        wake_alpha : the angle of attack the wake's lift saves [rad] (models.lift_balance; the
-        objective when ``objective`` is ``wake_lift``).
-        """
-        p, z = self.params, self.params.zones
-        self._k += 1
-        if p.objective == "wake_lift":
-            J = -math.degrees(wake_alpha)
-        else:
-            theta_z = self.observer.step(command_e, command_T) if self.observer else self.theta_trim
-            J = math.degrees(theta - theta_z)
-        mean = math.degrees(self._pitch.step(theta))
-        J_mean = self._objective.step(J)
-        green = z.no_fly_eta_b < sep.eta < z.green_eta_max_b and abs(sep.zeta) < z.green_zeta_max_b
-        self._track[:, self._n_track % self.n_period] = (sep.eta, sep.zeta)
-        self._n_track += 1
-        if self.mode == "approach":
-            # engage in the green zone once the approach has settled (moved < 0.01 b over a period),
-            # so the phase synchronisation sees the dither and not the approach transient
-            if green and self._n_track >= self.n_period and bool(np.all(np.ptp(self._track, axis=1) < SETTLED_B)):
-                self.eta_hat = min(max(sep.eta, z.no_fly_eta_b), z.green_eta_max_b)
-                self.zeta_hat = min(max(sep.zeta, -z.green_zeta_max_b), z.green_zeta_max_b)
-                self.k_act = self._k
-                for f, u in ((self.bpf_J, J), (self.bpf_eta, sep.eta), (self.bpf_zeta, sep.zeta)):
-                    f.settle(u)
-                self._set_mode("phase_sync")
-        tp = (self._k - self.k_act) * self.dt
-        y_J = self.bpf_J.step(J)
-        y_eta, y_zeta = self.bpf_eta.step(sep.eta), self.bpf_zeta.step(sep.zeta)
-        if self.mode == "phase_sync":
-            self._sync.append((tp, y_J, y_eta, y_zeta))
-            if len(self._sync) >= p.sync_periods * self.n_period:
-                self._learn_phases()
-                self._set_mode("coarse")
-        elif self.mode in ("coarse", "fine"):
-            # the optimum inside eta >= 1 sits on the no-fly boundary (digest §4): an estimate
-            # pinned there for a full period, with zeta (the coordinate still free) no longer moving,
-            # is converged as surely as the 3.9 deg margin
-            pinned = (self.eta_hat <= self._eta_floor() + 1e-9 and self.grad[0] > 0.0
-                      and self._k >= self._fresh_from)
-            self._pinned = self._pinned + 1 if pinned else 0
-            if self._pinned == 1:
-                self._pin_zeta = self.zeta_hat
-            if self._pinned >= self.n_period and abs(self.zeta_hat - self._pin_zeta) >= SETTLED_B:
-                self._pinned = 0        # zeta still on its way: a new window
-            if self._pinned >= self.n_period:
-                self._set_mode("optimum_hold")
-                self._pitch_hold = mean
-            elif self.mode == "coarse" and self._held(mean < z.gain_pitch_deg):
-                self._set_mode("fine")
-            elif self.mode == "fine":
-                if mean > z.gain_pitch_deg:
-                    if self._held(True):
-                        self._set_mode("coarse")
-                elif self._held(mean < z.optimum_pitch_deg):
-                    self._set_mode("optimum_hold")
-                    self._pitch_hold = mean
-        # after this tick's transitions: a moved wake (the objective jumped above its period mean) or
-        # the follower inside the boundary widens and re-learns (S13); else a stopped search may re-engage
-        if self.mode in ("coarse", "fine", "optimum_hold") and (
-                J > J_mean + p.shift_rise_deg or sep.eta < z.no_fly_eta_b + p.shift_guard_eta_b):
-            self._widen(sep.eta)
-        elif self.mode == "optimum_hold":
-            if self._boundary_hold:
-                self.eta_hat = self.hold.step(sep.eta, self.eta_hat)
-            # re-engage if the mean pitch rises past the margin and past where it settled (a moved wake)
-            if self._held(mean > max(z.optimum_pitch_deg, self._pitch_hold + p.reengage_margin_deg)):
-                self._set_mode("fine" if mean < z.gain_pitch_deg else "coarse")
-                # the window's products are from before the stop (and before whatever moved the
-                # wake): start it afresh, and let it stop the search on the boundary only once full
-                self._restart_window()
-        if self.mode in ("coarse", "fine", "phase_sync"):
-            self.grad = self._demodulate(y_J, y_eta, y_zeta, tp)
-            if self.gain_scale > 0.0:
-                # the estimate moves slowly (ES is the slowest of the three time scales, L2213); the
-                # bound keeps a gust-driven spike of the objective from throwing the follower about
-                r = p.estimate_rate_max_b_s * self.dt
-                self.eta_hat -= min(max(self.gain_scale * p.gain_eta_b_per_deg_s * self.grad[0] * self.dt, -r), r)
-                self.zeta_hat -= min(max(self.gain_scale * p.gain_zeta_b_per_deg_s * self.grad[1] * self.dt, -r), r)
-                # never into the inner wake, dither included; stay in the green box (digest §8.4)
-                self.eta_hat = min(max(self.eta_hat, self._eta_floor()), z.green_eta_max_b)
-                self.zeta_hat = min(max(self.zeta_hat, -z.green_zeta_max_b), z.green_zeta_max_b)
-        if self.mode == "approach":
-            cmd = (schedule.xi_b, schedule.eta_b, schedule.zeta_b)
-        else:
-            d_eta = self.dither_scale * p.amplitude_eta_b * math.sin(self.w * tp)
-            d_zeta = self.dither_scale * p.amplitude_zeta_b * math.cos(self.w * tp)
-            cmd = (schedule.xi_b, max(self.eta_hat + d_eta, z.no_fly_eta_b), self.zeta_hat + d_zeta)
-        status = EsStatus(self.mode, self.phase[0], self.phase[1], self.grad[0], self.grad[1],
-                          self.eta_hat, self.zeta_hat, J, mean, self.dither_scale, self.gain_scale)
-        return cmd, status
