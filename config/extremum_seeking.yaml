@@ -8,11 +8,10 @@ gain_eta_b_per_deg_s: 0.15        # integrator gains K_eta, K_zeta (digest G1; t
 gain_zeta_b_per_deg_s: 0.15
 sync_periods: 3                   # phase synchronisation: "two or more periods" (L2311); the phase is
                                   # taken over the last, after the dither-onset transient has decayed
-phase_mode: separation_based      # separation_based | thesis_literal (Eq. 7.3 as printed)
 demodulation: separation          # separation (the gradient in the flown separations) | decoupled (solves the two lags' cross-talk) | per_axis (the thesis, L2274)
 objective: wake_lift              # wake_lift (the wake's lift by the vertical force balance, as the angle of attack it saves;
                                   # docs/extremum-seeking.md S11) | pitch (Eq. 7.2, Theta - Theta_z with the observer below)
-observer: model                   # objective pitch: model (isolated linear model on the actuator commands) | none
+pitch_reference: isolated_model   # objective pitch's Theta_z: isolated_model (the linear model on the actuator commands) | trim (the trim pitch)
 observer_washout_ratio: 0.1       # observer input wash-out at this fraction of the dither frequency (digest §7.3)
 fine_scale: 0.5                   # yellow zone: gains halved (L2358) ...
 fine_dither_scale: 1.0            # ... amplitudes kept (L2358 halves them: 0.5; docs/extremum-seeking.md S10)

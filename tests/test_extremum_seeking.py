@@ -26,7 +26,7 @@ THETA_TRIM = math.radians(4.43)
 
 def _run(optimum, start, seconds=2400.0, statuses=None, **overrides):
     """(es, last status, final (eta, zeta), lags); ``statuses`` collects each tick's EsStatus."""
-    p = dataclasses.replace(load_es(), **{"objective": "pitch", "observer": "none", **overrides})
+    p = dataclasses.replace(load_es(), **{"objective": "pitch", "pitch_reference": "trim", **overrides})
     p = dataclasses.replace(p, zones=dataclasses.replace(p.zones, optimum_pitch_deg=0.0, gain_pitch_deg=0.0))
     trim = SimpleNamespace(theta=THETA_TRIM, delta_e=0.0, T_h=0.0)
     es = ExtremumSeeker(p, None, trim, DT)

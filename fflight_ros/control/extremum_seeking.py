@@ -1,23 +1,27 @@
 """Extremum-seeking supervisor: find the minimum-pitch (minimum-thrust) separation (thesis Ch. 7).
 
-A slow circular dither on the separation commands (a_eta sin wt on eta, a_zeta sin(wt + pi/2)
-on zeta, L2270) makes the follower feel the wake's gradient. The objective is by default the
-angle of attack the wake's lift saves, from the follower's vertical force balance
-(models/lift_balance.py: the quasi-static trim pitch's wake part the thesis' pitch stands for,
-without the pitch the follower's own manoeuvring adds); as in the thesis it can be the wake-induced
-pitch change delta_theta_w = Theta - Theta_z (Eq. 7.2), Theta_z the pitch an isolated-flight linear
-model predicts from the actuator commands (L2313-L2315). It is band-passed
-(3rd-order Butterworth, 0.5 w to 2 w) and demodulated: by default against the band-passed
-separations the follower flies (the gradient in eta and zeta themselves, whatever the follower's
-lags and coupling between the axes), or as in the thesis with each axis' dither delayed by its
-learned phase lag and low-passed (3rd-order Butterworth at w). The gradient is integrated into the
-estimate of the optimum (eta_hat, zeta_hat), to which the dither is added again (L2274). A logic controller
-(Table 7.1, Fig. 7.9 as reconstructed in the ES digest §8.4) engages it in the green zone, learns
-the phases over two dither periods, halves gains and amplitude when the mean pitch falls below
-4.1 deg, stops at 3.9 deg and re-engages if the mean pitch rises again; it never commands the
-inner wake (eta < 1). A sudden rise of the objective (the wake has moved) or the follower drifting
-to the no-fly boundary steps the estimate outward and restarts the search with the phase
-synchronisation (docs/extremum-seeking.md S13).
+The loop of Fig. 7.5, one piece each:
+
+* the objective J [deg]: by default the angle of attack the wake's lift saves, from the follower's
+  vertical force balance (models/lift_balance.py; docs/extremum-seeking.md S11); as in the thesis
+  it can be the wake-induced pitch change delta_theta_w = Theta - Theta_z (Eq. 7.2), Theta_z the
+  pitch an isolated-flight linear model predicts from the actuator commands (:class:`PitchObserver`,
+  L2313-L2315);
+* a slow circular dither on the separation commands, a_eta sin wt on eta and a_zeta sin(wt + pi/2)
+  on zeta (L2270), added to the estimate of the optimum;
+* the band-pass (3rd-order Butterworth, 0.5 w to 2 w) of the objective and of the flown separations;
+* the demodulator, chosen at construction: by default against the band-passed separations
+  (:class:`SeparationDemodulator`, the gradient in eta and zeta themselves, whatever the follower's
+  lags and coupling between the axes), or as in the thesis each axis' dither delayed by its learned
+  lag and low-passed (:class:`PerAxisDemodulator`, L2274; :class:`DecoupledDemodulator`);
+* the estimate (eta_hat, zeta_hat), the gradient's integral (:class:`OptimumEstimate`);
+* the logic controller, a state machine over :class:`Mode` (Table 7.1 and Fig. 7.9, the red row's
+  inequality read as Theta < 3.9 deg): it engages in the green zone, learns the lags over the phase
+  synchronisation, halves the gains when the mean pitch falls below 4.1 deg, stops at 3.9 deg or
+  pinned on the no-fly boundary (held there by :class:`BoundaryHold`) and re-engages if the mean
+  pitch rises again; it never commands the inner wake (eta < 1). A sudden rise of the objective (the
+  wake has moved) or the follower drifting to the boundary steps the estimate outward and restarts
+  the search with the phase synchronisation (docs/extremum-seeking.md S13).
 
 Separations in wingspans, the objective in degrees, time in seconds.
 """
@@ -44,7 +48,7 @@ SETTLED_B = 0.01
 
 @dataclass(frozen=True)
 class Zones:
-    """Table 7.1 boundaries (the red row's inequality read as Theta < 3.9 deg, digest §8.1)."""
+    """Table 7.1 boundaries (the red row's inequality read as Theta < 3.9 deg)."""
 
     no_fly_eta_b: float = field(metadata=field_range(0.0, 5.0))
     green_eta_max_b: float = field(metadata=field_range(0.0, 5.0))
@@ -63,10 +67,9 @@ class ESParams:
     gain_eta_b_per_deg_s: float = field(metadata=field_range(0.0, 10.0))
     gain_zeta_b_per_deg_s: float = field(metadata=field_range(0.0, 10.0))
     sync_periods: int = field(metadata=field_range(2, 20))
-    phase_mode: str = field(metadata={"choices": ("separation_based", "thesis_literal")})
     demodulation: str = field(metadata={"choices": ("separation", "decoupled", "per_axis")})
     objective: str = field(metadata={"choices": ("pitch", "wake_lift")})
-    observer: str = field(metadata={"choices": ("model", "none")})
+    pitch_reference: str = field(metadata={"choices": ("isolated_model", "trim")})
     observer_washout_ratio: float = field(metadata=field_range(0.0, 1.0))
     fine_scale: float = field(metadata=field_range(0.0, 1.0, lo_open=True))
     fine_dither_scale: float = field(metadata=field_range(0.0, 1.0, lo_open=True))
@@ -92,7 +95,7 @@ class PitchObserver:
 
     State [V, alpha, q, theta] deviations from the isolated trim; inputs (delta_e, T_h) commands
     minus trim, washed out (s / (s + w_wo)) so that Theta_z returns to the trim pitch in steady
-    state, as L2250 says it is (digest §7.3). Returns Theta_z [rad].
+    state, as L2250 says it is (docs/extremum-seeking.md S4). Returns Theta_z [rad].
     """
 
     def __init__(self, lin, trim, dt: float, washout_rad_s: float):
@@ -389,7 +392,7 @@ class ExtremumSeeker:
         self.estimate = OptimumEstimate(p, dt)
         self.hold = BoundaryHold(p, n)
         self.observer = PitchObserver(lin, trim, dt, p.observer_washout_ratio * self.w) \
-            if p.objective == "pitch" and p.observer == "model" else None
+            if p.objective == "pitch" and p.pitch_reference == "isolated_model" else None
         self.theta_trim = trim.theta
         #: (dither scale, gain scale) in each mode; none in the others
         self._scales = {Mode.COARSE: (1.0, 1.0), Mode.FINE: (p.fine_dither_scale, p.fine_scale),
@@ -578,17 +581,11 @@ class ExtremumSeeker:
         self._fresh_from = self._k + self.n_period
 
     def _learn_phases(self) -> None:
-        """Each axis' lag from the last period of the synchronisation (S2; Eq. 7.3 as an option)."""
+        """Each axis' lag from the last period of the synchronisation: the signed quadrature of its
+        band-passed separation against its own dither (S2; Eq. 7.3's arccos cannot tell lead from lag)."""
         rows = np.array(self._sync[-self.n_period:])   # columns: t', y_J, y_eta, y_zeta
         arg = self.w * rows[:, 0]
         refs = (np.sin(arg), np.cos(arg))
-        if self.params.phase_mode == "separation_based":
-            for i, y in enumerate((rows[:, 2], rows[:, 3])):
-                I, Q = float(y @ refs[i]), float(y @ (np.cos(arg) if i == 0 else -np.sin(arg)))
-                self.phase[i] = math.atan2(-Q, I)
-        else:
-            y = rows[:, 1]
-            for i in range(2):
-                d = refs[i]
-                c = float(d @ y) / max(float(np.linalg.norm(d) * np.linalg.norm(y)), 1e-300)
-                self.phase[i] = math.acos(max(-1.0, min(1.0, c)))
+        for i, y in enumerate((rows[:, 2], rows[:, 3])):
+            I, Q = float(y @ refs[i]), float(y @ (np.cos(arg) if i == 0 else -np.sin(arg)))
+            self.phase[i] = math.atan2(-Q, I)
