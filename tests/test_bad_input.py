@@ -54,6 +54,12 @@ SCENARIO_CASES = [
     ("link timeout zero", GOOD, {"link.yaml": ("lost_after_s: 1.0", "lost_after_s: 0.0")}, [],
      "'lost_after_s' = 0 out of range"),
     ("config yaml syntax", GOOD, {"link.yaml": ("receiver:", "receiver: [")}, [], "YAML syntax error"),
+    ("gain missing", GOOD, {"gains.yaml": ("  K_zdot: 0.16126557651358037\n", "")}, [], "missing key 'K_zdot'"),
+    ("gain unknown", GOOD, {"gains.yaml": ("xi_hold:\n", "xi_hold:\n  K_xi_i: 0.1\n")}, [],
+     "unknown key 'K_xi_i'"),
+    ("gain matrix shape", GOOD, {"gains.yaml": ("M_dpdr:\n  - - ", "M_dpdr:\n  - - 1.0\n    - ")}, [],
+     "'M_dpdr' must be 2 x 2"),
+    ("gain not a number", GOOD, {"gains.yaml": ("  K_xi: ", "  K_xi: fast #")}, [], "'K_xi' must be a number"),
     ("duration zero on the command line", GOOD, {}, ["--duration", "0"], "--duration"),
 ]
 

@@ -1,14 +1,15 @@
 """Gain design re-run from config/design.yaml: each loop against the thesis' specs (digest §14)."""
+import dataclasses
 import math
 import warnings
 
 import control as ct
 import numpy as np
 import pytest
-import yaml
 
 from fflight_ros.config import config_dir
 from fflight_ros.control.design import _info, design, lateral_loop
+from fflight_ros.control.gains import load_gains
 from fflight_ros.models.linearize import dutch_roll_index, linearize
 
 
@@ -49,7 +50,7 @@ def test_dpdr_steps(models, designed):
     gains, rep = designed
     assert rep["DPDR (LQR)"].settling_time_s <= 4.4 and rep["DPDR (LQR)"].overshoot_pct < 0.5  # roll step, L1584
     lin = linearize(models.plant, models.leader_trim, models.span)
-    sys = lateral_loop(lin, gains, "dpdr", gravity=models.plant.g)
+    sys = lateral_loop(lin, gains.lateral, "dpdr", gravity=models.plant.g)
     T = np.linspace(0, 60, 6001)
     # (L1591's peak sideslip < 0.06 deg for a 1 deg roll step is 0.068 deg here with the thesis'
     # weights: a known deviation of this lateral model, docs/controller-design.md)
@@ -69,18 +70,20 @@ def test_dutch_roll_decay_rate(designed):
 
 
 def test_shipped_gains_are_the_design(designed):
-    shipped = yaml.safe_load((config_dir() / "gains.yaml").read_text())
+    """config/gains.yaml is what `fflight design` derives from config/design.yaml, section by section."""
+    shipped = load_gains(config_dir())
     gains, _ = designed
-    assert set(shipped) == set(gains)
-    for key, value in gains.items():
-        np.testing.assert_allclose(np.asarray(shipped[key]), np.asarray(value), rtol=1e-6, err_msg=key)
-    assert math.isfinite(shipped["K_xi"])
+    for loop in dataclasses.fields(gains):
+        for f in dataclasses.fields(getattr(gains, loop.name)):
+            np.testing.assert_allclose(np.asarray(getattr(getattr(shipped, loop.name), f.name)),
+                                       np.asarray(getattr(getattr(gains, loop.name), f.name)), rtol=1e-6,
+                                       err_msg=f"{loop.name}.{f.name}")
+    assert math.isfinite(shipped.xi_hold.K_xi)
 
 
 def test_turbulence_check_flies_the_shipped_gains(models):
     """`fflight design`'s nonlinear check: the shipped gains keep both aircraft under control in moderate
     and severe turbulence, and the check sees the severe run's surfaces on their limits."""
-    from fflight_ros.sim.components import load_gains
     from fflight_ros.sim.gain_check import check_in_turbulence
     moderate, severe = check_in_turbulence(models, load_gains(models.dir), duration_s=120.0)
     assert not moderate.lost and not severe.lost

@@ -40,7 +40,7 @@ PARAMS = """es_supervisor:
       period_s: 20.0
 formation_hold:
   ros__parameters:
-    gains.K_xi: {k_xi!r}
+    gains.xi_hold.K_xi: {k_xi!r}
 """
 
 
@@ -83,17 +83,17 @@ def test_ranges_are_the_configuration_rules(setup):
     assert es["extremum_seeking.objective"].choices == ("pitch", "wake_lift")
     with pytest.raises(ConfigError, match="'period_s' = 0.5 out of range"):
         setup.set_parameters("es_supervisor", {"extremum_seeking.period_s": 0.5})
-    with pytest.raises(ConfigError, match="has no parameter 'gains.K_xi'"):
-        setup.set_parameters("es_supervisor", {"gains.K_xi": 0.1})
+    with pytest.raises(ConfigError, match="has no parameter 'gains.xi_hold.K_xi'"):
+        setup.set_parameters("es_supervisor", {"gains.xi_hold.K_xi": 0.1})
 
 
 def test_a_node_parameter_changes_its_component_only(models):
-    """formation_hold's gains.K_xi moves the follower's command, not the leader's own autopilot."""
+    """formation_hold's gains.xi_hold.K_xi moves the follower's command, not the leader's own autopilot."""
     scenario = load_scenario("hold_light", models.dir)
     base, changed = Formation(models, scenario), None
-    k_xi = base.setup.config("formation_hold", "gains")["K_xi"]
-    changed = Formation(models, scenario, parameters={"formation_hold": {"gains.K_xi": 1.5 * k_xi}})
-    assert changed.setup.config("leader", "gains")["K_xi"] == k_xi
+    k_xi = base.setup.config("formation_hold", "gains").xi_hold.K_xi
+    changed = Formation(models, scenario, parameters={"formation_hold": {"gains.xi_hold.K_xi": 1.5 * k_xi}})
+    assert changed.setup.config("leader", "gains").xi_hold.K_xi == k_xi
     a = [base.tick() for _ in range(200)]
     b = [changed.tick() for _ in range(200)]
     assert all(x.leader_cmd == y.leader_cmd for x, y in zip(a, b))
@@ -104,8 +104,8 @@ def test_a_node_parameter_changes_its_component_only(models):
     ("es_supervisor:\n  ros__parameters:\n    extremum_seeking.period_s: 20\n",
      "'extremum_seeking.period_s' must be a double, found 20"),
     ("es_supervisor:\n  ros__parameters:\n    extremum_seeking.period_s: 0.5\n", "'period_s' = 0.5 out of range"),
-    ("es_supervisor:\n  ros__parameters:\n    gains.K_xi: 0.03\n",
-     "node 'es_supervisor' has no parameter 'gains.K_xi'"),
+    ("es_supervisor:\n  ros__parameters:\n    gains.xi_hold.K_xi: 0.03\n",
+     "node 'es_supervisor' has no parameter 'gains.xi_hold.K_xi'"),
     ("/**:\n  ros__parameters:\n    nothing_s: 1.0\n", "has no parameter 'nothing_s'"),
     ("/**:\n  ros__parameters:\n    seed: 3\n", "'seed' is the run's"),
 ])
@@ -154,7 +154,7 @@ def green_runs(models, tmp_path_factory):
     d = tmp_path_factory.mktemp("params")
     scenario, params = d / "green.yaml", d / "params.yaml"
     scenario.write_text(GREEN)
-    k_xi = RunSetup(models, load_scenario(str(scenario))).config("formation_hold", "gains")["K_xi"]
+    k_xi = RunSetup(models, load_scenario(str(scenario))).config("formation_hold", "gains").xi_hold.K_xi
     params.write_text(PARAMS.format(k_xi=1.5 * k_xi))
     runs = {}
     for name, extra in (("default", []), ("in_process", ["--params-file", str(params)])):
@@ -192,7 +192,7 @@ def test_params_file_gives_the_same_run_distributed_and_in_process(green_runs):
     pa = recording_metadata(green_runs["in_process"])["fflight_parameters"]
     pb = recording_metadata(green_runs["launch"])["fflight_parameters"]
     assert pa == pb and set(pa) == set(OWNED)
-    assert json.loads(pb["formation_hold"])["gains.K_xi"] == green_runs["k_xi"]
+    assert json.loads(pb["formation_hold"])["gains.xi_hold.K_xi"] == green_runs["k_xi"]
 
 
 @contextlib.contextmanager
@@ -234,9 +234,10 @@ def test_param_dump_of_a_running_node_lists_the_yaml_gains(tmp_path):
         assert p.returncode == 0, p.stderr
         assert f"on ROS domain {domain}" in p.stderr and f"pid {launch.pid}" in p.stderr
         dumped = yaml.safe_load(p.stdout)["/formation_hold"]["ros__parameters"]
-        for name, value in gains.items():
-            got = dumped["gains"][name]
-            assert np.array_equal(np.ravel(got), np.ravel(value)), name
+        for loop, section in gains.items():
+            for name, value in section.items():
+                got = dumped["gains"][loop][name]
+                assert np.array_equal(np.ravel(got), np.ravel(value)), f"{loop}.{name}"
         assert dumped["use_sim_time"] is True
         p = _param(env, "get", "es_supervisor", "extremum_seeking.period_s")
         assert p.stdout.strip() == "extremum_seeking.period_s: 30.0"

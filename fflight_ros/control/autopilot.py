@@ -9,6 +9,7 @@ import numpy as np
 from ..config import field_range, load
 from ..models.aerodynamics import air_data
 from ..models.aircraft import Commands
+from .gains import Gains
 from .lateral import LateralAutopilot, LatMeasurement
 from .longitudinal import LongitudinalAutopilot, LongMeasurement
 
@@ -88,10 +89,10 @@ def initialize_bumpless(lon: LongitudinalAutopilot, lat: LateralAutopilot, ml: L
     """
     g, ref = lon.g, lon.trim
     v = ml.airspeed - ref.airspeed
-    lon.x_v = (trim.T_h - ref.T_h + g["K_v_p"] * v) / (g["K_v_p"] * g["K_v_i"])
-    lon.x_dq = (ref.delta_e - g["K_alpha"] * (ml.alpha - ref.alpha) - g["K_q"] * ml.q - trim.delta_e) / g["K_zddot_i"]
+    lon.x_v = (trim.T_h - ref.T_h + g.K_v_p * v) / (g.K_v_p * g.K_v_i)
+    lon.x_dq = (ref.delta_e - g.K_alpha * (ml.alpha - ref.alpha) - g.K_q * ml.q - trim.delta_e) / g.K_zddot_i
     if lon.pid:  # r_z = z, so that the climb-rate command is zero
-        lon.x_z = ml.z / g["K_z_pid_i"] + g["K_z_pid_d"] * ml.zdot
+        lon.x_z = ml.z / g.K_z_pid_i + g.K_z_pid_d * ml.zdot
     gl, ref_l = lat.g, lat.trim
     x = np.array([mt.beta - ref_l.beta, mt.p, mt.r, mt.phi - ref_l.phi])
     need = np.array([trim.delta_a - ref_l.delta_a, trim.delta_r - ref_l.delta_r]) + lat.K @ x
@@ -99,8 +100,8 @@ def initialize_bumpless(lon: LongitudinalAutopilot, lat: LateralAutopilot, ml: L
         lat.roll_obs.start(x[0], mt.p, mt.r, mt.aileron - ref_l.delta_a, mt.rudder - ref_l.delta_r)
     phi_c = float(np.linalg.lstsq(lat.M[:, :1], need, rcond=None)[0][0])
     if lat.pid:  # invert phi_c = K_ydot (K_y (r_y - y) - ydot), r_y = K_yi (x_y - K_yd ydot) at zero error
-        r_y = (phi_c / gl["K_ydot"] + mt.ydot) / gl["K_y"] + mt.y
-        lat.x_y = r_y / gl["K_y_pid_i"] + gl["K_y_pid_d"] * mt.ydot
+        r_y = (phi_c / gl.K_ydot + mt.ydot) / gl.K_y + mt.y
+        lat.x_y = r_y / gl.K_y_pid_i + gl.K_y_pid_d * mt.ydot
 
 
 class ConventionalAutopilot:
@@ -111,11 +112,12 @@ class ConventionalAutopilot:
     waypoints, L1608).
     """
 
-    def __init__(self, gains, config: AutopilotConfig, trim, airframe, engine, dt, x0):
+    def __init__(self, gains: Gains, config: AutopilotConfig, trim, airframe, engine, dt, x0):
         act = airframe.actuators
-        self.lon = LongitudinalAutopilot(gains, config.limits, trim, act.elevator, thrust_range(engine), dt)
+        self.lon = LongitudinalAutopilot(gains.longitudinal, config.limits, trim, act.elevator, thrust_range(engine),
+                                         dt)
         # Eq. 5.31's cascaded P loops: the cross-track PID is formation-hold's (L1887)
-        self.lat = LateralAutopilot(gains, config.limits, trim, act.aileron, act.rudder, dt, pid=False,
+        self.lat = LateralAutopilot(gains.lateral, config.limits, trim, act.aileron, act.rudder, dt, pid=False,
                                     sideslip_tau=config.sideslip.blend_time_constant_s)
         self.trim = trim
         self.D_ref = float(x0[11])

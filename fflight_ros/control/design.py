@@ -22,6 +22,7 @@ from scipy.optimize import minimize, minimize_scalar
 
 from ..config import FflightError, field_range, load
 from ..models.linearize import dutch_roll_index, linearize
+from .gains import Gains, LateralGains, LongitudinalGains, XiHoldGains, as_data, partial
 
 __all__ = ["DesignSpecs", "LoopReport", "design", "load_specs", "longitudinal_loop", "lateral_loop",
            "roll_disturbance_loop", "write_gains"]
@@ -148,6 +149,16 @@ def _info(sys, T):
 
 # ---------------------------------------------------------------------------- longitudinal
 
+def _lon(scratch: dict, **trial) -> LongitudinalGains:
+    """The longitudinal gains designed so far (``scratch``) with a ``trial``'s, the rest NaN."""
+    return partial(LongitudinalGains, {**scratch, **trial})
+
+
+def _lat(scratch: dict, **trial) -> LateralGains:
+    """The lateral gains designed so far (``scratch``) with a ``trial``'s, the rest NaN."""
+    return partial(LateralGains, {**scratch, **trial})
+
+
 def _long_plant(lin, V):
     """Outputs v, alpha, q, zdot (down +, V(alpha - theta)), zddot (V(alpha_dot - q)); inputs de, T."""
     A, B = lin.A_long, lin.B_long
@@ -158,29 +169,29 @@ def _long_plant(lin, V):
     return ct.ss(A, B, C, D, inputs=["de", "T"], outputs=["v", "alpha", "q", "zdot", "zddot"], name="plant")
 
 
-def longitudinal_loop(lin, V, g: dict, outer: str = "climb"):
+def longitudinal_loop(lin, V, g: LongitudinalGains, outer: str = "climb"):
     """The closed longitudinal cascade (linear) with gains ``g``.
 
     outer = 'climb': inputs (zdot_c, v_c), outputs (v, zdot); 'altitude': inputs (r_z, v_c)
     with the P loop; 'altitude_pid': (z_c, v_c) with the PID around it; both output (v, zdot, z).
     """
-    dq = ct.ss([[0.0]], [[0.0, 0.0, -1.0, 1.0]], [[-g["K_zddot_i"]]],
-               [[-g["K_alpha"], -g["K_q"], 0.0, g["K_zddot_f"]]],
+    dq = ct.ss([[0.0]], [[0.0, 0.0, -1.0, 1.0]], [[-g.K_zddot_i]],
+               [[-g.K_alpha, -g.K_q, 0.0, g.K_zddot_f]],
                inputs=["alpha", "q", "zddot", "zddot_c"], outputs=["de"], name="dq")
-    climb = ct.ss([], [], [], [[g["K_zdot"], -g["K_zdot"]]], inputs=["zdot_c", "zdot"], outputs=["zddot_c"],
+    climb = ct.ss([], [], [], [[g.K_zdot, -g.K_zdot]], inputs=["zdot_c", "zdot"], outputs=["zddot_c"],
                   name="climb")
-    at = ct.ss([[0.0]], [[1.0, -1.0]], [[g["K_v_p"] * g["K_v_i"]]], [[0.0, -g["K_v_p"]]],
+    at = ct.ss([[0.0]], [[1.0, -1.0]], [[g.K_v_p * g.K_v_i]], [[0.0, -g.K_v_p]],
                inputs=["v_c", "v"], outputs=["T"], name="autothrust")
     blocks = [_long_plant(lin, V), dq, climb, at]
     inputs, outputs = ["zdot_c", "v_c"], ["v", "zdot"]
     if outer in ("altitude", "altitude_pid"):
         outputs = ["v", "zdot", "z"]
         blocks.append(ct.ss([[0.0]], [[1.0]], [[1.0]], [[0.0]], inputs=["zdot"], outputs=["z"], name="zint"))
-        blocks.append(ct.ss([], [], [], [[g["K_z"], -g["K_z"]]], inputs=["r_z", "z"], outputs=["zdot_c"],
+        blocks.append(ct.ss([], [], [], [[g.K_z, -g.K_z]], inputs=["r_z", "z"], outputs=["zdot_c"],
                             name="altitude"))
         if outer == "altitude_pid":
             # r_z = K_zi (x_zi + K_zp e - K_zd zdot), x_zi' = e = z_c - z
-            Ki, Kp, Kd = g["K_z_pid_i"], g["K_z_pid_p"], g["K_z_pid_d"]
+            Ki, Kp, Kd = g.K_z_pid_i, g.K_z_pid_p, g.K_z_pid_d
             blocks.append(ct.ss([[0.0]], [[1.0, -1.0, 0.0]], [[Ki]], [[Ki * Kp, -Ki * Kp, -Ki * Kd]],
                                 inputs=["z_c", "z", "zdot"], outputs=["r_z"], name="pid"))
             inputs = ["z_c", "v_c"]
@@ -199,7 +210,7 @@ def _design_dq(lin, V, spec):
     poles = [complex(*p) for p in spec.short_period_poles] + [spec.integrator_pole]
     K = ct.place(Aa, Ba, poles)[0]
     g = {"K_alpha": float(K[0]), "K_q": float(K[1]), "K_zddot_i": float(K[2]),
-         "K_zddot_f": float(K[2] / spec.integrator_pole)}
+         "K_zddot_f": float(K[2] / spec.integrator_pole)}    # the design's scratch: the gains so far
     achieved = np.linalg.eigvals(Aa - Ba @ K[None, :])
     sp = max(achieved, key=lambda p: p.imag)
     ok = all(min(abs(a - p) for a in achieved) < 1e-6 for p in poles)
@@ -210,7 +221,7 @@ def _design_dq(lin, V, spec):
 def _design_climb_and_autothrust(lin, V, g, climb, at):
     def cost(p):
         trial = dict(g, K_zdot=math.exp(p[0]), K_v_p=math.exp(p[1]), K_v_i=math.exp(p[2]))
-        sys = longitudinal_loop(lin, V, trial)
+        sys = longitudinal_loop(lin, V, _lon(trial))
         if np.max(np.linalg.eigvals(sys.A).real) >= 0.0:
             return 1e3
         ts1, os1 = _info(sys[1, 0], _T_MID)
@@ -222,7 +233,7 @@ def _design_climb_and_autothrust(lin, V, g, climb, at):
     res = minimize(cost, np.log(list(_CLIMB_AUTOTHRUST_START.values())), method="Nelder-Mead",
                    options={"xatol": 1e-3, "fatol": 1e-7, "maxiter": 400})
     g = dict(g, K_zdot=math.exp(res.x[0]), K_v_p=math.exp(res.x[1]), K_v_i=math.exp(res.x[2]))
-    sys = longitudinal_loop(lin, V, g)
+    sys = longitudinal_loop(lin, V, _lon(g))
     poles = list(np.linalg.eigvals(sys.A))
     ts1, os1 = _info(sys[1, 0], _T_MID)
     ts2, os2 = _info(sys[0, 1], _T_LONG)
@@ -265,19 +276,19 @@ def _pid_zeros(p_loop_poles, lead: float):
 
 
 def _design_altitude(lin, V, g, spec):
-    Kz = _scalar_design(lambda k: longitudinal_loop(lin, V, dict(g, K_z=k), "altitude")[2, 0],
+    Kz = _scalar_design(lambda k: longitudinal_loop(lin, V, _lon(g, K_z=k), "altitude")[2, 0],
                         spec.settling_time_s, spec.max_overshoot_pct, _T_LONG, 1e-3, 1.0)
     g = dict(g, K_z=Kz)
-    p_sys = longitudinal_loop(lin, V, g, "altitude")
+    p_sys = longitudinal_loop(lin, V, _lon(g), "altitude")
     ts_p, os_p = _info(p_sys[2, 0], _T_LONG)
     p_poles = list(np.linalg.eigvals(p_sys.A))
 
     kp, kd = _pid_zeros(p_poles, spec.pid_zero_lead)
-    ki = _scalar_design(lambda k: longitudinal_loop(lin, V, dict(g, K_z_pid_i=k, K_z_pid_p=kp, K_z_pid_d=kd),
+    ki = _scalar_design(lambda k: longitudinal_loop(lin, V, _lon(g, K_z_pid_i=k, K_z_pid_p=kp, K_z_pid_d=kd),
                                                     "altitude_pid")[2, 0],
                         spec.settling_time_s, spec.max_overshoot_pct, _T_LONG, 1e-4, 10.0)
     g = dict(g, K_z_pid_i=ki, K_z_pid_p=kp, K_z_pid_d=kd)
-    sys = longitudinal_loop(lin, V, g, "altitude_pid")
+    sys = longitudinal_loop(lin, V, _lon(g), "altitude_pid")
     ts, os_ = _info(sys[2, 0], _T_LONG)
     poles = list(np.linalg.eigvals(sys.A))
     spec_txt = f"t_s {spec.settling_time_s:g} s, OS < {spec.max_overshoot_pct:g} %"
@@ -292,7 +303,7 @@ def _design_altitude(lin, V, g, spec):
 
 # ---------------------------------------------------------------------------- lateral
 
-def lateral_loop(lin, g: dict, outer: str = "velocity", *, gravity: float):
+def lateral_loop(lin, g: LateralGains, outer: str = "velocity", *, gravity: float):
     """The closed lateral cascade (linear), cross-track y [m] starboard +, with gains ``g``.
 
     outer = 'dpdr': inputs (phi_c, beta_c), outputs (phi, beta); 'velocity': input ydot_c;
@@ -300,8 +311,8 @@ def lateral_loop(lin, g: dict, outer: str = "velocity", *, gravity: float):
     ``gravity`` [m/s^2] turns bank into the track's turn rate.
     """
     A, B = lin.A_lat, lin.B_lat[:, :2]
-    K = np.array(g["K_dpdr"])
-    M = np.array(g["M_dpdr"])
+    K = np.array(g.K_dpdr)
+    M = np.array(g.M_dpdr)
     plant = ct.ss(A, B, np.eye(4), np.zeros((4, 2)), inputs=["da", "dr"],
                   outputs=["beta", "p", "r", "phi"], name="plant")
     dpdr = ct.ss([], [], [], np.hstack([M, -K]), inputs=["phi_c", "beta_c", "beta", "p", "r", "phi"],
@@ -311,17 +322,17 @@ def lateral_loop(lin, g: dict, outer: str = "velocity", *, gravity: float):
         return ct.interconnect(blocks, inputs=["phi_c", "beta_c"], outputs=["phi", "beta"])
     # yddot = g phi (Eq. 5.26); beta_c = 0
     blocks.append(ct.ss([[0.0]], [[gravity]], [[1.0]], [[0.0]], inputs=["phi"], outputs=["ydot"], name="turn"))
-    blocks.append(ct.ss([], [], [], [[g["K_ydot"], -g["K_ydot"]], [0.0, 0.0]], inputs=["ydot_c", "ydot"],
+    blocks.append(ct.ss([], [], [], [[g.K_ydot, -g.K_ydot], [0.0, 0.0]], inputs=["ydot_c", "ydot"],
                         outputs=["phi_c", "beta_c"], name="velocity"))
     inputs, outputs = ["ydot_c"], ["ydot"]
     if outer in ("track", "track_pid"):
         outputs = ["ydot", "y"]
         blocks.append(ct.ss([[0.0]], [[1.0]], [[1.0]], [[0.0]], inputs=["ydot"], outputs=["y"], name="yint"))
-        blocks.append(ct.ss([], [], [], [[g["K_y"], -g["K_y"]]], inputs=["r_y", "y"], outputs=["ydot_c"],
+        blocks.append(ct.ss([], [], [], [[g.K_y, -g.K_y]], inputs=["r_y", "y"], outputs=["ydot_c"],
                             name="track"))
         inputs = ["r_y"]
         if outer == "track_pid":
-            Ki, Kp, Kd = g["K_y_pid_i"], g["K_y_pid_p"], g["K_y_pid_d"]
+            Ki, Kp, Kd = g.K_y_pid_i, g.K_y_pid_p, g.K_y_pid_d
             blocks.append(ct.ss([[0.0]], [[1.0, -1.0, 0.0]], [[Ki]], [[Ki * Kp, -Ki * Kp, -Ki * Kd]],
                                 inputs=["y_c", "y", "ydot"], outputs=["r_y"], name="pid"))
             inputs = ["y_c"]
@@ -349,7 +360,7 @@ def _design_dpdr(lin, spec, gravity):
     if dr is None:
         raise FflightError("DPDR design: the closed loop has no oscillatory (Dutch-roll) pair")
     decay = -poles[dr].real
-    sys = lateral_loop(lin, g, "dpdr", gravity=gravity)
+    sys = lateral_loop(lin, _lat(g), "dpdr", gravity=gravity)
     ts_roll, os_roll = _info(sys[0, 0], _T_FAST)
     target = spec.dutch_roll_decay_rate_1_s
     return g, LoopReport("DPDR (LQR)", f"Q 1/{spec.max_state_deg:g} deg^2, R 1/{spec.max_input_deg:g} deg^2; "
@@ -359,18 +370,18 @@ def _design_dpdr(lin, spec, gravity):
                          and abs(decay - target) <= SETTLING_TOLERANCE * target)
 
 
-def roll_disturbance_loop(lin, g: dict, observer: bool = True):
+def roll_disturbance_loop(lin, g: LateralGains, observer: bool = True):
     """The DPDR loop (linear) with the roll-axis disturbance observer if ``observer``: inputs
     (phi_c, a p-dot disturbance [rad/s^2], a rolling moment per roll inertia), output phi. States:
     beta, p, r, phi and the observer's two low-passes and wash-out (control.lateral.RollObserver)."""
     A, B = lin.A_lat, lin.B_lat[:, :2]
-    K, M0 = np.array(g["K_dpdr"]), np.array(g["M_dpdr"])[:, 0]
+    K, M0 = np.array(g.K_dpdr), np.array(g.M_dpdr)[:, 0]
     n = 7 if observer else 4
     F = np.zeros((2, n))            # u = F x + M0 phi_c: the law, less the observer's estimate
     F[:, :4] = -K
     if observer:
-        To, Tw = g["T_roll_observer"], g["T_roll_observer_washout"]
-        row = np.asarray(g["roll_model"], dtype=float)     # L_beta, L_p, L_r, L_da, L_dr
+        To, Tw = g.T_roll_observer, g.T_roll_observer_washout
+        row = np.asarray(g.roll_model, dtype=float)     # L_beta, L_p, L_r, L_da, L_dr
         d = np.zeros(n)                                     # d = (p - lp_p) / T_o - lp_m
         d[1], d[4], d[5] = 1.0 / To, -1.0 / To, -1.0
         F[0] -= (d - np.eye(n)[6]) / row[3]
@@ -403,8 +414,8 @@ def _design_roll_observer(lin, g, spec):
              T_roll_observer_washout=spec.roll_observer_washout_s)
     # the bank a unit step of roll acceleration has built 5 s on (the law alone: its steady 0.63 rad)
     T = np.linspace(0.0, 5.0, 501)
-    bank = {o: float(ct.step_response(roll_disturbance_loop(lin, g, o)[0, 1], T)[1][-1]) for o in (False, True)}
-    sys = roll_disturbance_loop(lin, g)
+    bank = {o: float(ct.step_response(roll_disturbance_loop(lin, _lat(g), o)[0, 1], T)[1][-1]) for o in (False, True)}
+    sys = roll_disturbance_loop(lin, _lat(g))
     ts, os_ = _info(sys[0, 0], _T_FAST)
     poles = list(sys.poles())
     return g, LoopReport("roll observer", f"T {spec.roll_observer_time_constant_s:g} s, wash-out "
@@ -416,23 +427,23 @@ def _design_roll_observer(lin, g, spec):
 
 
 def _design_cross_track(lin, g, spec, gravity):
-    Kyd = _scalar_design(lambda k: lateral_loop(lin, dict(g, K_ydot=k), "velocity", gravity=gravity)[0, 0],
+    Kyd = _scalar_design(lambda k: lateral_loop(lin, _lat(g, K_ydot=k), "velocity", gravity=gravity)[0, 0],
                          spec.velocity_settling_time_s, NO_OVERSHOOT_PCT, _T_MID, 1e-4, 1.0)
     g = dict(g, K_ydot=Kyd)
-    v_sys = lateral_loop(lin, g, "velocity", gravity=gravity)
+    v_sys = lateral_loop(lin, _lat(g), "velocity", gravity=gravity)
     ts_v, os_v = _info(v_sys[0, 0], _T_MID)
-    Ky = _scalar_design(lambda k: lateral_loop(lin, dict(g, K_y=k), "track", gravity=gravity)[1, 0],
+    Ky = _scalar_design(lambda k: lateral_loop(lin, _lat(g, K_y=k), "track", gravity=gravity)[1, 0],
                         spec.settling_time_s, NO_OVERSHOOT_PCT, _T_LONG, 1e-3, 2.0)
     g = dict(g, K_y=Ky)
-    p_sys = lateral_loop(lin, g, "track", gravity=gravity)
+    p_sys = lateral_loop(lin, _lat(g), "track", gravity=gravity)
     ts_p, os_p = _info(p_sys[1, 0], _T_LONG)
 
     kp, kd = _pid_zeros(list(np.linalg.eigvals(p_sys.A)), spec.pid_zero_lead)
-    ki = _scalar_design(lambda k: lateral_loop(lin, dict(g, K_y_pid_i=k, K_y_pid_p=kp, K_y_pid_d=kd),
+    ki = _scalar_design(lambda k: lateral_loop(lin, _lat(g, K_y_pid_i=k, K_y_pid_p=kp, K_y_pid_d=kd),
                                                "track_pid", gravity=gravity)[1, 0],
                         spec.settling_time_s, spec.max_overshoot_pct, _T_LONG, 1e-4, 10.0)
     g = dict(g, K_y_pid_i=ki, K_y_pid_p=kp, K_y_pid_d=kd)
-    sys = lateral_loop(lin, g, "track_pid", gravity=gravity)
+    sys = lateral_loop(lin, _lat(g), "track_pid", gravity=gravity)
     ts, os_ = _info(sys[1, 0], _T_LONG)
     reps = []
     for name, s, t, o, target, os_max in (
@@ -473,7 +484,7 @@ def _design_xi(lin, V, g, span, spec):
 
     T = np.linspace(0.0, 1200.0, 6001)
     K_xi = _scalar_design(closed, spec.xi_settling_time_s, spec.xi_max_overshoot_pct, T, 1e-3 * gm, 2.0 * gm)
-    g = dict(g, K_xi=float(K_xi), K_xi_ultimate=float(gm), T_xi_d=float(T_d))
+    g = XiHoldGains(K_xi=float(K_xi), K_xi_ultimate=float(gm), T_xi_d=float(T_d))
     ts, os_ = _info(closed(K_xi), T)
     poles = list(closed(K_xi).poles())
     return g, LoopReport("xi-hold", f"t_s {spec.xi_settling_time_s:g} s, OS < {spec.xi_max_overshoot_pct:g} %; "
@@ -485,7 +496,7 @@ def _design_xi(lin, V, g, span, spec):
 
 
 def design(models, specs: DesignSpecs | None = None):
-    """Design every gain; returns (gains dict, list of LoopReport)."""
+    """Design every gain; returns (Gains, list of LoopReport)."""
     specs = specs or load_specs(models.dir)
     trim = models.leader_trim
     lin = linearize(models.plant, trim, models.span)
@@ -496,19 +507,25 @@ def design(models, specs: DesignSpecs | None = None):
     reports += reps
     g, reps = _design_altitude(lin, V, g, specs.altitude)
     reports += reps
+    longitudinal = LongitudinalGains(**g)
     gl, rep = _design_dpdr(lin, specs.dpdr, models.plant.g)
     reports.append(rep)
     gl, rep = _design_roll_observer(lin, gl, specs.dpdr)
     reports.append(rep)
     gl, reps = _design_cross_track(lin, gl, specs.cross_track, models.plant.g)
     reports += reps
-    g, rep = _design_xi(lin, V, g, models.span, specs.formation)
+    xi_hold, rep = _design_xi(lin, V, longitudinal, models.span, specs.formation)
     reports.append(rep)
-    g.update(gl)
-    return g, reports
+    return Gains(longitudinal, LateralGains(**_tuples(gl)), xi_hold), reports
 
 
-def write_gains(gains: dict, reports, path) -> None:
+def _tuples(values: dict) -> dict:
+    """Lists (the design's matrices) as the tuples of a frozen gains class."""
+    return {k: tuple(tuple(r) if isinstance(r, list) else r for r in v) if isinstance(v, list) else v
+            for k, v in values.items()}
+
+
+def write_gains(gains: Gains, reports, path) -> None:
     """Write config/gains.yaml atomically, each loop's achieved figures as comments."""
     import os
     import tempfile
@@ -516,14 +533,14 @@ def write_gains(gains: dict, reports, path) -> None:
     import yaml
 
     lines = ["# Controller gains derived by `fflight design` from config/design.yaml on the linearized",
-             "# Condition One model (thesis Ch. 5-6 print no gains). SI units and radians:",
+             "# Condition One model (thesis Ch. 5-6 print no gains); one section per cascade",
+             "# (control/gains.py names each gain). SI units and radians:",
              "# K_v_p [N/(m/s)]; K_v_i, K_zdot, K_z, K_y, K_xi [1/s]; K_ydot [rad/(m/s)];",
              "# K_dpdr [rad/rad, rad/(rad/s)]; T_roll_observer, T_roll_observer_washout, T_xi_d [s];",
              "# roll_model: L_beta, L_p, L_r [1/s^2, 1/s], L_da, L_dr [1/s^2] (the p-dot row of the model).",
              "# Achieved (linear design model):"]
     lines += ["#   " + r.line() for r in reports]
-    clean = {k: (np.asarray(v).tolist() if isinstance(v, (list, np.ndarray)) else float(v)) for k, v in gains.items()}
-    text = "\n".join(lines) + "\n" + yaml.safe_dump(clean, sort_keys=True, width=120)
+    text = "\n".join(lines) + "\n" + yaml.safe_dump(as_data(gains), sort_keys=False, width=120)
     path = os.fspath(path)
     fd, tmp = tempfile.mkstemp(dir=os.path.dirname(path) or ".", suffix=".yaml")
     with os.fdopen(fd, "w") as fh:

@@ -18,6 +18,7 @@ from ..models.aircraft import Commands
 from ..models.separation import leader_track, separation, separation_rate, state_course, state_ned_velocity
 from .autopilot import AutopilotConfig, inertial_sideslip, initialize_bumpless, thrust_range
 from .blocks import RateLimiter
+from .gains import Gains
 from .lateral import LateralAutopilot, LatMeasurement
 from .longitudinal import LongitudinalAutopilot, LongMeasurement
 
@@ -29,23 +30,25 @@ class FormationHold:
 
     Parameters
     ----------
-    gains : dict; config : AutopilotConfig; trim : TrimResult the gains refer to (isolated cruise)
+    gains : Gains; config : AutopilotConfig; trim : TrimResult the gains refer to (isolated cruise)
     airframe, engine : parameters; span : b [m]; dt : tick [s]
     initial : SeparationPoint at the start [b] (the rate limiters start there)
     track : Eq. 3.14's Psi* from the leader's 'ground' course or its 'air'-data sideslip (`leader_track`)
     """
 
-    def __init__(self, gains, config: AutopilotConfig, trim, airframe, engine, span, dt, initial, track="ground"):
+    def __init__(self, gains: Gains, config: AutopilotConfig, trim, airframe, engine, span, dt, initial,
+                 track="ground"):
         act = airframe.actuators
-        self.lon = LongitudinalAutopilot(gains, config.limits, trim, act.elevator, thrust_range(engine), dt)
-        self.lat = LateralAutopilot(gains, config.limits, trim, act.aileron, act.rudder, dt,
+        self.lon = LongitudinalAutopilot(gains.longitudinal, config.limits, trim, act.elevator, thrust_range(engine),
+                                         dt)
+        self.lat = LateralAutopilot(gains.lateral, config.limits, trim, act.aileron, act.rudder, dt,
                                     sideslip_tau=config.sideslip.blend_time_constant_s,
                                     roll_observer=config.formation.roll_observer)
         f = config.formation
         self.course = f.cross_track_rate_from == "course"
         self.track = track
         self.b = span
-        self.K_xi, self.T_xi_d = gains["K_xi"], gains["T_xi_d"]
+        self.K_xi, self.T_xi_d = gains.xi_hold.K_xi, gains.xi_hold.T_xi_d
         self.trim = trim
         self.rl_xi = RateLimiter(f.xi_command_rate_m_s, dt, initial.xi_b * span)
         self.rl_eta = RateLimiter(f.eta_command_rate_m_s, dt, initial.eta_b * span)

@@ -25,6 +25,7 @@ from typing import NamedTuple
 import numpy as np
 
 from .blocks import LowPass, clamp
+from .gains import LateralGains
 
 __all__ = ["LatMeasurement", "SideslipBlend", "RollObserver", "LateralAutopilot"]
 
@@ -104,18 +105,18 @@ class LateralAutopilot:
 
     Parameters
     ----------
-    gains : dict (config/gains.yaml); limits : autopilot limits (bank command)
+    gains : LateralGains (config/gains.yaml); limits : autopilot limits (bank command)
     trim : TrimResult; aileron, rudder : ActuatorLimits; dt : tick [s]; pid : cross-track PID on
     sideslip_tau : the sideslip blend's time constant [s] (:class:`SideslipBlend`; 0: air data)
     roll_observer : the aileron also cancels :class:`RollObserver`'s estimate (gains roll_model,
         T_roll_observer, T_roll_observer_washout)
     """
 
-    def __init__(self, gains: dict, limits, trim, aileron, rudder, dt: float, pid: bool = True,
+    def __init__(self, gains: LateralGains, limits, trim, aileron, rudder, dt: float, pid: bool = True,
                  sideslip_tau: float = 0.0, roll_observer: bool = False):
         self.g = gains
-        self.K = np.asarray(gains["K_dpdr"], dtype=float)
-        self.M = np.asarray(gains["M_dpdr"], dtype=float)
+        self.K = np.asarray(gains.K_dpdr, dtype=float)
+        self.M = np.asarray(gains.M_dpdr, dtype=float)
         self.dt = dt
         self.pid = pid
         self.phi_max = math.radians(limits.roll_command_max_deg)
@@ -124,16 +125,16 @@ class LateralAutopilot:
         self.trim = trim
         self.x_y = 0.0
         self.sideslip = SideslipBlend(sideslip_tau, dt)
-        self.roll_obs = RollObserver(gains["roll_model"], gains["T_roll_observer"],
-                                     gains["T_roll_observer_washout"], dt) if roll_observer else None
+        self.roll_obs = RollObserver(gains.roll_model, gains.T_roll_observer,
+                                     gains.T_roll_observer_washout, dt) if roll_observer else None
 
     def step(self, m: LatMeasurement, y_c: float, beta_c: float = 0.0):
         """One tick: returns (delta_a command, delta_r command [rad], phi command [rad], any limit active)."""
         g, K, M = self.g, self.K, self.M
         e_y = y_c - m.y
-        r_y = g["K_y_pid_i"] * (self.x_y + g["K_y_pid_p"] * e_y - g["K_y_pid_d"] * m.ydot) if self.pid else y_c
-        ydot_c = g["K_y"] * (r_y - m.y)
-        phi_c, sat_phi = clamp(g["K_ydot"] * (ydot_c - m.ydot), -self.phi_max, self.phi_max)
+        r_y = g.K_y_pid_i * (self.x_y + g.K_y_pid_p * e_y - g.K_y_pid_d * m.ydot) if self.pid else y_c
+        ydot_c = g.K_y * (r_y - m.y)
+        phi_c, sat_phi = clamp(g.K_ydot * (ydot_c - m.ydot), -self.phi_max, self.phi_max)
         beta = self.sideslip.step(m.beta, m.beta_inertial)
         x = (beta - self.trim.beta, m.p, m.r, m.phi - self.trim.phi)
         da = self.trim.delta_a + M[0, 0] * phi_c + M[0, 1] * beta_c - (

@@ -15,6 +15,7 @@ import math
 from typing import NamedTuple
 
 from .blocks import clamp
+from .gains import LongitudinalGains
 
 __all__ = ["LongMeasurement", "LongitudinalAutopilot"]
 
@@ -40,7 +41,7 @@ class LongitudinalAutopilot:
 
     Parameters
     ----------
-    gains : dict (config/gains.yaml)
+    gains : LongitudinalGains (config/gains.yaml)
     limits : autopilot limits (zddot, zdot command bounds)
     trim : TrimResult (the operating point the gains were designed at)
     elevator : ActuatorLimits; thrust_range_N : (min, max) total thrust
@@ -48,7 +49,7 @@ class LongitudinalAutopilot:
     pid : use the altitude PID around the P loop
     """
 
-    def __init__(self, gains: dict, limits, trim, elevator, thrust_range_N, dt: float, pid: bool = True):
+    def __init__(self, gains: LongitudinalGains, limits, trim, elevator, thrust_range_N, dt: float, pid: bool = True):
         self.g = gains
         self.dt = dt
         self.pid = pid
@@ -66,17 +67,17 @@ class LongitudinalAutopilot:
         g, tr, dt = self.g, self.trim, self.dt
         e_z = z_c - m.z
         if self.pid:
-            r_z = g["K_z_pid_i"] * (self.x_z + g["K_z_pid_p"] * e_z - g["K_z_pid_d"] * m.zdot)
+            r_z = g.K_z_pid_i * (self.x_z + g.K_z_pid_p * e_z - g.K_z_pid_d * m.zdot)
         else:
             r_z = z_c
-        zdot_c, sat_zdot = clamp(g["K_z"] * (r_z - m.z), -self.zdot_max, self.zdot_max)
-        zddot_c, sat_zddot = clamp(g["K_zdot"] * (zdot_c - m.zdot), -self.zddot_max, self.zddot_max)
-        de = (tr.delta_e - g["K_alpha"] * (m.alpha - tr.alpha) - g["K_q"] * m.q
-              - g["K_zddot_i"] * self.x_dq + g["K_zddot_f"] * zddot_c)
+        zdot_c, sat_zdot = clamp(g.K_z * (r_z - m.z), -self.zdot_max, self.zdot_max)
+        zddot_c, sat_zddot = clamp(g.K_zdot * (zdot_c - m.zdot), -self.zddot_max, self.zddot_max)
+        de = (tr.delta_e - g.K_alpha * (m.alpha - tr.alpha) - g.K_q * m.q
+              - g.K_zddot_i * self.x_dq + g.K_zddot_f * zddot_c)
         de, sat_cmd = clamp(de, *self.de_lim)
         sat_de = sat_cmd or not (self.de_lim[0] < m.elevator < self.de_lim[1])
         v = m.airspeed - tr.airspeed
-        T = tr.T_h + g["K_v_p"] * (g["K_v_i"] * self.x_v - v)
+        T = tr.T_h + g.K_v_p * (g.K_v_i * self.x_v - v)
         T, sat_T = clamp(T, *self.T_lim)
         # conditional integration: frozen while a limit in the loop or an inner loop is active
         if not (sat_de or sat_zddot):

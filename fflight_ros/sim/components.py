@@ -30,6 +30,7 @@ from ..control.autopilot import ConventionalAutopilot, load_autopilot
 from ..control.complementary_filter import ComplementaryFilter, rudder_gearing, rudder_share_limit, thrust_gearing
 from ..control.extremum_seeking import EsStatus, ExtremumSeeker, eta_floor, load_es
 from ..control.formation_hold import FormationHold
+from ..control.gains import Gains, load_gains
 from ..control.link_receiver import LOST_STATUSES, LeaderReceiver, LinkDiagnostics, load_link, retreat
 from ..models.aircraft import Aircraft, Commands, State
 from ..models.lift_balance import wake_lift_alpha
@@ -41,7 +42,7 @@ from .scenario import SeparationPoint
 
 __all__ = ["IDLE_STATUS", "LOSS_OF_CONTROL_BANK_DEG", "RunStopped", "RunSetup", "TurbulenceSource",
            "LeaderWithAutopilot", "Link", "FollowerReport", "FollowerInWake", "SeparationCommander",
-           "LinkedFormationHold", "formation_hold", "complementary_filter", "load_gains", "stop_reason",
+           "LinkedFormationHold", "formation_hold", "complementary_filter", "stop_reason",
            "LINK_SEED_STREAM"]
 
 #: bank angle [deg] beyond which a run counts as out of control and stops
@@ -72,20 +73,6 @@ def stop_reason(exc: Exception, t: float) -> str:
     return str(exc) if isinstance(exc, RunStopped) else f"state diverged at t = {t:.1f} s"
 
 
-def load_gains(directory=None) -> dict:
-    """Controller gains from config/gains.yaml (written by `fflight design`)."""
-    import yaml
-
-    from ..config import config_dir
-    path = (directory or config_dir()) / "gains.yaml"
-    if not path.is_file():
-        raise FflightError(f"{path}: no gains; run `fflight design` first")
-    gains = yaml.safe_load(path.read_text())
-    if not isinstance(gains, dict):
-        raise FflightError(f"{path}: expected a mapping of gains")
-    return gains
-
-
 class RunSetup:
     """What every component of one run starts from: models, scenario, gains, trims, initial reports.
 
@@ -93,7 +80,7 @@ class RunSetup:
     so every node starts from the same numbers.
     """
 
-    def __init__(self, models, scenario, gains: dict | None = None, parameters: dict | None = None):
+    def __init__(self, models, scenario, gains: Gains | None = None, parameters: dict | None = None):
         self.models = models
         self.scenario = scenario
         gains = gains if gains is not None else load_gains(models.dir)
@@ -410,7 +397,7 @@ def complementary_filter(s: RunSetup) -> ComplementaryFilter:
     K_ar = rudder_gearing(m.airframe.aerodynamics)
     at_limit = m.follower_trim(settings.sideslip_limit_eta_b, settings.sideslip_limit_zeta_b,
                                fixed={"beta_deg": settings.sideslip_limit_deg, "delta_T_kN": 0.0})
-    r1_max = rudder_share_limit(at_limit, s.leader_trim, gains["K_dpdr"], gains["M_dpdr"], K_ar,
+    r1_max = rudder_share_limit(at_limit, s.leader_trim, gains.lateral.K_dpdr, gains.lateral.M_dpdr, K_ar,
                                 settings.rudder_gearing_sign)
     return ComplementaryFilter(settings, cf.mode, cf.diff_thrust_limit_fraction, K_ar,
                                thrust_gearing(m.isolated_trim("3"), m.isolated_trim("4")), r1_max, s.dt)

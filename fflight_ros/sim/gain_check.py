@@ -45,7 +45,7 @@ def _on_limit(position_rad: float, limits) -> bool:
     return not (lo + 1e-9 < position_rad < hi - 1e-9)
 
 
-def check_in_turbulence(models, gains: dict, levels=("moderate", "severe"), duration_s: float = 300.0,
+def check_in_turbulence(models, gains, levels=("moderate", "severe"), duration_s: float = 300.0,
                         seed: int = 1) -> list[TurbulenceCheck]:
     """Fly conventional_LEVEL with ``gains`` for ``duration_s`` [s] in each turbulence level (seeded)."""
     act = models.airframe.actuators

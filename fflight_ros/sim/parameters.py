@@ -2,20 +2,19 @@
 
 A tunable is one value of a configuration section a node's component uses; its ROS parameter
 name is the section and the key's path joined by dots: ``extremum_seeking.period_s``,
-``gains.K_xi``, ``autopilot.formation.eta_command_rate_m_s``, ``link.retreat.safe_eta_b``.
+``gains.xi_hold.K_xi``, ``autopilot.formation.eta_command_rate_m_s``, ``link.retreat.safe_eta_b``.
 Each node owns the sections of its own component (``OWNED``), so the leader's autopilot and
 formation-hold each have their own ``gains.*``; a value set for one node changes that node's
 component only, in a distributed run and in-process alike.
 
 The default of each tunable is the run's configuration (the YAML files with the scenario's
 changes); the range is the configuration dataclass's (config.field_range), so a parameter and
-the YAML are checked by the same rule. Gain matrices are flattened row-major into one array.
+the YAML are checked by the same rule. Matrices (the DPDR gains) are flattened row-major into one array.
 """
 from __future__ import annotations
 
 import dataclasses
 import json
-import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -57,8 +56,6 @@ def _leaves(prefix: str, value, meta: dict, where: str):
     elif isinstance(value, dict):
         for key, item in value.items():
             yield from _leaves(f"{prefix}.{key}", item, meta, where)
-    elif isinstance(value, (list, tuple)):
-        yield prefix, tuple(float(v) for v in np.ravel(np.asarray(value, dtype=float))), meta, where
     else:
         yield prefix, value, meta, where
 
@@ -77,8 +74,10 @@ def tunables(role: str, sections: dict) -> list[Tunable]:
                 doc += f": {meta['doc']}"
             if meta.get("choices"):
                 doc += f" (one of {', '.join(meta['choices'])})"
-            if isinstance(default, tuple) and section == "gains":
-                doc += f" (shape {np.shape(sections['gains'][name.split('.')[1]])}, row-major)"
+            if isinstance(default, (list, tuple)):
+                if np.ndim(default) > 1:
+                    doc += f" (shape {np.shape(default)}, row-major)"
+                default = tuple(float(v) for v in np.ravel(np.asarray(default, dtype=float)))
             out.append(Tunable(name, default, doc, meta.get("lo"), meta.get("hi"), tuple(meta.get("choices", ()))))
     return out
 
@@ -97,26 +96,20 @@ def configure(section: str, base, overrides: dict):
     mine = {k[len(section) + 1:]: v for k, v in overrides.items() if k.startswith(section + ".")}
     if not mine:
         return base
-    if section == "gains":
-        out = dict(base)
-        for key, value in mine.items():
-            if isinstance(base[key], list):
-                shape = np.shape(base[key])
-                if len(value) != int(np.prod(shape)):
-                    raise ConfigError(f"parameter gains.{key}: {int(np.prod(shape))} values expected "
-                                      f"(shape {shape}), found {len(value)}")
-                value = np.reshape(np.asarray(value, dtype=float), shape).tolist()
-            elif not math.isfinite(value):
-                raise ConfigError(f"parameter gains.{key} must be finite, found {value}")
-            out[key] = value
-        return out
     data = _as_data(base)
     for path, value in mine.items():
         node = data
         *parents, leaf = path.split(".")
         for p in parents:
             node = node[p]
-        node[leaf] = list(value) if isinstance(value, tuple) else value
+        if isinstance(value, (list, tuple)):
+            # an array parameter: the configured value's shape, row-major
+            shape = np.shape(node[leaf])
+            if len(value) != int(np.prod(shape)):
+                raise ConfigError(f"parameter {section}.{path}: {int(np.prod(shape))} values expected "
+                                  f"(shape {shape}), found {len(value)}")
+            value = np.reshape(np.asarray(value, dtype=float), shape).tolist()
+        node[leaf] = value
     return build(type(base), data, f"parameters: {section}")
 
 
@@ -127,7 +120,7 @@ def _as_data(obj):
     if isinstance(obj, dict):
         return {k: _as_data(v) for k, v in obj.items()}
     if isinstance(obj, tuple):
-        return list(obj)
+        return [_as_data(v) for v in obj]
     return obj
 
 
