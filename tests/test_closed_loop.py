@@ -37,41 +37,43 @@ def test_recording_has_every_topic_every_tick(recorded):
         assert data[topic][1]["tick"][-1] == stats["ticks"] - 1
 
 
-def test_no_filter_sits_on_the_aileron_limit(models, recorded):
-    """L1951-L1962: the follower reaches (1, 0) with the aileron at ~20 deg and phi, beta ~0.5 deg.
+def test_no_filter_sits_on_the_aileron_limit(recorded):
+    """L1951-L1962: the follower reaches (1, 0) with the aileron at ~20 deg, phi and beta ~0.5 deg, the
+    rudder minimal, and 51 kN (29 %) less thrust.
 
-    The saving is that of the aileron-limited equilibrium (`fflight trim --eta 1 --fix
-    delta_a_deg=-20 --fix delta_T_kN=0`: 129.5 kN), not the beta = 0 trim's 51 kN, which needs
-    31.5 deg of aileron (docs/model-choices.md). On the limit the follower has no roll margin.
+    The thesis' 51 kN is the beta = 0 trim (Fig. 4.3a), which needs 31.5 deg of aileron; on the 20 deg
+    limit this model settles on the aileron-limited equilibrium, whose sideslip drag costs 4 kN: 46.0 kN,
+    26.1 %, asserted as measured (docs/controller-design.md "51 kN without the filter"; docs/results.md).
+    On the limit the follower has no roll margin.
     """
     path, stats = recorded("maneuver_no_cf")
     rep = summarize(path, 450.0, 650.0)
-    limited = models.follower_trim(1.0, 0.0, fixed={"delta_a_deg": -20.0, "delta_T_kN": 0.0})
     assert abs(rep["eta_mean_b"] - 1.0) < 0.01 and abs(rep["zeta_mean_b"]) < 0.01
-    assert rep["aileron_mean_deg"] < -19.0                        # near saturation
-    assert abs(rep["follower_thrust_mean_kN"] - limited.T_h / 1e3) < 1.0
-    assert 0.4 < rep["beta_mean_deg"] < 0.8 and 0.4 < rep["phi_mean_deg"] < 0.9
+    assert rep["aileron_mean_deg"] == pytest.approx(-20.0, abs=0.05)        # on its limit (L1960)
+    assert rep["beta_mean_deg"] == pytest.approx(0.5, abs=0.2) and rep["phi_mean_deg"] == pytest.approx(0.5, abs=0.2)
     assert abs(rep["rudder_mean_deg"]) < 3.0                      # "rudder application is minimal"
+    saving_kN = rep["leader_thrust_mean_kN"] - rep["follower_thrust_mean_kN"]
+    assert saving_kN == pytest.approx(46.0, abs=0.2) and rep["thrust_saving_pct"] == pytest.approx(26.1, abs=0.1)
     # measured on the ground course (docs/controller-design.md K15) the equilibrium holds to the end
     late = summarize(path, 650.0, 900.0)
     assert not stats["stopped"] and late["aileron_mean_deg"] < -19.9 and late["aileron_std_deg"] < 0.05
 
 
-def test_rudder_filter(models, recorded):
-    """L2020-L2029: sideslip capped at 1.5 deg, aileron relieved, saving about 42 kN (23 %).
+def test_rudder_filter(recorded):
+    """L2020-L2030: sideslip capped at 1.5 deg, the aileron relieved "from 20 deg to almost zero", saving
+    about 42 kN (23 %).
 
-    At (1, 0) this model needs 1.62 deg of sideslip to carry the whole wake roll, so the cap binds
-    and "the LPF information is fed back to the aileron" (L2029): the aileron settles at what the
-    trim with beta on the limit needs (`fflight trim --eta 1 --fix beta_deg=1.5 --fix delta_T_kN=0`,
-    -2.39 deg), about a tenth of the 20 deg it holds without the filter (700-900 s: -2.381 deg, beta
-    1.4998 mean, 1.49999 max). With y-dot from the heading (Eq. 5.32, `cross_track_rate_from:
-    heading`) the loop was still relieving the aileron at 900 s (-1.7 deg, beta 1.479).
+    At (1, 0) this model needs 1.62 deg of sideslip to carry the whole wake roll, so the cap binds and
+    "the LPF information is fed back to the aileron" (L2029): the aileron settles at -2.38 deg, what the
+    trim with beta on the limit needs (`fflight trim --eta 1 --fix beta_deg=1.5 --fix delta_T_kN=0`:
+    -2.39 deg), asserted as measured (docs/model-choices.md A3: the level trim's 40.4 kN is 23.0 %).
+    With y-dot from the heading (Eq. 5.32, `cross_track_rate_from: heading`) the loop was still
+    relieving the aileron at 900 s (-1.7 deg, beta 1.479).
     """
     path, stats = recorded("maneuver_rudder_cf")
     assert not stats["stopped"]
     rep = summarize(path, 700.0, 900.0)
-    capped = models.follower_trim(1.0, 0.0, fixed={"beta_deg": 1.5, "delta_T_kN": 0.0})
-    assert rep["aileron_mean_deg"] == pytest.approx(math.degrees(capped.delta_a), abs=0.05)
+    assert rep["aileron_mean_deg"] == pytest.approx(-2.38, abs=0.02)       # a tenth of the 20 deg without
     assert rep["beta_mean_deg"] >= 1.49 and rep["beta_max_deg"] <= 1.505   # on the cap, never beyond
     assert abs(rep["thrust_saving_pct"] - 23.0) <= 3.0
     assert abs(rep["eta_mean_b"] - 1.0) < 0.02

@@ -127,12 +127,15 @@ def test_aileron_conflict_resolves_with_saturated_aileron(models, leader):
     at its limit the sideslip and bank settle at ~0.6-0.7 deg, carrying the rest of the roll
     through C_l_beta. The thesis' negative signs are those of a port-side follower (eta = -1).
     """
+    # the thesis' 20 deg does not carry the wake roll at (1, 0) in this model, nor does its 51 kN (29 %)
+    # follow on the limit: -31.5 deg and 26.2 %, asserted as measured (docs/model-choices.md, the
+    # "20 deg aileron at eta = 1" conflict; docs/controller-design.md "51 kN without the filter")
     free = models.follower_trim(1.0, 0.0, "aileron")
-    assert deg(free.delta_a) < -30.0
+    assert deg(free.delta_a) == pytest.approx(-31.50, abs=0.01)
     sat = models.follower_trim(1.0, 0.0, fixed={"delta_a_deg": -20.0, "delta_T_kN": 0.0})
-    assert 0.4 < deg(sat.beta) < 0.8 and 0.4 < deg(sat.phi) < 0.9
-    assert deg(sat.delta_r) < 3.0
-    assert 23.0 < 100 * (1 - sat.T_h / leader.T_h) < 29.0
+    assert deg(sat.beta) == pytest.approx(0.5, abs=0.2) and deg(sat.phi) == pytest.approx(0.5, abs=0.2)  # L1962
+    assert deg(sat.delta_r) < 3.0                                      # "minimal" (L1960)
+    assert 100 * (1 - sat.T_h / leader.T_h) == pytest.approx(26.17, abs=0.01)
     port = models.follower_trim(-1.0, 0.0, fixed={"delta_a_deg": 20.0, "delta_T_kN": 0.0})
     assert deg(port.beta) == pytest.approx(-deg(sat.beta), abs=1e-4)
     assert deg(port.phi) == pytest.approx(-deg(sat.phi), abs=1e-4)  # solver tolerance ~1e-5 deg
