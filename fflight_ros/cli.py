@@ -248,13 +248,13 @@ def _scenario(args, m):
     """The scenario named on the command line, with --seed and --duration applied."""
     import dataclasses
 
-    from .sim.scenario import OWN_OPTIONS, load_scenario
+    from .sim.scenario import OWN_OPTIONS
     settings = dict(getattr(args, "set", None) or ())
     for key in settings:
         if key in OWN_OPTIONS:
             raise FflightError(f"--set {key}: '{key}' has an option of its own: {OWN_OPTIONS[key]}")
     try:
-        scen = load_scenario(args.scenario, m.dir, settings)
+        scen = m.config.scenario(args.scenario, settings)
     except FflightError as exc:
         raise FflightError(f"--set: {exc}" if settings else str(exc)) from None
     if args.seed is not None:
@@ -264,6 +264,12 @@ def _scenario(args, m):
     if args.duration is not None:
         scen = dataclasses.replace(scen, duration_s=args.duration)
     return scen
+
+
+def _aileron(args):
+    """The aileron's ActuatorLimits of the --config-dir airframe (the report's saturation figures)."""
+    from .models.airframe import load_airframe
+    return load_airframe(args.config_dir).actuators.aileron
 
 
 def _finish_run(path, stats, args) -> int:
@@ -281,7 +287,7 @@ def _finish_run(path, stats, args) -> int:
     if missing:
         print(f"no report: it needs {', '.join(missing)} recorded", file=sys.stderr)
     elif stats["ticks"] and path.is_file():
-        _print(summarize(path, config_dir=args.config_dir), args.json, width=28)
+        _print(summarize(path, aileron=_aileron(args)), args.json, width=28)
     return 1 if stats["stopped"] else 0
 
 
@@ -413,7 +419,7 @@ def cmd_report(args) -> int:
     t_to = math.inf if args.to is None else args.to
     if args.from_ < 0 or t_to <= args.from_:
         raise FflightError(f"--from {args.from_:g} --to {t_to:g}: empty window")
-    rep = summarize(args.run, args.from_, t_to, args.config_dir)
+    rep = summarize(args.run, args.from_, t_to, _aileron(args))
     if args.table is not None:
         _print_table(args.table, rep, recording_metadata(args.run).get("fflight", {}), args.json)
         return 0
@@ -521,8 +527,7 @@ def cmd_bench(args) -> int:
         from .nodes.bench import bench_distributed
         result = bench_distributed(m, args.scenario or "es_nominal", args.duration, progress=not args.json)
     elif args.scenario:
-        from .sim.scenario import load_scenario
-        scen = load_scenario(args.scenario, m.dir)
+        scen = m.config.scenario(args.scenario)
         if args.breakdown:
             from .sim.bench import bench_breakdown
             result = bench_breakdown(m, scen, args.duration)

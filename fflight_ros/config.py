@@ -27,6 +27,8 @@ __all__ = [
     "build",
     "load",
     "field_range",
+    "as_data",
+    "merge",
 ]
 
 
@@ -218,14 +220,26 @@ def load(cls, filename: str, section: str | None = None, directory: Path | None 
         data = data[section]
         where = f"{path}: {section}"
     if overrides:
-        data = _merge(data, overrides)
+        data = merge(data, overrides)
     return build(cls, data, where)
 
 
-def _merge(base, extra):
+def merge(base, extra):
+    """Mapping ``base`` with ``extra``'s values put in, section by section (``extra`` wins)."""
     if not isinstance(base, dict) or not isinstance(extra, dict):
         return extra
     out = dict(base)
     for key, value in extra.items():
-        out[key] = _merge(base.get(key), value) if key in base else value
+        out[key] = merge(base.get(key), value) if key in base else value
     return out
+
+
+def as_data(obj):
+    """A configuration dataclass as the nested mapping its YAML file holds (tuples as lists)."""
+    if dataclasses.is_dataclass(obj):
+        return {f.name: as_data(getattr(obj, f.name)) for f in dataclasses.fields(obj)}
+    if isinstance(obj, dict):
+        return {k: as_data(v) for k, v in obj.items()}
+    if isinstance(obj, tuple):
+        return [as_data(v) for v in obj]
+    return obj

@@ -12,6 +12,25 @@ from configs import config_with
 ROOT = Path(__file__).resolve().parents[1]
 
 
+def test_each_file_is_read_once_for_a_run(monkeypatch):
+    """One run's configuration (sim/setup.Configuration): every config file and the scenario read once,
+    the components built from the typed bundle, never from the folder."""
+    import fflight_ros.config
+    import fflight_ros.sim.scenario
+    from fflight_ros.sim.runner import Formation
+    read = []
+    original = fflight_ros.config.read_yaml
+
+    def spy(path):
+        read.append(Path(path).name)
+        return original(path)
+
+    monkeypatch.setattr(fflight_ros.config, "read_yaml", spy)
+    monkeypatch.setattr(fflight_ros.sim.scenario, "read_yaml", spy)
+    models = Models()
+    Formation(models, models.config.scenario("es_nominal")).tick()
+    shipped = sorted(p.name for p in (ROOT / "config").glob("*.yaml") if p.name != "design.yaml")
+    assert sorted(read) == sorted([*shipped, "es_nominal.yaml"])
 
 
 @pytest.mark.parametrize("filename, old, new, needle", [

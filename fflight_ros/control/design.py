@@ -20,9 +20,9 @@ import control as ct
 import numpy as np
 from scipy.optimize import minimize, minimize_scalar
 
-from ..config import FflightError, field_range, load
+from ..config import FflightError, as_data, field_range, load
 from ..models.linearize import dutch_roll_index, linearize
-from .gains import Gains, LateralGains, LongitudinalGains, XiHoldGains, as_data, partial
+from .gains import Gains, LateralGains, LongitudinalGains, XiHoldGains, partial
 
 __all__ = ["DesignSpecs", "LoopReport", "design", "load_specs", "longitudinal_loop", "lateral_loop",
            "roll_disturbance_loop", "write_gains"]
@@ -497,7 +497,7 @@ def _design_xi(lin, V, g, span, spec):
 
 def design(models, specs: DesignSpecs | None = None):
     """Design every gain; returns (Gains, list of LoopReport)."""
-    specs = specs or load_specs(models.dir)
+    specs = specs or models.config.design
     trim = models.leader_trim
     lin = linearize(models.plant, trim, models.span)
     V = trim.airspeed

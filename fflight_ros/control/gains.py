@@ -15,7 +15,7 @@ import numpy as np
 
 from ..config import ConfigError, FflightError, config_dir, load
 
-__all__ = ["LongitudinalGains", "LateralGains", "XiHoldGains", "Gains", "load_gains", "partial", "as_data"]
+__all__ = ["LongitudinalGains", "LateralGains", "XiHoldGains", "Gains", "load_gains", "partial"]
 
 Matrix = tuple[tuple[float, ...], ...]
 _POSITIVE = {"lo": 0.0, "lo_open": True}
@@ -99,11 +99,3 @@ def partial(cls, values: dict):
     their gains are designed (a loop that reads one not designed yet gives NaN poles, not a plausible
     answer)."""
     return cls(**{f.name: values.get(f.name, math.nan) for f in dataclasses.fields(cls)})
-
-
-def as_data(gains: Gains) -> dict:
-    """The gains as the nested mapping of floats and lists the YAML file holds."""
-    def plain(v):
-        return np.asarray(v, dtype=float).tolist() if isinstance(v, (tuple, list, np.ndarray)) else float(v)
-    return {f.name: {k: plain(v) for k, v in dataclasses.asdict(getattr(gains, f.name)).items()}
-            for f in dataclasses.fields(gains)}

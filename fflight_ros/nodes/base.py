@@ -174,10 +174,9 @@ class FlightNode(Node):
         """(Models, Scenario) of this run, with the seed and duration parameters applied."""
         from pathlib import Path
 
-        from ..sim.scenario import load_scenario
         from ..sim.setup import Models
         models = Models(Path(self.config_dir) if self.config_dir else None)
-        scenario = load_scenario(self.scenario_ref, models.dir)
+        scenario = models.config.scenario(self.scenario_ref)
         changes = {}
         if self.seed >= 0:
             changes["seed"] = int(self.seed)

@@ -8,7 +8,7 @@ from pathlib import Path
 
 from ..sim.bench import bench_scenario
 from ..sim.components import RunSetup
-from ..sim.scenario import load_scenario, scenario_path
+from ..sim.scenario import scenario_path
 from .launch import Launch
 
 __all__ = ["bench_distributed", "bench_scenario_file"]
@@ -20,7 +20,7 @@ def bench_distributed(models, scenario_ref: str, duration_s: float, progress: bo
     process per node, recording) and composed (every node in one process, one events executor,
     recording), with their ratios."""
     source = scenario_path(scenario_ref, models.dir)
-    scen = dataclasses.replace(load_scenario(str(source), models.dir), warmup_s=0.0, duration_s=duration_s)
+    scen = dataclasses.replace(models.config.scenario(str(source)), warmup_s=0.0, duration_s=duration_s)
     inproc = bench_scenario(models, scen, duration_s)
     s = RunSetup(models, scen)
     out = {"sim_seconds": duration_s, "exchange_rate_hz": models.integration.exchange_rate_hz,

@@ -14,7 +14,7 @@ import threading
 from pathlib import Path
 
 from ..sim.components import RunSetup
-from ..sim.scenario import load_scenario, scenario_path
+from ..sim.scenario import scenario_path
 from ..sim.standard import STANDARD_TOPICS, VIEWER_EVERY_TICKS
 from .bench import bench_scenario_file
 from .graph import RECORDED_TOPICS
@@ -85,7 +85,7 @@ def soak(models, scenario_ref: str, duration_s: float, progress: bool = False) -
     sampling each node's memory; the figures and whether the soak passed (nothing lost or reordered, no
     node's memory grown more than MAX_GROWTH_PCT after SETTLE_S, or half the run if that is shorter)."""
     source = scenario_path(scenario_ref, models.dir)
-    scen = dataclasses.replace(load_scenario(str(source), models.dir), warmup_s=0.0, duration_s=duration_s)
+    scen = dataclasses.replace(models.config.scenario(str(source)), warmup_s=0.0, duration_s=duration_s)
     s = RunSetup(models, scen)
     scenario_file = bench_scenario_file(source, scen)
     fd, bag = tempfile.mkstemp(suffix=".mcap", prefix=f"{scen.name}-soak-")

@@ -26,12 +26,12 @@ from typing import NamedTuple
 import numpy as np
 
 from ..config import FflightError
-from ..control.autopilot import ConventionalAutopilot, load_autopilot
+from ..control.autopilot import ConventionalAutopilot
 from ..control.complementary_filter import ComplementaryFilter, rudder_gearing, rudder_share_limit, thrust_gearing
-from ..control.extremum_seeking import EsStatus, ExtremumSeeker, eta_floor, load_es
+from ..control.extremum_seeking import EsStatus, ExtremumSeeker, eta_floor
 from ..control.formation_hold import FormationHold
-from ..control.gains import Gains, load_gains
-from ..control.link_receiver import LOST_STATUSES, LeaderReceiver, LinkDiagnostics, load_link, retreat
+from ..control.gains import Gains
+from ..control.link_receiver import LOST_STATUSES, LeaderReceiver, LinkDiagnostics, retreat
 from ..models.aircraft import Aircraft, Commands, State
 from ..models.lift_balance import wake_lift_alpha
 from ..models.link import Channel, LinkFrame
@@ -83,7 +83,8 @@ class RunSetup:
     def __init__(self, models, scenario, gains: Gains | None = None, parameters: dict | None = None):
         self.models = models
         self.scenario = scenario
-        gains = gains if gains is not None else load_gains(models.dir)
+        config = models.config
+        gains = gains if gains is not None else config.gains
         self.dt = models.integration.dt
         self.dt_ns = int(round(self.dt * 1e9))
         init = scenario.initial
@@ -93,14 +94,15 @@ class RunSetup:
         self.max_xi = max([init.xi_b] + [c.xi_b for c in scenario.commands])
         self.warmup_ticks = int(round(scenario.warmup_s / self.dt))
         self.run_ticks = int(round(scenario.duration_s / self.dt))
-        # every file a component reads, read now: bad configuration is refused before a run starts
-        autopilot = load_autopilot(models.dir)
+        # the configuration the components start from (the gains file read now: a bad one is
+        # refused before a run starts)
+        autopilot = config.autopilot
         if scenario.cross_track_rate_from is not None:
             formation = dataclasses.replace(autopilot.formation, cross_track_rate_from=scenario.cross_track_rate_from)
             autopilot = dataclasses.replace(autopilot, formation=formation)
         #: the run's configuration sections, each node's tunables' defaults (sim/parameters.py)
-        self.sections = {"gains": gains, "autopilot": autopilot, "link": load_link(models.dir),
-                         "extremum_seeking": scenario.es if scenario.es is not None else load_es(models.dir)}
+        self.sections = {"gains": gains, "autopilot": autopilot, "link": config.link,
+                         "extremum_seeking": scenario.es if scenario.es is not None else config.extremum_seeking}
         self._configured: dict = {}
         #: node -> {parameter: value} of the values that differ from the configuration
         self.parameters: dict = {}

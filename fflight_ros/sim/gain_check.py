@@ -15,7 +15,6 @@ import numpy as np
 
 from .components import RunStopped, stop_reason
 from .runner import Formation
-from .scenario import load_scenario
 
 __all__ = ["TurbulenceCheck", "check_in_turbulence"]
 
@@ -51,7 +50,7 @@ def check_in_turbulence(models, gains, levels=("moderate", "severe"), duration_s
     act = models.airframe.actuators
     out = []
     for level in levels:
-        scenario = dataclasses.replace(load_scenario(f"conventional_{level}", models.dir), seed=seed,
+        scenario = dataclasses.replace(models.config.scenario(f"conventional_{level}"), seed=seed,
                                        duration_s=duration_s)
         f = Formation(models, scenario, gains)
         aileron = rudder = 0

@@ -19,7 +19,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..config import ConfigError, build
+from ..config import ConfigError, as_data, build
 
 __all__ = ["OWNED", "SECTIONS", "Tunable", "tunables", "configure", "check_overrides", "to_json"]
 
@@ -96,7 +96,7 @@ def configure(section: str, base, overrides: dict):
     mine = {k[len(section) + 1:]: v for k, v in overrides.items() if k.startswith(section + ".")}
     if not mine:
         return base
-    data = _as_data(base)
+    data = as_data(base)
     for path, value in mine.items():
         node = data
         *parents, leaf = path.split(".")
@@ -111,17 +111,6 @@ def configure(section: str, base, overrides: dict):
             value = np.reshape(np.asarray(value, dtype=float), shape).tolist()
         node[leaf] = value
     return build(type(base), data, f"parameters: {section}")
-
-
-def _as_data(obj):
-    """A configuration dataclass as the nested mapping its YAML file holds."""
-    if dataclasses.is_dataclass(obj):
-        return {f.name: _as_data(getattr(obj, f.name)) for f in dataclasses.fields(obj)}
-    if isinstance(obj, dict):
-        return {k: _as_data(v) for k, v in obj.items()}
-    if isinstance(obj, tuple):
-        return [_as_data(v) for v in obj]
-    return obj
 
 
 def to_json(values: dict) -> str:

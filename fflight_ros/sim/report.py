@@ -120,13 +120,14 @@ def read_topics(path, topics=None, t_from: float = 0.0, t_to: float = math.inf) 
 CONTROLLED_BANK_DEG = 30.0
 
 
-def summarize(path, t_from: float = 0.0, t_to: float = math.inf, config_dir=None) -> dict:
+def summarize(path, t_from: float = 0.0, t_to: float = math.inf, aileron=None) -> dict:
     """The report of a run between t_from and t_to [s] (JSON keys: a contract).
 
-    ``config_dir``: the config folder whose airframe the run flew (the aileron's limits).
+    ``aileron``: the ActuatorLimits of the airframe the run flew (default: the shipped airframe's).
     """
-    from ..models.airframe import load_airframe
-    aileron = load_airframe(config_dir).actuators.aileron
+    if aileron is None:
+        from ..models.airframe import load_airframe
+        aileron = load_airframe().actuators.aileron
     data = read_topics(path, REPORT_TOPICS, t_from, t_to)
     missing = [t for t in _NEEDED if t not in data or len(data[t][0]) == 0]
     if missing:
@@ -317,7 +318,7 @@ def es_figures(data, models=None, grid=None):
     """(file name, figure) of the ES path (over ``models``' trims on ``grid``, plots.es_path's by
     default) and the ES signals, from a run's ``read_topics`` data."""
     from .. import plots
-    from ..control.extremum_seeking import band_pass, load_es
+    from ..control.extremum_seeking import band_pass
     te, E = data[_ES]
     ts, S = data["/follower/separation"]
     meta = data["__metadata__"].get("fflight", {})
@@ -340,4 +341,4 @@ def es_figures(data, models=None, grid=None):
         k0 = engaged[0]
         f.settle(float(E["objective_deg"][k0]))
         y[k0:] = [f.step(float(J)) for J in E["objective_deg"][k0:]]
-    yield "es_signals.png", plots.es_signals(te, E, ts, S, y, load_es(models.dir).zones)
+    yield "es_signals.png", plots.es_signals(te, E, ts, S, y, models.config.extremum_seeking.zones)

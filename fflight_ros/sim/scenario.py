@@ -5,7 +5,7 @@ import dataclasses
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from ..config import ConfigError, FflightError, build, config_dir, field_range, read_yaml
+from ..config import ConfigError, FflightError, as_data, build, config_dir, field_range, merge, read_yaml
 from ..models.link import LinkFaults
 
 __all__ = ["SeparationPoint", "SeparationShift", "FilterChoice", "Scenario", "scenario_path", "load_scenario",
@@ -131,11 +131,14 @@ def _set(data: dict, key: str, value) -> None:
             node = node[part]
 
 
-def load_scenario(name_or_path: str, directory: Path | None = None, overrides: dict | None = None) -> Scenario:
+def load_scenario(name_or_path: str, directory: Path | None = None, overrides: dict | None = None, *,
+                  es_base=None) -> Scenario:
     """A scenario by name (config/scenarios/NAME.yaml) or path; errors name the file and key.
 
     ``overrides``: {dotted key: value} put into the file's data before it is checked, e.g.
     {"initial.eta_b": 1.2, "extremum_seeking.period_s": 40.0, "turbulence": "moderate"}.
+    ``es_base``: the ESParams the scenario's extremum_seeking section changes (default: those of
+    ``directory``'s extremum_seeking.yaml; sim/setup.Configuration passes its own).
     """
     path = scenario_path(name_or_path, directory)
     data = read_yaml(path)
@@ -157,9 +160,13 @@ def load_scenario(name_or_path: str, directory: Path | None = None, overrides: d
         enabled = es_data.pop("enabled", True)
         if not isinstance(enabled, bool):
             raise ConfigError(f"{where}: extremum_seeking: 'enabled' must be true or false")
-        from ..control.extremum_seeking import load_es
+        from ..control.extremum_seeking import ESParams, load_es
         try:    # checked even when disabled, so that a bad value is never silently ignored
-            es = load_es(directory or config_dir(), overrides=es_data)
+            if es_base is None:
+                es = load_es(directory or config_dir(), overrides=es_data)
+            else:
+                es = build(ESParams, merge(as_data(es_base), es_data),
+                           str((directory or config_dir()) / "extremum_seeking.yaml"))
         except ConfigError as exc:
             raise ConfigError(f"{where}: extremum_seeking: {exc}") from None
         es = es if enabled else None

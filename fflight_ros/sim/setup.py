@@ -1,4 +1,5 @@
-"""The model bundle: every physics parameter loaded from one config folder, and the trims built on it."""
+"""The configuration bundle, every file of one config folder read once into its typed parameters,
+and the model bundle built on it: the physics and its trims."""
 from __future__ import annotations
 
 import math
@@ -7,6 +8,10 @@ from functools import cached_property
 from pathlib import Path
 
 from ..config import ConfigError, FflightError, config_dir, field_range, load
+from ..control.autopilot import load_autopilot
+from ..control.extremum_seeking import load_es
+from ..control.gains import Gains, load_gains
+from ..control.link_receiver import load_link
 from ..models.aircraft import load_integration
 from ..models.airframe import load_airframe
 from ..models.atmosphere import load_atmosphere
@@ -15,9 +20,9 @@ from ..models.engine import load_engine
 from ..models.trim import TrimResult, parse_fixed, trim
 from ..models.turbulence import load_turbulence
 from ..models.wake import WakeGeometry, in_vortex_core, load_wake, wake_loads
-from .scenario import SEPARATION_LIMIT_B
+from .scenario import SEPARATION_LIMIT_B, Scenario, load_scenario
 
-__all__ = ["TrimConfig", "Models", "SEPARATION_LIMIT_B"]
+__all__ = ["TrimConfig", "Configuration", "Models", "SEPARATION_LIMIT_B"]
 
 
 @dataclass(frozen=True)
@@ -38,8 +43,15 @@ class TrimConfig:
                     raise ConfigError(f"{label}.{name}: {exc}") from None
 
 
-class Models:
-    """All physics of one configuration folder, loaded lazily and validated once."""
+class Configuration:
+    """Every file of one config folder, each read and checked once into its typed dataclass: the
+    components get their part of it, never the folder.
+
+    gains.yaml and design.yaml are read on first use: `fflight design` writes the gains (a folder
+    without them is still one to design on), and the design's module is slow to import. A
+    scenario's own values are applied by :meth:`scenario`, a node's ROS parameters by
+    sim/components.RunSetup on top of these.
+    """
 
     def __init__(self, directory: Path | None = None):
         self.dir = Path(directory) if directory else config_dir()
@@ -48,10 +60,43 @@ class Models:
         self.airframe = load_airframe(self.dir)
         self.atmosphere = load_atmosphere(self.dir)
         self.engine = load_engine(self.dir)
-        self.wake_params = load_wake(self.dir)
+        self.wake = load_wake(self.dir)
         self.turbulence = load_turbulence(self.dir)
         self.integration = load_integration(self.dir)
-        self.trim_config = load(TrimConfig, "trim.yaml", directory=self.dir)
+        self.trim = load(TrimConfig, "trim.yaml", directory=self.dir)
+        self.autopilot = load_autopilot(self.dir)
+        self.link = load_link(self.dir)
+        self.extremum_seeking = load_es(self.dir)
+
+    @cached_property
+    def design(self):
+        """config/design.yaml's DesignSpecs."""
+        from ..control.design import load_specs
+        return load_specs(self.dir)
+
+    @cached_property
+    def gains(self) -> Gains:
+        """config/gains.yaml (a missing file: the one-line error saying to run `fflight design`)."""
+        return load_gains(self.dir)
+
+    def scenario(self, name_or_path: str, overrides: dict | None = None) -> Scenario:
+        """A scenario by name or path, its ES section applied to this folder's ES parameters."""
+        return load_scenario(name_or_path, self.dir, overrides, es_base=self.extremum_seeking)
+
+
+class Models:
+    """All physics of one configuration folder (:class:`Configuration`), its trims computed on demand."""
+
+    def __init__(self, directory: Path | None = None):
+        self.config = Configuration(directory)
+        self.dir = self.config.dir
+        self.airframe = self.config.airframe
+        self.atmosphere = self.config.atmosphere
+        self.engine = self.config.engine
+        self.wake_params = self.config.wake
+        self.turbulence = self.config.turbulence
+        self.integration = self.config.integration
+        self.trim_config = self.config.trim
         self.plant = Plant(self.airframe, self.atmosphere)
         self.wake_geometry = WakeGeometry.build(self.airframe, self.wake_params)
 

@@ -29,7 +29,7 @@ from pathlib import Path
 import numpy as np
 
 from ..config import FflightError
-from .scenario import OWN_OPTIONS, load_scenario
+from .scenario import OWN_OPTIONS
 
 __all__ = ["Sweep", "Case", "run_case", "SweepStore", "statistics", "run_sweep", "HEADLINE_KEYS"]
 
@@ -111,24 +111,24 @@ class Sweep:
         for key, values in self.grid:
             if not values:
                 raise FflightError(f"--grid {key}: no values")
+        models = Models(directory)
         for key, value in self.settings:
-            _load(self.scenario, directory, ((key, value),), f"--set {key}={_text(value)}")
+            _load(models.config, self.scenario, ((key, value),), f"--set {key}={_text(value)}")
         for key, values in self.grid:
             for value in values:
-                _load(self.scenario, directory, ((key, value),), f"--grid {key}: value {_text(value)}")
-        models = Models(directory)
+                _load(models.config, self.scenario, ((key, value),), f"--grid {key}: value {_text(value)}")
         cases = self.cases()
         for case in cases[:len(cases) // len(self.seeds)]:   # one seed's cases: the seed changes nothing checked
-            scen = _load(self.scenario, directory, case.settings, f"case {case.id}")
+            scen = _load(models.config, self.scenario, case.settings, f"case {case.id}")
             try:
                 RunSetup(models, _with(scen, case.seed, self.duration_s))
             except FflightError as exc:
                 raise FflightError(f"case {case.id}: {exc}") from None
 
 
-def _load(scenario: str, directory, settings, label: str):
+def _load(config, scenario: str, settings, label: str):
     try:
-        return load_scenario(scenario, directory, dict(settings))
+        return config.scenario(scenario, dict(settings))
     except FflightError as exc:
         raise FflightError(f"{label}: {exc}") from None
 
@@ -159,7 +159,7 @@ def run_case(scenario: str, case: Case, duration_s: float | None, from_s: float,
     tmp = None
     try:
         models = _models(directory)
-        scen = _with(load_scenario(scenario, models.dir, dict(case.settings)), case.seed, duration_s)
+        scen = _with(models.config.scenario(scenario, dict(case.settings)), case.seed, duration_s)
         if bag is None:
             fd, tmp = tempfile.mkstemp(suffix=".mcap")
             os.close(fd)
@@ -169,7 +169,7 @@ def run_case(scenario: str, case: Case, duration_s: float | None, from_s: float,
         if stats["stopped"]:
             row.update(status="failed", reason=stats["stopped"])
         try:
-            row.update(summarize(path, from_s, config_dir=models.dir))
+            row.update(summarize(path, from_s, aileron=models.airframe.actuators.aileron))
         except FflightError as exc:      # stopped before the window: the reason says why
             if row["status"] == "ok":
                 row.update(status="failed", reason=str(exc))
