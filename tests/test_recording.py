@@ -43,6 +43,34 @@ def test_chunk_writer_writes_what_mcap_writes():
     assert sum(1 for _ in reader.iter_messages()) == 3000
 
 
+def test_messages_added_together_are_the_messages_added_one_by_one():
+    """add_messages (one log time, many channels: the in-process run's tick) writes what add_message of
+    each writes, chunk boundaries falling inside a call included."""
+    rng = np.random.default_rng(3)
+    ticks = [[(int(rng.integers(1, 4)), rng.bytes(int(rng.integers(0, 300)))) for _ in range(14)] for _ in range(400)]
+    files = []
+    for together in (False, True):
+        out = io.BytesIO()
+        w = ChunkWriter(out, chunk_size=4096)
+        w.start(profile="ros2", library="fflight_ros")
+        s = w.register_schema("pkg/msg/A", "ros2msg", b"float64 x\n")
+        for topic in ("/a", "/b", "/c"):
+            w.register_channel(topic, "cdr", s)
+        seq = 1
+        for k, messages in enumerate(ticks):
+            t = k * 20_000_000
+            if together:
+                w.add_messages([c for c, _ in messages], t, [d for _, d in messages], seq)
+            else:
+                for i, (c, d) in enumerate(messages):
+                    w.add_message(c, t, d, t, seq + i)
+            seq += len(messages)
+        w.finish()
+        files.append(out.getvalue())
+    assert files[0] == files[1]
+    assert make_reader(io.BytesIO(files[1])).get_summary().statistics.chunk_count > 100
+
+
 class _SmallDisk(io.BytesIO):
     """A file on a disk with room for ``capacity`` bytes: a write past it writes what fits, then the
     next one fails as a full disk does (ENOSPC)."""

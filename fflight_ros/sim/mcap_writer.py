@@ -144,6 +144,34 @@ class ChunkWriter:
         if self._size > self._chunk_size:
             self._finish_chunk()
 
+    def add_messages(self, channel_ids, log_time: int, datas, first_sequence: int) -> None:
+        """Messages of one log (and publish) time in this order, sequence numbers counting from
+        ``first_sequence``: as :meth:`add_message` of each would add them, the bookkeeping in one loop."""
+        pack, opcode, h = _MESSAGE.pack, Opcode.MESSAGE, _MESSAGE.size
+        parts, index, size = self._parts, self._index, self._size
+        sequence = first_sequence
+        for channel_id, data in zip(channel_ids, datas):
+            if self._messages == 0 or log_time < self._start:
+                self._start = log_time
+            if log_time > self._end:
+                self._end = log_time
+            entries = index.get(channel_id)
+            if entries is None:
+                entries = index[channel_id] = []
+            entries.append(log_time)
+            entries.append(size)
+            self._messages += 1
+            n = len(data)
+            parts.append(pack(opcode, _MESSAGE_FIELDS_SIZE + n, channel_id, sequence, log_time, log_time))
+            parts.append(data)
+            sequence += 1
+            size += h + n
+            if size > self._chunk_size:
+                self._size = size
+                self._finish_chunk()
+                parts, index, size = self._parts, self._index, self._size
+        self._size = size
+
     def add_metadata(self, name: str, data: dict) -> None:
         """A metadata record, written to the file at once (before the open chunk, as ``Writer`` does)."""
         record = self._record(Metadata(name=name, metadata=data))

@@ -92,6 +92,16 @@ class McapRecorder:
         except OSError as exc:
             raise self._failed(exc) from None
 
+    def write_many(self, topics, t_ns: int, datas) -> None:
+        """Messages of one sim time ``t_ns`` [ns] in this order, as :meth:`write` of each would write them."""
+        channels = self._channels
+        first = self._seq + 1
+        self._seq += len(datas)
+        try:
+            self._writer.add_messages([channels[t] for t in topics], t_ns, datas, first)
+        except OSError as exc:
+            raise self._failed(exc) from None
+
     def add_metadata(self, name: str, data: dict) -> None:
         """A metadata record (string values), e.g. the run's scenario, seed and span."""
         try:

@@ -30,7 +30,7 @@ from .components import (
 )
 from .parameters import OWNED, to_json
 from .standard import MARKERS_TOPIC, STANDARD_TOPICS, VIEWER_EVERY_TICKS, MarkerView
-from .topics import CLOCK_TOPIC, TOPICS, check_topics, encode_clock, stamp_ns, tick_messages, topic_type
+from .topics import CLOCK_TOPIC, TOPICS, TickEncoder, check_topics, tick_messages, topic_type
 
 __all__ = ["Formation", "run", "run_metadata", "parameters_metadata"]
 
@@ -123,6 +123,7 @@ def run(models, scenario, recorder=None, duration_s: float | None = None, progre
         es = f.setup.es_params
         recorder.add_metadata("fflight", run_metadata(models, scenario, "in-process", es and es.period_s))
         recorder.add_metadata("fflight_parameters", parameters_metadata(f.setup))
+    encode = TickEncoder(per_tick, f.dt_ns) if recorder is not None else None
     t0 = time.perf_counter()
     bar = tqdm(total=n + warmup, unit="tick", disable=not progress, mininterval=0.5, desc=scenario.name or "run")
     every = max(1, int(round(1.0 / f.dt)))
@@ -135,16 +136,13 @@ def run(models, scenario, recorder=None, duration_s: float | None = None, progre
                 stopped = stop_reason(exc, i * f.dt)
                 break
             if recorder is not None and i >= warmup:
-                ns = stamp_ns(out.tick, f.dt_ns)
-                recorder.write(CLOCK_TOPIC, ns, encode_clock(out.tick, f.dt_ns))
-                for topic, data in tick_messages(out.tick, f.dt_ns, out, per_tick):
-                    recorder.write(topic, ns, data)
+                recorder.write_many(encode.topics, out.tick * f.dt_ns, encode(out))
                 if out.tick % VIEWER_EVERY_TICKS == 0:
                     for topic, data in tick_messages(out.tick, f.dt_ns, out, odometry):
-                        recorder.write(topic, ns, data)
+                        recorder.write(topic, out.tick * f.dt_ns, data)
                     if markers is not None:
-                        recorder.write(MARKERS_TOPIC, ns, markers.step(out.tick, out.leader, out.follower.state,
-                                                                       out.sep_cmd, out.es))
+                        recorder.write(MARKERS_TOPIC, out.tick * f.dt_ns,
+                                       markers.step(out.tick, out.leader, out.follower.state, out.sep_cmd, out.es))
             if (i + 1) % every == 0 and progress:
                 wall = time.perf_counter() - t0
                 bar.update(every)

@@ -214,15 +214,19 @@ def _constants(topic: str) -> dict:
 _ENCODERS: dict = {}
 
 
+def _values_and_packer(topic: str):
+    """(values(k, dt_ns, obj), pack(sec, nanosec, values)) of a data topic (of TOPICS)."""
+    kind = TOPICS[topic]
+    return _VALUES[kind], message_type(kind).packer(FRAMES[topic], _VALUE_FIELDS[kind], _constants(topic))
+
+
 def _encoder(topic: str):
     if topic in STANDARD_TOPICS:
         aircraft = _AIRCRAFT.get(topic)
         enc = (lambda k, dt_ns, markers: markers) if topic == MARKERS_TOPIC else (
             lambda k, dt_ns, state: odometry(k, dt_ns, state, aircraft))
     else:
-        kind = TOPICS[topic]
-        pack = message_type(kind).packer(FRAMES[topic], _VALUE_FIELDS[kind], _constants(topic))
-        values = _VALUES[kind]
+        values, pack = _values_and_packer(topic)
 
         def enc(k: int, dt_ns: int, obj) -> bytes:
             sec, nsec = stamp(k, dt_ns)
@@ -284,19 +288,46 @@ def decode(topic: str, data: bytes):
     return (_DECODERS.get(topic) or _decoder(topic))(data)
 
 
+#: topic -> the object :func:`encode` takes, from an in-process tick's output (a runner.TickOutput)
+_OUTPUT = {
+    "/leader/gust": lambda out: out.gust_leader, "/follower/gust": lambda out: out.follower.gust,
+    "/leader/state": lambda out: out.leader, "/leader/command": lambda out: out.leader_cmd,
+    "/link/leader_state": lambda out: out.link, "/follower/state": lambda out: out.follower.state,
+    "/follower/separation": lambda out: (out.follower.sep, out.follower.eff, out.follower.t_star),
+    "/follower/wake_loads": lambda out: (out.follower.wake, out.follower.state.lift_coefficient),
+    "/follower/separation_command": lambda out: out.sep_cmd, "/follower/demand": lambda out: out.demand,
+    "/follower/command": lambda out: out.cmd, "/follower/es_status": lambda out: out.es,
+    "/follower/link_diagnostics": lambda out: out.link_diagnostics,
+    "/leader/odom": lambda out: out.leader, "/follower/odom": lambda out: out.follower.state,
+}
+
+
 def tick_messages(k: int, dt_ns: int, out, topics=TOPICS) -> list[tuple[str, bytes]]:
     """(topic, bytes) of the data ``topics`` (default: every one of TOPICS; also the Odometry, not the
     markers) of one in-process tick (a runner.TickOutput)."""
-    f = out.follower
-    objs = {
-        "/leader/gust": out.gust_leader, "/follower/gust": f.gust, "/leader/state": out.leader,
-        "/leader/command": out.leader_cmd, "/link/leader_state": out.link, "/follower/state": f.state,
-        "/follower/separation": (f.sep, f.eff, f.t_star), "/follower/wake_loads": (f.wake, f.state.lift_coefficient),
-        "/follower/separation_command": out.sep_cmd, "/follower/demand": out.demand, "/follower/command": out.cmd,
-        "/follower/es_status": out.es, "/follower/link_diagnostics": out.link_diagnostics,
-        "/leader/odom": out.leader, "/follower/odom": f.state,
-    }
-    return [(t, encode(t, k, dt_ns, objs[t])) for t in topics]
+    return [(t, encode(t, k, dt_ns, _OUTPUT[t](out))) for t in topics]
+
+
+class TickEncoder:
+    """The /clock message and the data ``topics``' (of TOPICS) of in-process ticks (runner.TickOutput):
+    ``encoder(out)`` gives the bytes :func:`encode_clock` and :func:`tick_messages` give, in the order
+    of ``encoder.topics``, each topic's output, values and packer bound once, the stamp made once a tick."""
+
+    def __init__(self, topics, dt_ns: int):
+        unknown = [t for t in topics if t not in TOPICS]
+        if unknown:
+            raise FflightError(f"{unknown[0]}: not a data topic of the tick")
+        self.topics = (CLOCK_TOPIC, *topics)
+        self.dt_ns = dt_ns
+        self._steps = tuple((_OUTPUT[t], *_values_and_packer(t)) for t in topics)
+
+    def __call__(self, out) -> list:
+        k, dt_ns = out.tick, self.dt_ns
+        sec, nsec = divmod(k * dt_ns, 1_000_000_000)
+        datas = [_CLOCK.pack(b"\x00\x01", sec, nsec)]
+        for get, values, pack in self._steps:
+            datas.append(pack(sec, nsec, values(k, dt_ns, get(out))))
+        return datas
 
 
 def check_topics(names) -> tuple:
