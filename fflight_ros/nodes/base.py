@@ -411,10 +411,12 @@ def main_for(*factories, args=None) -> int:
     rclpy.init(args=args)
     nodes = []
     status = 0
+    stopped = False
     try:
         for make in factories:
             nodes.append(make())
         spin_nodes(nodes, EventsExecutor())
+        stopped = not all(n.finished.done() for n in nodes)
     except RecordingFailed as exc:      # the run failed (its disk full), not its input
         print(f"fflight {program}: {exc}", file=sys.stderr)
         status = 1
@@ -422,12 +424,17 @@ def main_for(*factories, args=None) -> int:
         print(f"fflight {program}: {exc}", file=sys.stderr)
         status = 2
     except (KeyboardInterrupt, ExternalShutdownException):
-        pass
+        stopped = True
     finally:
         for n in nodes:
             close = getattr(n, "close", None)
             if close is not None:
                 close()
+        if stopped:
+            # stopped by a signal (the launcher's, after a node died): the files are closed, and the
+            # middleware's teardown can wait on the dead peer for seconds, or crash (docs/faults.md)
+            end_process(status)
+        for n in nodes:
             n.destroy_node()
         rclpy.try_shutdown()
     return status
