@@ -13,12 +13,11 @@ from pathlib import Path
 
 import numpy as np
 
-from ..config import ConfigError, FflightError, config_dir, load
+from ..config import ConfigError, FflightError, config_dir, field_range, load
 
 __all__ = ["LongitudinalGains", "LateralGains", "XiHoldGains", "Gains", "load_gains", "partial"]
 
 Matrix = tuple[tuple[float, ...], ...]
-_POSITIVE = {"lo": 0.0, "lo_open": True}
 
 
 @dataclass(frozen=True, slots=True)
@@ -48,8 +47,8 @@ class LateralGains:
     M_dpdr: Matrix          # 2 x 2: (aileron, rudder) per (phi_c, beta_c) [rad/rad]
     G0_dpdr: Matrix         # 2 x 2: the closed DPDR loop's steady (phi, beta) per unit (aileron, rudder)
     roll_model: tuple[float, ...]   # the design model's p-dot row: L_beta, L_p, L_r, L_da, L_dr
-    T_roll_observer: float = field(metadata=_POSITIVE)           # its low-pass [s]
-    T_roll_observer_washout: float = field(metadata=_POSITIVE)   # its wash-out [s]
+    T_roll_observer: float = field(metadata=field_range(0.0, lo_open=True))           # its low-pass [s]
+    T_roll_observer_washout: float = field(metadata=field_range(0.0, lo_open=True))   # its wash-out [s]
     K_ydot: float           # bank command per cross-track velocity error [rad/(m/s)]
     K_y: float              # cross-track velocity command per cross-track error [1/s]
     K_y_pid_p: float        # cross-track PID K_i (K_d s^2 + K_p s + 1) / s: K_p [s]
@@ -74,7 +73,7 @@ class XiHoldGains:
 
     K_xi: float             # airspeed command per separation error [1/s]
     K_xi_ultimate: float    # the P law's ultimate gain (its linear gain margin) [1/s]: a design fact
-    T_xi_d: float = field(metadata={"lo": 0.0})   # the relative-speed term's time [s]
+    T_xi_d: float = field(metadata=field_range(0.0))   # the relative-speed term's time [s]
 
 
 @dataclass(frozen=True)
