@@ -365,8 +365,8 @@ class OptimumEstimate:
         self.zeta = min(max(self.zeta, -z.green_zeta_max_b), z.green_zeta_max_b)
 
 
-_DEMODULATORS = {"separation": SeparationDemodulator, "per_axis": PerAxisDemodulator,
-                 "decoupled": DecoupledDemodulator}
+#: the demodulators referenced to the dither commands, by ``demodulation``
+_LAG_DEMODULATORS = {"per_axis": PerAxisDemodulator, "decoupled": DecoupledDemodulator}
 
 
 class ExtremumSeeker:
@@ -388,7 +388,7 @@ class ExtremumSeeker:
         if p.demodulation == "separation":
             self.demodulator = SeparationDemodulator(n, (p.amplitude_eta_b, p.amplitude_zeta_b))
         else:
-            self.demodulator = _DEMODULATORS[p.demodulation](self.w, dt, self.phase)
+            self.demodulator = _LAG_DEMODULATORS[p.demodulation](self.w, dt, self.phase)
         self.estimate = OptimumEstimate(p, dt)
         self.hold = BoundaryHold(p, n)
         self.observer = PitchObserver(lin, trim, dt, p.observer_washout_ratio * self.w) \
@@ -585,7 +585,8 @@ class ExtremumSeeker:
         band-passed separation against its own dither (S2; Eq. 7.3's arccos cannot tell lead from lag)."""
         rows = np.array(self._sync[-self.n_period:])   # columns: t', y_J, y_eta, y_zeta
         arg = self.w * rows[:, 0]
-        refs = (np.sin(arg), np.cos(arg))
-        for i, y in enumerate((rows[:, 2], rows[:, 3])):
-            I, Q = float(y @ refs[i]), float(y @ (np.cos(arg) if i == 0 else -np.sin(arg)))
+        s, c = np.sin(arg), np.cos(arg)
+        # each axis' dither and its quadrature: eta's sin wt, zeta's cos wt = sin(wt + pi/2)
+        for i, (y, dither, quadrature) in enumerate(((rows[:, 2], s, c), (rows[:, 3], c, -s))):
+            I, Q = float(y @ dither), float(y @ quadrature)
             self.phase[i] = math.atan2(-Q, I)

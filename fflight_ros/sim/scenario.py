@@ -162,11 +162,9 @@ def load_scenario(name_or_path: str, directory: Path | None = None, overrides: d
             raise ConfigError(f"{where}: extremum_seeking: 'enabled' must be true or false")
         from ..control.extremum_seeking import ESParams, load_es
         try:    # checked even when disabled, so that a bad value is never silently ignored
-            if es_base is None:
-                es = load_es(directory or config_dir(), overrides=es_data)
-            else:
-                es = build(ESParams, merge(as_data(es_base), es_data),
-                           str((directory or config_dir()) / "extremum_seeking.yaml"))
+            base = es_base if es_base is not None else load_es(directory or config_dir())
+            es = build(ESParams, merge(as_data(base), es_data),
+                       str((directory or config_dir()) / "extremum_seeking.yaml"))
         except ConfigError as exc:
             raise ConfigError(f"{where}: extremum_seeking: {exc}") from None
         es = es if enabled else None
