@@ -266,14 +266,9 @@ def _scenario(args, m):
     return scen
 
 
-def _aileron(args):
-    """The aileron's ActuatorLimits of the --config-dir airframe (the report's saturation figures)."""
-    from .models.airframe import load_airframe
-    return load_airframe(args.config_dir).actuators.aileron
-
-
-def _finish_run(path, stats, args) -> int:
-    """Print where the run went and its report; exit status 1 if it stopped."""
+def _finish_run(path, stats, args, aileron) -> int:
+    """Print where the run went and its report (``aileron``: the airframe's aileron ActuatorLimits);
+    exit status 1 if it stopped."""
     from .sim.report import SUMMARY_TOPICS, summarize
     where = f" on ROS domain {stats['domain']}" if "domain" in stats else ""
     print(f"recorded {path} ({stats['ticks']} ticks, real-time factor {stats['real_time_factor']:.1f}x){where}",
@@ -287,7 +282,7 @@ def _finish_run(path, stats, args) -> int:
     if missing:
         print(f"no report: it needs {', '.join(missing)} recorded", file=sys.stderr)
     elif stats["ticks"] and path.is_file():
-        _print(summarize(path, aileron=_aileron(args)), args.json, width=28)
+        _print(summarize(path, aileron=aileron), args.json, width=28)
     return 1 if stats["stopped"] else 0
 
 
@@ -313,7 +308,7 @@ def cmd_run(args) -> int:
         stats = run(m, scen, rec, progress=not args.quiet, topics=topics, parameters=parameters)
     finally:
         rec.close()
-    return _finish_run(path, stats, args)
+    return _finish_run(path, stats, args, m.airframe.actuators.aileron)
 
 
 def _parameters(args, setup, namespace: str = "") -> dict:
@@ -354,7 +349,7 @@ def cmd_launch(args) -> int:
         print(f"ran {', '.join(nodes)} ({stats['ticks']} ticks); the recording is the other host's",
               file=sys.stderr if args.json else sys.stdout)
         return 1 if stats["stopped"] or stats.get("error") else 0
-    return _finish_run(path, stats, args)
+    return _finish_run(path, stats, args, m.airframe.actuators.aileron)
 
 
 def cmd_replay(args) -> int:
@@ -419,7 +414,8 @@ def cmd_report(args) -> int:
     t_to = math.inf if args.to is None else args.to
     if args.from_ < 0 or t_to <= args.from_:
         raise FflightError(f"--from {args.from_:g} --to {t_to:g}: empty window")
-    rep = summarize(args.run, args.from_, t_to, _aileron(args))
+    from .models.airframe import load_airframe
+    rep = summarize(args.run, args.from_, t_to, load_airframe(args.config_dir).actuators.aileron)
     if args.table is not None:
         _print_table(args.table, rep, recording_metadata(args.run).get("fflight", {}), args.json)
         return 0

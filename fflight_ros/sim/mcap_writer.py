@@ -126,27 +126,13 @@ class ChunkWriter:
         return channel.id
 
     def add_message(self, channel_id: int, log_time: int, data: bytes, publish_time: int, sequence: int = 0) -> None:
-        if self._messages == 0 or log_time < self._start:
-            self._start = log_time
-        if log_time > self._end:
-            self._end = log_time
-        index = self._index.get(channel_id)
-        if index is None:
-            index = self._index[channel_id] = []
-        index.append(log_time)
-        index.append(self._size)
-        self._messages += 1
-        parts = self._parts
-        parts.append(_MESSAGE.pack(Opcode.MESSAGE, _MESSAGE_FIELDS_SIZE + len(data), channel_id, sequence, log_time,
-                                   publish_time))
-        parts.append(data)
-        self._size += _MESSAGE.size + len(data)
-        if self._size > self._chunk_size:
-            self._finish_chunk()
+        self.add_messages((channel_id,), log_time, (data,), sequence, publish_time)
 
-    def add_messages(self, channel_ids, log_time: int, datas, first_sequence: int) -> None:
-        """Messages of one log (and publish) time in this order, sequence numbers counting from
-        ``first_sequence``: as :meth:`add_message` of each would add them, the bookkeeping in one loop."""
+    def add_messages(self, channel_ids, log_time: int, datas, first_sequence: int,
+                     publish_time: int | None = None) -> None:
+        """Messages of one log time (and publish time: the log time by default) in this order, sequence
+        numbers counting from ``first_sequence``: a tick's messages with the chunk's bookkeeping in one loop."""
+        publish_time = log_time if publish_time is None else publish_time
         pack, opcode, h = _MESSAGE.pack, Opcode.MESSAGE, _MESSAGE.size
         parts, index, size = self._parts, self._index, self._size
         sequence = first_sequence
@@ -162,7 +148,7 @@ class ChunkWriter:
             entries.append(size)
             self._messages += 1
             n = len(data)
-            parts.append(pack(opcode, _MESSAGE_FIELDS_SIZE + n, channel_id, sequence, log_time, log_time))
+            parts.append(pack(opcode, _MESSAGE_FIELDS_SIZE + n, channel_id, sequence, log_time, publish_time))
             parts.append(data)
             sequence += 1
             size += h + n

@@ -323,8 +323,8 @@ class TickEncoder:
 
     def __call__(self, out) -> list:
         k, dt_ns = out.tick, self.dt_ns
-        sec, nsec = divmod(k * dt_ns, 1_000_000_000)
-        datas = [_CLOCK.pack(b"\x00\x01", sec, nsec)]
+        sec, nsec = stamp(k, dt_ns)
+        datas = [encode_clock(k, dt_ns)]
         for get, values, pack in self._steps:
             datas.append(pack(sec, nsec, values(k, dt_ns, get(out))))
         return datas
