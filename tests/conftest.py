@@ -24,3 +24,9 @@ def pytest_configure(config):
     domain, lock = choose_domain()
     os.environ["ROS_DOMAIN_ID"] = str(domain)
     config._fflight_domain_lock = lock
+
+
+def pytest_unconfigure(config):
+    """What the session's node processes ended by a signal left in /dev/shm goes with it."""
+    from fflight_ros.nodes.shm import remove_dead_files
+    remove_dead_files()

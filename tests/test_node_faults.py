@@ -99,6 +99,59 @@ def _read_until_cut(path) -> list:
     return out
 
 
+def test_launcher_ends_a_run_whose_clock_is_silent():
+    """The launcher's own watchdog: a run not started, or a clock not heard, for the clock's own timeout
+    and WATCHDOG_MARGIN_S more (its process stuck, so it cannot report) is overdue, naming what is
+    missing; a run whose clock runs on another host, or that is done, is never overdue here."""
+    from fflight_ros.nodes.clock import STALL_S, START_TIMEOUT_S
+    from fflight_ros.nodes.launch import WATCHDOG_MARGIN_S, Launch
+
+    launch = Launch("es_nominal", Path("x.mcap"))
+    launch.ready = set(GRAPH) - {"clock", "formation_hold"}
+    start_bound = START_TIMEOUT_S + WATCHDOG_MARGIN_S
+    assert launch._overdue(100.0 + start_bound - 0.1, 100.0) == ""
+    late = launch._overdue(100.0 + start_bound + 0.1, 100.0)
+    assert late == f'not started after {start_bound:.0f} s (no "ready" from: clock, formation_hold)'
+    launch.t_started = launch.t_heard = 500.0
+    launch.tick = 1234
+    stall_bound = STALL_S + WATCHDOG_MARGIN_S
+    assert launch._overdue(500.0 + stall_bound - 0.1, 100.0) == ""
+    late = launch._overdue(500.0 + stall_bound + 0.1, 100.0)
+    assert late == f"no word from the clock for {stall_bound:.0f} s after tick 1234"
+    launch.done = 1500
+    assert launch._overdue(1e6, 100.0) == ""
+    elsewhere = Launch("es_nominal", Path("x.mcap"), nodes=[n for n in GRAPH if n != "clock"])
+    assert elsewhere._overdue(1e6, 100.0) == ""
+
+
+def test_dead_participants_shared_memory_is_removed_and_the_living_kept(tmp_path):
+    """`remove_dead_files` (docs/faults.md): a segment or port whose lock file nobody holds goes with its
+    data and mutex files; a held one, or one younger than MIN_AGE_S (being created), stays."""
+    from fflight_ros.nodes.shm import MIN_AGE_S, remove_dead_files
+
+    def make(name, age_s):
+        paths = [tmp_path / name, tmp_path / f"{name}_el"]
+        if "port" in name:
+            paths.append(tmp_path / f"sem.{name}_mutex")
+        for p in paths:
+            p.write_bytes(b"x")
+            os.utime(p, (now - age_s, now - age_s))
+        return paths
+
+    now = time.time()
+    dead = make("fastdds_0123456789abcdef", 60.0) + make("fastdds_port7411", 60.0)
+    young = make("fastdds_fedcba9876543210", MIN_AGE_S / 2)
+    living = make("fastdds_port7413", 60.0)
+    other = [tmp_path / "fastdds_notours_el", tmp_path / "sem.other"]
+    for p in other:
+        p.write_bytes(b"x")
+    with open(tmp_path / "fastdds_port7413_el", "rb") as held:
+        fcntl.flock(held, fcntl.LOCK_SH)        # as a living participant holds its port
+        assert remove_dead_files(tmp_path, now) == 2
+    assert not any(p.exists() for p in dead)
+    assert all(p.exists() for p in young + living + other)
+
+
 def test_killed_recorder_loses_at_most_its_open_chunk(tmp_path, models):
     """kill -9 of the recorder with the graph held still (the clock stopped, every tick it published
     answered and delivered): each message the file holds equals the in-process run's at that tick, and

@@ -4,7 +4,9 @@ The launcher is a small ROS node itself: it listens on /fflight/events for the c
 progress and the run's end. It owns the children: each runs in its own session (a
 terminal's Ctrl-C reaches only the launcher, which stops them in order) and dies with
 the launcher (PR_SET_PDEATHSIG). A child that exits before the end stops the run
-within a second, naming the node; stuck children get SIGKILL after a grace period.
+within a second, naming the node; stuck children get SIGKILL after a grace period. A run
+whose clock is not heard (not started, or silent, past the clock's own timeouts) is stopped
+too, and the Fast DDS files of dead processes are removed before and after (nodes/shm.py).
 """
 from __future__ import annotations
 
@@ -19,12 +21,18 @@ import time
 from pathlib import Path
 
 from ..config import FflightError
+from .clock import STALL_S, START_TIMEOUT_S
 from .graph import NODES
+from .shm import remove_dead_files
 
 __all__ = ["node_main", "check_nodes", "check_namespace", "choose_domain", "Launch", "running_launches"]
 
 #: after SIGINT, a child has this long [s] before SIGKILL
 GRACE_S = 3.0
+
+#: the launcher's own bound [s] beyond the clock's start and stall timeouts: the clock reports those
+#: itself, so only a clock that cannot (its process stuck, its events undelivered) meets this one
+WATCHDOG_MARGIN_S = 30.0
 
 #: ROS domain IDs a run may pick for itself (localhost-only, so any free one will do)
 DOMAIN_RANGE = range(1, 101)
@@ -140,6 +148,9 @@ class Launch:
         self.error = ""
         self.wall = 0.0
         self.t_started = self.t_done = None
+        #: the nodes that said "ready", and when the clock was last heard [monotonic s]
+        self.ready: set[str] = set()
+        self.t_heard = None
 
     def _ros_args(self, name: str) -> list[str]:
         out = ["--ros-args"]
@@ -176,6 +187,7 @@ class Launch:
         print(f"fflight launch: {self.label}{ns} on ROS domain {domain} (fflight topic and fflight param find it; "
               f"other ROS tools: export ROS_DOMAIN_ID={domain})", file=sys.stderr, flush=True)
         note = _leave_note(domain, self.label, self.namespace)
+        remove_dead_files()     # the ports this run's participants take may be dead ones' of an earlier run
         with tempfile.TemporaryDirectory(prefix="fflight-launch-") as tmp:
             names = ["composed"] if self.composed else self.nodes
             import rclpy
@@ -190,8 +202,13 @@ class Launch:
             previous = signal.signal(signal.SIGINT, _raise_interrupt)
             try:
                 self._spawn(names, env, Path(tmp))
+                t_spawned = time.monotonic()
                 while True:
                     executor.spin_once(timeout_sec=0.1)
+                    overdue = self._overdue(time.monotonic(), t_spawned)
+                    if overdue:
+                        self.error = overdue
+                        break
                     if bar is not None:
                         bar.show(self.tick, time.monotonic() - (self.t_started or t0))
                     dead = self._dead_child()
@@ -219,6 +236,7 @@ class Launch:
                 executor.shutdown()
                 listener.destroy_node()
                 rclpy.try_shutdown(context=context)
+                remove_dead_files()     # and what its children, if ended by a signal, left there
                 if lock is not None:
                     lock.close()
                 note.unlink(missing_ok=True)
@@ -230,6 +248,20 @@ class Launch:
         return {"ticks": ticks, "wall_s": self.wall, "run_wall_s": ran,
                 "real_time_factor": self.tick * self.dt / max(ran, 1e-9),
                 "stopped": self.stopped, "error": self.error, "domain": domain}
+
+    def _overdue(self, now: float, t_spawned: float) -> str:
+        """Why a run whose clock runs here is overdue, or "": not started, or the clock not heard,
+        for the clock's own timeout and WATCHDOG_MARGIN_S more."""
+        if "clock" not in self.nodes or self.done is not None:
+            return ""
+        if self.t_started is None:
+            if now - t_spawned > START_TIMEOUT_S + WATCHDOG_MARGIN_S:
+                missing = ", ".join(sorted(set(NODES) - self.ready)) or "none"
+                return (f"not started after {START_TIMEOUT_S + WATCHDOG_MARGIN_S:.0f} s "
+                        f"(no \"ready\" from: {missing})")
+        elif now - self.t_heard > STALL_S + WATCHDOG_MARGIN_S:
+            return f"no word from the clock for {STALL_S + WATCHDOG_MARGIN_S:.0f} s after tick {self.tick}"
+        return ""
 
     def _dead_child(self):
         for name, p in self.children.items():
@@ -286,7 +318,11 @@ def _listener(context, launch: Launch):
 
     def on_event(data):
         e = decode_event(data)
-        if e.event == "progress":
+        if e.node == "clock":
+            launch.t_heard = time.monotonic()
+        if e.event == "ready":
+            launch.ready.add(e.node)
+        elif e.event == "progress":
             launch.tick = max(launch.tick, e.tick)
         elif e.event == "stopped" and not launch.stopped:
             launch.stopped = e.detail
