@@ -344,12 +344,19 @@ def cmd_launch(args) -> int:
                     config_dir=m.dir.resolve(), progress=not args.quiet, total_ticks=s.warmup_ticks + s.run_ticks,
                     dt=s.dt, warmup_ticks=s.warmup_ticks, label=scen.name, nodes=nodes,
                     params_file=args.params_file and args.params_file.resolve(), namespace=namespace)
-    stats = launch.run()
+    from .nodes.base import end_process
+    try:
+        stats = launch.run()
+    except KeyboardInterrupt:
+        print("fflight: interrupted", file=sys.stderr)
+        end_process(130)
+    # the launcher may have left its middleware without the teardown (Launch.run): the process ends
+    # without the interpreter's, whose finalizers would run it, as a node process does
     if nodes is not None and "recorder" not in nodes:
         print(f"ran {', '.join(nodes)} ({stats['ticks']} ticks); the recording is the other host's",
               file=sys.stderr if args.json else sys.stdout)
-        return 1 if stats["stopped"] or stats.get("error") else 0
-    return _finish_run(path, stats, args, m.airframe.actuators.aileron)
+        end_process(1 if stats["stopped"] or stats.get("error") else 0)
+    end_process(_finish_run(path, stats, args, m.airframe.actuators.aileron))
 
 
 def cmd_replay(args) -> int:

@@ -383,10 +383,11 @@ def spin_nodes(nodes, executor) -> None:
 
 
 def end_process(status: int):
-    """Leave a node process whose nodes are destroyed, ROS shut down and files closed: stdio flushed,
-    then ``os._exit``. The interpreter's own teardown (module and object finalisation, about 0.35 s
-    of CPU a node process) is skipped: nine processes ending at once spend 1.3 s of two cores on it,
-    most of what a stopped run takes to end."""
+    """Leave a node or launcher process whose files are closed: stdio flushed, then ``os._exit``.
+    The interpreter's own teardown (module and object finalisation, about 0.35 s of CPU a node
+    process) is skipped: nine processes ending at once spend 1.3 s of two cores on it, most of what
+    a stopped run takes to end; and its finalizers would run a middleware teardown that a process
+    ended after a signal leaves out."""
     sys.stdout.flush()
     sys.stderr.flush()
     os._exit(status)

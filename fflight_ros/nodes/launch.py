@@ -230,12 +230,15 @@ class Launch:
             finally:
                 signal.signal(signal.SIGINT, previous)
                 self.wall = time.monotonic() - t0
-                self._stop_all()
+                signalled = self._stop_all()
                 if bar is not None:
                     bar.close()
-                executor.shutdown()
-                listener.destroy_node()
-                rclpy.try_shutdown(context=context)
+                if not signalled:
+                    # after children ended by a signal the middleware's teardown can crash, as a
+                    # node's can (docs/faults.md): the process ends without it (cli.cmd_launch)
+                    executor.shutdown()
+                    listener.destroy_node()
+                    rclpy.try_shutdown(context=context)
                 remove_dead_files()     # and what its children, if ended by a signal, left there
                 if lock is not None:
                     lock.close()
@@ -270,20 +273,24 @@ class Launch:
                 return name, code
         return None
 
-    def _stop_all(self) -> None:
+    def _stop_all(self) -> bool:
         """After a normal end let the children exit by themselves; then SIGINT (the recorder last, it
-        finalizes its file on it) and SIGKILL whatever is still there after the grace period."""
+        finalizes its file on it) and SIGKILL whatever is still there after the grace period.
+        Whether any child ended by a signal, this launcher's or another's."""
         order = [n for n in self.children if n != "recorder"] + (["recorder"] if "recorder" in self.children else [])
         if self.done is not None and not self.error:
             _wait_all([self.children[n] for n in order], GRACE_S)
+        signalled = False
         for name in order:
             if self.children[name].poll() is None:
                 self.children[name].send_signal(signal.SIGINT)
+                signalled = True
         _wait_all([self.children[n] for n in order], GRACE_S)
         for p in self.children.values():
             if p.poll() is None:
                 p.kill()
                 p.wait()
+        return signalled or any(p.returncode < 0 for p in self.children.values())
 
 
 def _wait_all(procs, timeout: float) -> None:
