@@ -379,8 +379,10 @@ def cmd_replay(args) -> int:
 
 
 def cmd_topic(args) -> int:
-    """`fflight topic list|echo|hz`: inspect a live graph on this ROS_DOMAIN_ID."""
+    """`fflight topic list|echo|hz`: inspect a live graph on this ROS_DOMAIN_ID (or --launch PID's)."""
     from .nodes import tools
+    if args.launch is not None:
+        tools.use_launch(args.launch)
     if args.action == "list":
         return tools.topic_list(args.wait)
     if not args.topic:
@@ -393,6 +395,8 @@ def cmd_topic(args) -> int:
 def cmd_param(args) -> int:
     """`fflight param list|get|dump NODE`: a running node's parameters."""
     from .nodes import tools
+    if args.launch is not None:
+        tools.use_launch(args.launch)
     if args.action == "get":
         if not args.names:
             raise FflightError("param get: name the parameters")
@@ -569,6 +573,11 @@ def _nonnegative(text):
     return v
 
 
+#: `fflight topic` and `fflight param`: which launch to look at when several run
+LAUNCH_HELP = ("the launch of this launcher pid (its first line names it); default: ROS_DOMAIN_ID, "
+               "else the newest launch running here")
+
+
 def build_parser() -> argparse.ArgumentParser:
     """The argument parser of every subcommand."""
     p = _Parser(prog="fflight", description=__doc__.splitlines()[0])
@@ -686,6 +695,7 @@ def build_parser() -> argparse.ArgumentParser:
                     help="discovery: list waits this long [s]; echo and hz wait at most this long for the topic")
     tp.add_argument("--count", type=int, default=0, help="echo: stop after N messages")
     tp.add_argument("--duration", type=_positive, default=None, help="hz: stop after S seconds")
+    tp.add_argument("--launch", type=int, metavar="PID", help=LAUNCH_HELP)
     tp.set_defaults(func=cmd_topic)
 
     pa = sub.add_parser("param", help="a running node's parameters: list NODE, get NODE NAME..., dump NODE")
@@ -693,6 +703,7 @@ def build_parser() -> argparse.ArgumentParser:
     pa.add_argument("node", help="node name, e.g. es_supervisor or /f2/es_supervisor")
     pa.add_argument("names", nargs="*", help="get: the parameters")
     pa.add_argument("--wait", type=_positive, default=5.0, help="wait at most this long [s] for the node")
+    pa.add_argument("--launch", type=int, metavar="PID", help=LAUNCH_HELP)
     pa.set_defaults(func=cmd_param)
 
     rp = sub.add_parser("report", help="summarise a recorded run")

@@ -225,11 +225,37 @@ def _param(env, *args, timeout=60):
         time.sleep(1.0)
 
 
+def test_launch_pid_picks_that_launch_over_the_newest_and_the_domain_set(tmp_path, monkeypatch, capsys):
+    """`--launch PID` (docs/ros-interface.md, Finding a running launch): that launch's domain, whatever
+    ROS_DOMAIN_ID says and however many newer launches run; a pid with no running launch is one line
+    naming those that run, exit 2, before any ROS is started."""
+    import tempfile
+
+    from fflight_ros.cli import main
+    from fflight_ros.nodes.tools import use_launch
+    monkeypatch.setattr(tempfile, "tempdir", str(tmp_path))
+    monkeypatch.setenv("ROS_DOMAIN_ID", "7")
+    dead = 2 ** 22 + 1          # above Linux's largest pid_max: no process has it
+    notes = {os.getppid(): (41, "hold_light", 1.0), os.getpid(): (42, "es_nominal", 2.0), dead: (43, "gone", 3.0)}
+    for pid, (domain, scenario, started) in notes.items():
+        (tmp_path / f"fflight-launch-{pid}.json").write_text(json.dumps(
+            {"pid": pid, "domain": domain, "scenario": scenario, "namespace": "", "started": started}))
+    use_launch(os.getppid())
+    assert os.environ["ROS_DOMAIN_ID"] == "41"
+    assert f"the launch of hold_light (pid {os.getppid()}) on ROS domain 41" in capsys.readouterr().err
+    assert main(["param", "list", "es_supervisor", "--launch", str(dead)]) == 2
+    (line,) = capsys.readouterr().err.splitlines()
+    assert line == (f"fflight: error: --launch {dead}: no fflight launch of that pid runs here "
+                    f"(running: {os.getppid()} (hold_light), {os.getpid()} (es_nominal))")
+
+
 def test_param_dump_of_a_running_node_lists_the_yaml_gains(tmp_path):
-    """`fflight param` finds the launch from its note (no ROS_DOMAIN_ID set) and reads its nodes."""
+    """`fflight param` finds the launch from its note (no ROS_DOMAIN_ID set, or --launch PID) and reads
+    its nodes."""
     gains = yaml.safe_load((config_dir() / "gains.yaml").read_text())
     with _running_launch(tmp_path) as (launch, env, first):
         domain = first.split("on ROS domain ")[1].split()[0]
+        assert f"(pid {launch.pid}) on ROS domain" in first
         p = _param(env, "dump", "formation_hold")
         assert p.returncode == 0, p.stderr
         assert f"on ROS domain {domain}" in p.stderr and f"pid {launch.pid}" in p.stderr
@@ -241,6 +267,10 @@ def test_param_dump_of_a_running_node_lists_the_yaml_gains(tmp_path):
         assert dumped["use_sim_time"] is True
         p = _param(env, "get", "es_supervisor", "extremum_seeking.period_s")
         assert p.stdout.strip() == "extremum_seeking.period_s: 30.0"
+        # --launch PID wins over a ROS_DOMAIN_ID that names another domain
+        p = _param(dict(env, ROS_DOMAIN_ID="0"), "get", "es_supervisor", "extremum_seeking.period_s",
+                   "--launch", str(launch.pid))
+        assert p.stdout.strip() == "extremum_seeking.period_s: 30.0" and f"pid {launch.pid}" in p.stderr
         p = _param(env, "get", "es_supervisor", "nothing_s", timeout=0)
         assert p.returncode == 2 and "has no parameter 'nothing_s'" in p.stderr
     assert launch.returncode is not None

@@ -184,7 +184,8 @@ class Launch:
         os.environ.update({k: env[k] for k in ("ROS_DOMAIN_ID", "ROS_AUTOMATIC_DISCOVERY_RANGE")})
         interrupted = False
         ns = f" in namespace {self.namespace}" if self.namespace else ""
-        print(f"fflight launch: {self.label}{ns} on ROS domain {domain} (fflight topic and fflight param find it; "
+        print(f"fflight launch: {self.label}{ns} (pid {os.getpid()}) on ROS domain {domain} (fflight topic and "
+              f"fflight param find it; "
               f"other ROS tools: export ROS_DOMAIN_ID={domain})", file=sys.stderr, flush=True)
         note = _leave_note(domain, self.label, self.namespace)
         remove_dead_files()     # the ports this run's participants take may be dead ones' of an earlier run

@@ -2,7 +2,7 @@
 (ros2cli is not on these wheels).
 
 Without ROS_DOMAIN_ID they look on the domain of the newest `fflight launch` running on this
-machine (the note it leaves, nodes/launch.py), and say so.
+machine (the note it leaves, nodes/launch.py), with `--launch PID` on that launch's, and say so.
 """
 from __future__ import annotations
 
@@ -17,7 +17,7 @@ from ..config import FflightError
 from ..sim.messages import PACKAGE, message_type
 from .base import EVENT_QOS, msg_class
 
-__all__ = ["topic_list", "topic_echo", "topic_hz", "param_list", "param_get", "param_dump"]
+__all__ = ["use_launch", "topic_list", "topic_echo", "topic_hz", "param_list", "param_get", "param_dump"]
 
 
 def _find_launch() -> None:
@@ -29,12 +29,29 @@ def _find_launch() -> None:
         return
     launches = running_launches()
     if launches:
-        note = launches[-1]
-        os.environ["ROS_DOMAIN_ID"] = str(note["domain"])
-        os.environ.setdefault("ROS_AUTOMATIC_DISCOVERY_RANGE", "LOCALHOST")
-        ns = f", namespace {note['namespace']}" if note.get("namespace") else ""
-        print(f"fflight: the launch of {note['scenario']} (pid {note['pid']}{ns}) on ROS domain {note['domain']}",
-              file=sys.stderr)
+        _take(launches[-1])
+
+
+def use_launch(pid: int) -> None:
+    """Look at the running launch of process ``pid`` (`--launch PID`), whatever ROS_DOMAIN_ID says;
+    FflightError naming the running ones if there is none."""
+    from .launch import running_launches
+    launches = running_launches()
+    for note in launches:
+        if int(note["pid"]) == pid:
+            _take(note)
+            return
+    running = ", ".join(f"{n['pid']} ({n['scenario']})" for n in launches) or "none"
+    raise FflightError(f"--launch {pid}: no fflight launch of that pid runs here (running: {running})")
+
+
+def _take(note: dict) -> None:
+    import os
+    os.environ["ROS_DOMAIN_ID"] = str(note["domain"])
+    os.environ.setdefault("ROS_AUTOMATIC_DISCOVERY_RANGE", "LOCALHOST")
+    ns = f", namespace {note['namespace']}" if note.get("namespace") else ""
+    print(f"fflight: the launch of {note['scenario']} (pid {note['pid']}{ns}) on ROS domain {note['domain']}",
+          file=sys.stderr)
 
 
 def _session(wait_s: float):
