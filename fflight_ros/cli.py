@@ -348,8 +348,7 @@ def cmd_launch(args) -> int:
     try:
         stats = launch.run()
     except KeyboardInterrupt:
-        print("fflight: interrupted", file=sys.stderr)
-        end_process(130)
+        end_process(_interrupted())
     # the launcher may have left its middleware without the teardown (Launch.run): the process ends
     # without the interpreter's, whose finalizers would run it, as a node process does
     if nodes is not None and "recorder" not in nodes:
@@ -754,8 +753,13 @@ def main(argv=None) -> int:
         print(f"fflight: error: {exc}", file=sys.stderr)
         return 2
     except KeyboardInterrupt:
-        print("fflight: interrupted", file=sys.stderr)
-        return 130
+        return _interrupted()
+
+
+def _interrupted() -> int:
+    """Ctrl-C: one line, and the shell's status for SIGINT."""
+    print("fflight: interrupted", file=sys.stderr)
+    return 130
 
 
 if __name__ == "__main__":

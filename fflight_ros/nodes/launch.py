@@ -33,6 +33,9 @@ GRACE_S = 3.0
 #: the launcher's own bound [s] beyond the clock's start and stall timeouts: the clock reports those
 #: itself, so only a clock that cannot (its process stuck, its events undelivered) meets this one
 WATCHDOG_MARGIN_S = 30.0
+#: how long [s] the launcher waits for the clock's "started", and then between two words from it
+START_BOUND_S = START_TIMEOUT_S + WATCHDOG_MARGIN_S
+SILENCE_BOUND_S = STALL_S + WATCHDOG_MARGIN_S
 
 #: ROS domain IDs a run may pick for itself (localhost-only, so any free one will do)
 DOMAIN_RANGE = range(1, 101)
@@ -184,9 +187,9 @@ class Launch:
         os.environ.update({k: env[k] for k in ("ROS_DOMAIN_ID", "ROS_AUTOMATIC_DISCOVERY_RANGE")})
         interrupted = False
         ns = f" in namespace {self.namespace}" if self.namespace else ""
-        print(f"fflight launch: {self.label}{ns} (pid {os.getpid()}) on ROS domain {domain} (fflight topic and "
-              f"fflight param find it; "
-              f"other ROS tools: export ROS_DOMAIN_ID={domain})", file=sys.stderr, flush=True)
+        print(f"fflight launch: {self.label}{ns} (pid {os.getpid()}) on ROS domain {domain} "
+              f"(fflight topic and fflight param find it; other ROS tools: export ROS_DOMAIN_ID={domain})",
+              file=sys.stderr, flush=True)
         note = _leave_note(domain, self.label, self.namespace)
         remove_dead_files()     # the ports this run's participants take may be dead ones' of an earlier run
         with tempfile.TemporaryDirectory(prefix="fflight-launch-") as tmp:
@@ -259,12 +262,11 @@ class Launch:
         if "clock" not in self.nodes or self.done is not None:
             return ""
         if self.t_started is None:
-            if now - t_spawned > START_TIMEOUT_S + WATCHDOG_MARGIN_S:
+            if now - t_spawned > START_BOUND_S:
                 missing = ", ".join(sorted(set(NODES) - self.ready)) or "none"
-                return (f"not started after {START_TIMEOUT_S + WATCHDOG_MARGIN_S:.0f} s "
-                        f"(no \"ready\" from: {missing})")
-        elif now - self.t_heard > STALL_S + WATCHDOG_MARGIN_S:
-            return f"no word from the clock for {STALL_S + WATCHDOG_MARGIN_S:.0f} s after tick {self.tick}"
+                return f"not started after {START_BOUND_S:.0f} s (no \"ready\" from: {missing})"
+        elif now - self.t_heard > SILENCE_BOUND_S:
+            return f"no word from the clock for {SILENCE_BOUND_S:.0f} s after tick {self.tick}"
         return ""
 
     def _dead_child(self):
