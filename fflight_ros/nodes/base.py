@@ -98,6 +98,10 @@ RECORDER_WINDOW_TICKS = 50
 
 #: how long [s] a finished process keeps spinning so its last messages are delivered
 LINGER_S = 0.3
+#: the longest [s] a node's spin waits before it looks at its context again: the events executor's
+#: SIGINT wake-up can be lost between two of its runs, and then Ctrl-C (or the launcher's stop after a
+#: node died) waits out this timeout (1 s gave stops of up to 0.8 s, 0.1 s at most 0.04 s)
+SPIN_TIMEOUT_S = 0.1
 
 
 
@@ -371,7 +375,7 @@ def spin_nodes(nodes, executor) -> None:
     try:
         for n in nodes:
             while not n.finished.done():
-                executor.spin_until_future_complete(n.finished, timeout_sec=1.0)
+                executor.spin_until_future_complete(n.finished, timeout_sec=SPIN_TIMEOUT_S)
                 if not n.context.ok():
                     return
         # a moment more for the last reliable messages (the clock's "done") to be delivered
