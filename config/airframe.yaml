@@ -52,13 +52,13 @@ aerodynamics:              # Table A.1, L2526-L2547 (stability axes)
   Cn_r: -0.327
   Cn_delta_a: 0.0002
   Cn_delta_r: -0.1256
-linearization_point:       # not printed in the thesis (gap G1): Heffley et al. condition 9
+linearization_point:       # not printed in the thesis (docs/model-choices.md A2): Heffley et al. condition 9
   airspeed_m_s: 236.0
   alpha_deg: 4.6
   CL: 0.660
   CD: 0.0415
   Cm: -0.002715            # calibrated with the density so Cond. One gives delta_E = 0.47 deg
-engines:                   # Table A.2; loads Eqs. 3.7-3.8, thesis-compatible form (digest §6.3)
+engines:                   # Table A.2; loads Eqs. 3.7-3.8, thesis-compatible form (docs/model-choices.md C1)
   model: thesis
   inboard_m: [27.08, 12.07, 2.8]
   outboard_m: [35.71, 21.15, 2.23]

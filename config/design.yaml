@@ -1,4 +1,4 @@
-# Design specifications of every loop (thesis Ch. 5-6; controllers digest §§2-8, 13).
+# Design specifications of every loop (thesis Ch. 5-6; docs/controller-design.md).
 # `fflight design` derives the gains from these on the linearized Cond. One model and
 # writes config/gains.yaml. Times in s, overshoot in %, angles in deg.
 dq:                              # §5.1.1, Table 5.1 (L1258-L1269)

@@ -1,5 +1,5 @@
-# EMUS turbofan engine model, per engine (thesis Ch. 2; digest §7.3). The thesis' values
-# lived in lost figures (gap G6): see docs/model-choices.md for each choice.
+# EMUS turbofan engine model, per engine (thesis Ch. 2, L286-L561). The thesis' values
+# lived in lost figures: see docs/model-choices.md for each choice.
 # Steady-state fuel map through the thesis' two operating points (L2158-L2162):
 # 175.8 kN -> 2.91 kg/s and 130 kN -> 2.21 kg/s for four engines.
 fuel_flow_offset_kg_s: 0.05577

@@ -1,10 +1,10 @@
-# Extremum-seeking supervisor (thesis Ch. 7; digest §§5-9). Gains and amplitudes were lost
+# Extremum-seeking supervisor (thesis Ch. 7, L2261-L2371). Gains and amplitudes were lost
 # (L2371: "included in Appendix A", they are not): the values below were tuned here
 # (docs/extremum-seeking.md). Separations in wingspans, angles in degrees.
 period_s: 30.0                    # dither period T_p (L2349); 20 s variant in es_dither20
 amplitude_eta_b: 0.04             # command amplitudes; realised about 0.02 b (L2375)
 amplitude_zeta_b: 0.04
-gain_eta_b_per_deg_s: 0.15        # integrator gains K_eta, K_zeta (digest G1; tuned on six runs, docs/extremum-seeking.md S1)
+gain_eta_b_per_deg_s: 0.15        # integrator gains K_eta, K_zeta (tuned on six runs, docs/extremum-seeking.md S1)
 gain_zeta_b_per_deg_s: 0.15
 sync_periods: 3                   # phase synchronisation: "two or more periods" (L2311); the phase is
                                   # taken over the last, after the dither-onset transient has decayed
@@ -12,7 +12,7 @@ demodulation: separation          # separation (the gradient in the flown separa
 objective: wake_lift              # wake_lift (the wake's lift by the vertical force balance, as the angle of attack it saves;
                                   # docs/extremum-seeking.md S11) | pitch (Eq. 7.2, Theta - Theta_z with the observer below)
 pitch_reference: isolated_model   # objective pitch's Theta_z: isolated_model (the linear model on the actuator commands) | trim (the trim pitch)
-observer_washout_ratio: 0.1       # observer input wash-out at this fraction of the dither frequency (digest §7.3)
+observer_washout_ratio: 0.1       # observer input wash-out at this fraction of the dither frequency (docs/extremum-seeking.md S4)
 fine_scale: 0.5                   # yellow zone: gains halved (L2358) ...
 fine_dither_scale: 1.0            # ... amplitudes kept (L2358 halves them: 0.5; docs/extremum-seeking.md S10)
 hold_margin_start_eta_b: 0.02     # an optimum on the no-fly boundary is held, dither off, this far outside it ...

@@ -1,4 +1,4 @@
-"""Closed-loop runs of the thesis' Chapter 6 scenarios, in-process and recorded (controllers digest §14).
+"""Closed-loop runs of the thesis' Chapter 6 scenarios, in-process and recorded (thesis §6.1-6.4, L1747-L2164).
 
 Each scenario is run once per module through `fflight run --in-process` and read back from its
 MCAP with `fflight report` logic, so the numbers checked are the recorded ones.
@@ -127,7 +127,7 @@ def test_same_seed_same_run(tmp_path_factory):
 def test_extremum_seeking_nominal(recorded):
     """E1 (L2375-L2421): from the green-zone corner the ES finds (1, 0) and stops, never in the inner wake.
 
-    Tolerances of the ES digest's E1 row (V8, L2412): eta in [0.98, 1.15], |zeta| <= 0.15, thrust saving
+    Tolerances of E1 (L2412): eta in [0.98, 1.15], |zeta| <= 0.15, thrust saving
     after convergence 25 +/- 3.5 points, mean pitch below 3.9 deg once stopped, no aileron saturation,
     delta_T within its 10 % (L2410).
     """

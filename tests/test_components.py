@@ -49,7 +49,7 @@ def test_actuator_limits(models):
 
 def test_thrust_gains_match_digest(models):
     g = thrust_gains(models.airframe.engines)
-    # digest §6.3 [D]
+    # the C1 load set (docs/model-choices.md) evaluated from Table A.2 outside this code
     assert g.M_Th == pytest.approx(2.3605, abs=1e-4)
     assert g.L_dT == pytest.approx(-16.496, abs=1e-3)
     assert g.N_dT == pytest.approx(-16.396, abs=1e-3)

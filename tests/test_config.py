@@ -65,7 +65,7 @@ def test_missing_file(tmp_path):
 def test_isa_option(tmp_path):
     cfg = config_with(tmp_path, "atmosphere.yaml", "density_model: calibrated", "density_model: isa")
     m = Models(cfg)
-    assert m.atmosphere.rho == pytest.approx(0.30156, abs=1e-4)  # digest §2
+    assert m.atmosphere.rho == pytest.approx(0.30156, abs=1e-4)  # ISA at 12 192 m (docs/model-choices.md A1)
     assert m.leader_trim.alpha > Models().leader_trim.alpha  # thinner air, higher alpha (4.51 deg)
 
 

@@ -1,4 +1,4 @@
-"""Gain design re-run from config/design.yaml: each loop against the thesis' specs (digest §14)."""
+"""Gain design re-run from config/design.yaml: each loop against the thesis' specs (thesis Ch. 5-6)."""
 import dataclasses
 import math
 import warnings

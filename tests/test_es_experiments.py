@@ -1,4 +1,4 @@
-"""Extremum seeking in turbulence (ES digest experiments E4-E6; thesis §7.5, L2438-L2460).
+"""Extremum seeking in turbulence (experiments E4-E6 of docs/extremum-seeking.md; thesis §7.5, L2438-L2460).
 
 E4 is es_light over three seeds, E5 es_wake_shift (the wake moves 0.2 b down at 700 s), E6 es_moderate.
 The runs are recorded once, two at a time, and checked from their recordings with `fflight report` logic.

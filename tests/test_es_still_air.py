@@ -1,4 +1,4 @@
-"""Extremum seeking in still air (ES digest experiments E1b, E2, E3; thesis §7.3-7.4, App. B.3).
+"""Extremum seeking in still air (experiments E1b, E2, E3 of docs/extremum-seeking.md; thesis §7.3-7.4, App. B.3).
 
 E1b are the tuning starts 0.3 b from the optimum (es_tuning_a/b/c, L2299), E2 the 20 s dither and E3
 the 30 s dither, both approaching from below (es_dither20, es_below; App. B, L2375, L2408). E1 itself

@@ -1,4 +1,4 @@
-"""The extremum-seeking loop on a plant whose answer is known (thesis §7.3; ES digest §§5-8).
+"""The extremum-seeking loop on a plant whose answer is known (thesis §7.3, L2261-L2369).
 
 The separations follow their commands through first-order lags of different speed (so the two
 axes lag differently at the dither frequency, as the lateral and vertical formation-hold do), and

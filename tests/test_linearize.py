@@ -1,9 +1,9 @@
-"""Linear models and modes (thesis §4.2, L1093-L1164; digest §14.3)."""
+"""Linear models and modes (thesis §4.2, L1093-L1164; docs/model-choices.md F3)."""
 import pytest
 
 from fflight_ros.models.linearize import identify_modes, linearize
 
-# digest §14.3 [D]: poles of the isolated Cond. One linear model
+# poles of the isolated Cond. One linear model from an independent derivation (docs/model-choices.md F3)
 REFERENCE = {
     "short_period": complex(-0.372, 0.886),
     "phugoid": complex(-0.00313, 0.0685),
@@ -34,5 +34,5 @@ def test_follower_wake_roll_mode(models):
     growth = [_wake_roll_growth(models, eta)[0] for eta in (2.0, 1.4, 1.0)]
     assert growth[0] > 0 and growth[0] < growth[1] < growth[2]
     _, modes = _wake_roll_growth(models, 1.0)
-    assert pytest.approx(0.25, abs=0.05) == max(p[0] for p in modes["wake_roll"])  # digest: +0.253
+    assert pytest.approx(0.25, abs=0.05) == max(p[0] for p in modes["wake_roll"])  # independent derivation: +0.253
     assert all(p[0] < 0 for p in modes["short_period"] + modes["phugoid"])  # longitudinal stable at zeta 0

@@ -41,7 +41,7 @@ def test_condition_one_table_4_1(models):
     # L971: delta_A = 20 deg, delta_T = 0
     ("3", {"alpha_deg": (4.42, 2), "elevator_deg": (0.49, 2), "beta_deg": (1.03, 2),
            "rudder_deg": (1.63, 2), "phi_deg": (1.1, 1), "thrust_kN": (180.2, 1)}),
-    # L972: delta_A = 20 deg, delta_R = 0 (alpha printed 4.64: a typo, digest G21)
+    # L972: delta_A = 20 deg, delta_R = 0 (alpha printed 4.64: a typo; Conditions One to Three print 4.42-4.43)
     ("4", {"elevator_deg": (0.43, 2), "phi_deg": (0.79, 2), "thrust_kN": (177.1, 1)}),
 ])
 def test_conditions_two_to_four(thesis_models, cond, printed):
@@ -53,7 +53,7 @@ def test_conditions_two_to_four(thesis_models, cond, printed):
 
 def test_condition_four_sideslip_and_differential_thrust(thesis_models):
     r = thesis_models.isolated_trim("4").report()
-    # digest §16.1 item 4: beta 0.56 +/- 0.02 deg, delta_T 33 kN +/- 5 %
+    # L972: beta 0.56 deg (0.54 in the text, L992, hence +/- 0.02), delta_T 33 kN +/- 5 %
     assert abs(r["beta_deg"] - 0.56) <= 0.02
     assert abs(r["diff_thrust_kN"] - 33.0) <= 0.05 * 33.0
     assert abs(r["alpha_deg"] - 4.43) < 0.01  # 4.64 is not reachable with delta_E = 0.43
@@ -91,7 +91,7 @@ def test_fuel_flow_of_the_leader(leader):
 def test_follower_saving_at_one_span(models, leader):
     fol = models.follower_trim(1.0, 0.0, "aileron")
     saving = 100 * (1 - fol.T_h / leader.T_h)
-    # L1002: about 30 % at (1, 0); digest tolerance +/- 3 points
+    # L1002: "about 30 %" at (1, 0): +/- 3 points
     assert abs(saving - 30.0) <= 3.0
     # L1951: "51 kN from 176 kN"; this model: 50.1 kN
     assert abs((leader.T_h - fol.T_h) / 1e3 - 51.0) < 2.0

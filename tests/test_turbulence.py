@@ -1,4 +1,4 @@
-"""von Karman turbulence (thesis L916-L918, digest §12)."""
+"""von Karman turbulence (thesis L916-L918; docs/model-choices.md E1-E3)."""
 import math
 
 import numpy as np

@@ -1,4 +1,4 @@
-"""Wake model: Eq. 3.16-3.17 with the digest's corrections (digest §11.3-11.6)."""
+"""Wake model: Eq. 3.16-3.17 with the readings of docs/model-choices.md D1-D4."""
 import math
 
 import numpy as np
@@ -6,9 +6,9 @@ import pytest
 
 from fflight_ros.models.wake import circulation, in_vortex_core, increments, influence, influence_quadrature, wake_loads
 
-CL = 0.64842  # digest §11.6 evaluates with C_L^j = C_L^k = 0.64842
+CL = 0.64842  # C_L^j = C_L^k of the reference evaluation below
 
-# digest §11.6: eta, zeta, dCD, dCL, dCY, dCl, dCm, dCn
+# an independent evaluation of Eqs. 3.16-3.17 (readings D1-D4): eta, zeta, dCD, dCL, dCY, dCl, dCm, dCn
 TABLE = [
     (0.7854, 0.0, -0.020082, 0.152831, -0.005638, 0.030405, -0.026201, 0.006705),
     (0.90, 0.0, -0.010937, 0.083235, -0.003464, 0.013347, -0.018076, 0.003419),
@@ -64,11 +64,11 @@ def test_sigma_minimum_and_far_field(models):
     etas = np.linspace(0.6, 1.0, 4001)
     s = [influence(e, 0.0, geo).sigma_jk for e in etas]
     i = int(np.argmin(s))
-    assert abs(etas[i] - 0.787) < 0.002 and abs(s[i] + 5.15) < 0.01  # digest §11.3
+    assert abs(etas[i] - 0.787) < 0.002 and abs(s[i] + 5.15) < 0.01  # the same evaluation; thesis: 0.78 (L854)
     assert abs(influence(200.0, 0.0, geo).sigma_jk) < 1e-4  # the restored square: decays far out
 
 
 def test_core_and_circulation(models):
     geo = models.wake_geometry
     assert in_vortex_core(math.pi / 8, 0.0, geo) and not in_vortex_core(1.0, 0.0, geo)
-    assert circulation(236.0, 59.7, CL, 6.95) == pytest.approx(836.8, abs=0.5)  # digest §16.2
+    assert circulation(236.0, 59.7, CL, 6.95) == pytest.approx(836.8, abs=0.5)  # 2 V b C_L / (pi AR), by hand

@@ -19,7 +19,7 @@ __all__ = ["Limits", "FormationSettings", "FilterSettings", "AutopilotConfig", "
 
 @dataclass(frozen=True)
 class Limits:
-    """Command saturations the thesis uses but does not print (gap G2)."""
+    """Command saturations the thesis uses but does not print (docs/controller-design.md K6)."""
 
     zddot_command_max_m_s2: float = field(metadata=field_range(0.0, None, lo_open=True))
     zdot_command_max_m_s: float = field(metadata=field_range(0.0, None, lo_open=True))

@@ -1,4 +1,4 @@
-"""Complementary-filter control-authority distribution (thesis §6.2; controllers digest §8.3).
+"""Complementary-filter control-authority distribution (thesis §6.2, L1968-L2085; docs/controller-design.md K9-K12).
 
 Stage 1 splits the aileron demand: the high-pass part stays on the aileron, the low-pass
 part (tau_1) is geared by 1/K_ar onto the rudder, where the induced sideslip carries the
@@ -59,7 +59,7 @@ class ComplementaryFilter:
     diff_thrust_limit_fraction : |delta_T| <= this x the thrust command (0.25 manoeuvres, 0.10 turbulence)
     K_ar : rudder gearing [-]; K_rt : thrust gearing [N/rad]
     rudder_share_max : limit of the rudder share [rad] (`rudder_share_limit`): the steady sideslip
-        stays at the sideslip limit there (gap G8)
+        stays at the sideslip limit there (docs/controller-design.md K11)
     dt : tick [s]
     """
 

@@ -1,4 +1,4 @@
-"""Gain design from the specifications (thesis Ch. 5-6; controllers digest §13).
+"""Gain design from the specifications (thesis Ch. 5-6; docs/controller-design.md).
 
 The thesis prints no gains. Every loop is designed here on the linearized Condition
 One model with python-control, in the thesis' order: the DQ law by pole placement,

@@ -4,7 +4,7 @@ The DPDR law (Eqs. 5.21-5.25) is full-state LQR feedback on (beta, p, r, phi) wi
 2x2 input mixing of the roll and sideslip commands. The cross-track loops (Eq. 5.31)
 are two cascaded P loops, y -> y-dot command -> bank command (saturated); in
 formation a PID around them removes the wake side force's steady error (L1887),
-reconstructed like the altitude PID (controllers digest §7.4). y is positive to
+reconstructed like the altitude PID (§6.1.3, L1868-L1938; docs/controller-design.md K3). y is positive to
 starboard of the track.
 
 The law's sideslip is a complementary blend (:class:`SideslipBlend`): the inertial sideslip
@@ -148,7 +148,7 @@ class LateralAutopilot:
                                    m.rudder - self.trim.delta_r)
             da -= d / self.roll_obs.row[3]
         # anti-windup on the surfaces' actual positions: the raw demand may exceed a limit that the
-        # complementary filter then relieves, which is not a saturation of this loop (digest §4)
+        # complementary filter then relieves, which is not a saturation of this loop (§5.3, L1686-L1706)
         sat_a = not (self.da_lim[0] < m.aileron < self.da_lim[1])
         sat_r = not (self.dr_lim[0] < m.rudder < self.dr_lim[1])
         if self.pid and not (sat_phi or sat_a or sat_r):

@@ -3,11 +3,12 @@
 Innermost first (Fig. 5.1): the DQ law (pitch-rate damper + normal-acceleration
 integral, Eq. 5.5) turns a normal-acceleration command into elevator; the climb-rate
 loop (Eq. 5.9) commands normal acceleration; the altitude loop (P, then a PID around
-it, Eqs. 5.18-5.20 as reconstructed in the controllers digest §2.4) commands climb
+it, Eqs. 5.18-5.20, §5.1.4, L1428-L1515; docs/controller-design.md K3) commands climb
 rate; auto-thrust (Eq. 5.15) holds airspeed in parallel. z is positive down
-throughout (digest §0.3). Perturbations are taken from the trim. Integrators use
-conditional integration (§5.3): frozen while a limit in their loop, or an inner loop,
-is active. Stepped once per tick (forward Euler integrators).
+throughout, as the text uses it (L1293, L1349, L1483; the printed Eq. 5.6 has the sign up).
+Perturbations are taken from the trim. Integrators use conditional integration (§5.3):
+frozen while a limit in their loop, or an inner loop, is active. Stepped once per tick
+(forward Euler integrators).
 """
 from __future__ import annotations
 

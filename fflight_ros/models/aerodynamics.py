@@ -76,7 +76,7 @@ def stability_coefficients(k, Vt, alpha, beta, P, Q, R, alpha_dot, delta_e, delt
     dM = (Vt - k[K_V_lp]) / k[K_a_sound]
     CL = (k[K_CL_lp] + k[K_CL_a] * da + k[K_CL_ad] * alpha_dot + k[K_CL_de] * delta_e + k[K_CL_M] * dM
           + k[K_CL_q] * Q)
-    # |beta| and sign(beta) as printed; the table's C_D_delta_a multiplies delta_R (gap G19).
+    # |beta| and sign(beta) as printed; the table's C_D_delta_a multiplies delta_R (docs/model-choices.md B4).
     sgn = 1.0 if beta > 0.0 else (-1.0 if beta < 0.0 else 0.0)
     CD = k[K_CD_lp] + k[K_CD_a] * da + k[K_CD_M] * dM + k[K_CD_b] * abs(beta) + sgn * k[K_CD_dr] * delta_r
     CY = k[K_CY_b] * beta + k[K_CY_p] * P + k[K_CY_r] * R + k[K_CY_da] * delta_a + k[K_CY_dr] * delta_r

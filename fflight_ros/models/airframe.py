@@ -62,7 +62,7 @@ class AeroDerivatives:
     CD_alpha: float = _any()
     CD_M: float = _any()
     CD_beta: float = _any()
-    CD_delta: float = _any()     # labelled C_D_delta_a, multiplies delta_R (digest G19)
+    CD_delta: float = _any()     # labelled C_D_delta_a, multiplies delta_R (docs/model-choices.md B4)
     CL_alpha: float = _any()
     CL_delta_e: float = _any()
     CL_M: float = _any()
@@ -94,7 +94,7 @@ class AeroDerivatives:
 
 @dataclass(frozen=True)
 class LinearizationPoint:
-    """Reference point of the coefficient expansion (Eq. 3.10); not printed in the thesis (gap G1)."""
+    """Reference point of the coefficient expansion (Eq. 3.10); not printed in the thesis (docs/model-choices.md A2)."""
 
     airspeed_m_s: float = _pos()
     alpha_deg: float = field(metadata=field_range(-30.0, 30.0))
@@ -107,8 +107,8 @@ class LinearizationPoint:
 class EngineGeometry:
     """Engine placement and tilt (Table A.2, Eqs. 3.7-3.8).
 
-    ``model``: ``thesis`` = the thesis-compatible load equations (digest §6.3,
-    reproduce Table 4.1 Cond. Four); ``physical`` = CG-relative lever arms.
+    ``model``: ``thesis`` = the thesis-compatible load equations (docs/model-choices.md C1,
+    they reproduce Table 4.1 Cond. Four); ``physical`` = CG-relative lever arms.
     """
 
     model: str = field(metadata={"choices": ("thesis", "physical")})

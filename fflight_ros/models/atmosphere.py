@@ -1,4 +1,4 @@
-"""Atmosphere at the cruise condition (thesis §3.6, L787; digest §2).
+"""Atmosphere at the cruise condition (thesis §3.6, L787; docs/model-choices.md A1).
 
 The thesis takes a constant "Standard Atmosphere" density at 12 192 m. ISA
 gives 0.30156 kg/m^3, but Table 4.1 is reproduced to its printed rounding only

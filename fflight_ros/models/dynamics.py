@@ -14,7 +14,7 @@ velocities and rates. The wake enters as the vector of
 Flat non-rotating Earth, constant mass, I_xz neglected (L646); position kinematics
 use the standard body-to-NED direction cosine matrix (the printed Eq. 3.3 has typos).
 The alpha-dot terms make the loads depend on the state derivative; the loop is
-linear and is solved exactly (drag terms cancel in alpha-dot, digest §9.5).
+linear and is solved exactly (drag terms cancel in alpha-dot, docs/model-choices.md B3).
 The kernels take float64 arrays and are compiled by numba when available (_jit).
 """
 from __future__ import annotations

@@ -1,4 +1,4 @@
-"""Turbofan engine model "EMUS" (thesis Ch. 2, digest §7.3) and its fuel flow.
+"""Turbofan engine model "EMUS" (thesis Ch. 2, L286-L561; docs/model-choices.md C3) and its fuel flow.
 
 Per engine: an open-loop set-point controller turns the thrust command into the
 fuel-flow command of the steady-state map; the fuel-flow actuator saturates and
@@ -9,7 +9,7 @@ a second-order thrust transfer function with one zero,
 
 with separate acceleration and deceleration parameter sets (dual model, L516), and
 a thrust slew-rate limiter on the output. The thesis' parameter values lived in
-lost figures (gap G6): the fuel map is fitted through the thesis' two operating
+lost figures (docs/model-choices.md C3): the fuel map is fitted through the thesis' two operating
 points (L2158-L2162), the dynamics are documented placeholders (config/engine.yaml).
 The linear part is discretised exactly (zero-order hold) once per tick length.
 """

@@ -6,7 +6,7 @@ inputs [delta_e, T_h]; lateral [beta, p, r, phi] with inputs [delta_a, delta_r,
 delta_T] (Eqs. 4.10-4.11). For the follower the wake is re-evaluated at every
 perturbed position, and the separations join the state: zeta (longitudinal) and
 psi, eta (lateral; the thesis carries eta-dot instead of psi, which only changes
-coordinates, and neglects the sideslip in eta-dot, which this model keeps, G24).
+coordinates, and neglects the sideslip in eta-dot, which this model keeps, docs/model-choices.md F1).
 """
 from __future__ import annotations
 

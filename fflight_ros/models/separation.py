@@ -1,8 +1,8 @@
-"""Relative formation separation, exact and effective (thesis §3.7, Eqs. 3.14-3.15; digest §10).
+"""Relative formation separation, exact and effective (thesis §3.7, Eqs. 3.14-3.15, L789-L808).
 
 xi, eta, zeta are the follower's separation from the leader in the leader's track frame,
 normalised by the span b: xi > 0 follower behind, eta > 0 follower to starboard, zeta > 0
-follower below (digest G8: the printed row 2 of Eq. 3.14 has the opposite sign).
+follower below (docs/model-choices.md D5: the printed row 2 of Eq. 3.14 has the opposite sign).
 The track angle Psi* = Psi_j + beta_j (L798) is, with the sideslip of the velocity states,
 the leader's course over the ground, along which it lays its wake ('ground'). With the
 air-data sideslip ('air', the thesis read literally) the frame turns with the leader's
@@ -71,7 +71,7 @@ def leader_track(state, frame: str) -> float:
 
 
 def separation(leader_ned, leader_track: float, follower_ned, span: float) -> Separation:
-    """Eq. 3.14 with the digest's signs.
+    """Eq. 3.14 with the signs of docs/model-choices.md D5.
 
     leader_ned, follower_ned : (N, E, D) [m]; leader_track : Psi* [rad] (`leader_track`); span [m].
     """
@@ -105,7 +105,7 @@ def effective(sep: Separation, v_gust: float, w_gust: float, airspeed: float) ->
 
     v_gust, w_gust: lateral (starboard +) and vertical (down +) gust velocity the
     follower sees now [m/s]; airspeed [m/s]. The printed "omega_a" in zeta* must
-    be the vertical gust velocity (gap G9).
+    be the vertical gust velocity (docs/model-choices.md D6).
     """
     return Separation(sep.xi, sep.eta - sep.xi * v_gust / airspeed, sep.zeta - sep.xi * w_gust / airspeed)
 

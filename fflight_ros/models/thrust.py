@@ -1,10 +1,10 @@
 """Four-engine thrust distribution and thrust loads (thesis §3.5, Eqs. 3.6-3.8).
 
 Total thrust T_h and differential thrust delta_T (both N; delta_T > 0 puts more
-thrust on the starboard engines, giving a negative yawing moment, digest G4) are
+thrust on the starboard engines, giving a negative yawing moment, docs/model-choices.md C2) are
 split over the four engines (Eq. 3.6) and produce body-axis loads that are
 linear in (T_h, delta_T). The ``thesis`` load set is the thesis-compatible
-reconstruction of digest §6.3 (it reproduces Table 4.1 Condition Four); the
+reconstruction of docs/model-choices.md C1 (it reproduces Table 4.1 Condition Four); the
 ``physical`` set uses CG-relative lever arms (docs/model-choices.md).
 """
 from __future__ import annotations

@@ -1,4 +1,4 @@
-"""von Karman turbulence, MIL-F-8785C forms (thesis §3.9, Eq. 3.20; digest §12).
+"""von Karman turbulence, MIL-F-8785C forms (thesis §3.9, Eq. 3.20; docs/model-choices.md E1-E3).
 
 Band-limited white noise of power pi through forming filters gives body-axis gust
 velocities (u_g, v_g, w_g) [m/s] and rates (p_g, q_g, r_g) [rad/s]. The rates are the

@@ -49,7 +49,7 @@ def vortex_lines(length_b: float, eta_b: float = 0.0, zeta_b: float = 0.0) -> np
 class WakeParams:
     """``config/wake.yaml`` (Table A.3).
 
-    ``follower_lift``: which follower C_L enters dC_D and dC_n (gap G12):
+    ``follower_lift``: which follower C_L enters dC_D and dC_n (docs/model-choices.md D4):
     ``isolated`` (default, no algebraic loop) or ``total`` (with dC_L).
     """
 
@@ -168,7 +168,7 @@ def influence(eta: float, zeta: float, geo: WakeGeometry) -> Influence:
 
 
 def _upwash(y: float, z: float, mu2: float) -> float:
-    """Normalised upwash sum_s s d_y / A of both leader vortices (digest §11.2)."""
+    """Normalised upwash sum_s s d_y / A of both leader vortices (their Biot-Savart field, thesis §3.8, L810-L836)."""
     return (y - _E) / _A(y - _E, z, mu2) - (y + _E) / _A(y + _E, z, mu2)
 
 
@@ -230,7 +230,10 @@ def in_vortex_core(eta: float, zeta: float, geo: WakeGeometry) -> bool:
 
 
 def circulation(airspeed_m_s: float, span_m: float, CL_leader: float, aspect_ratio: float) -> float:
-    """Leader circulation Gamma_j = 2 V b C_L / (pi AR) [m^2/s] (digest §11.2)."""
+    """Leader circulation Gamma_j = 2 V b C_L / (pi AR) [m^2/s].
+
+    Kutta-Joukowski over the bound vortex's span pi b / 4 (L218).
+    """
     return 2.0 * airspeed_m_s * span_m * CL_leader / (math.pi * aspect_ratio)
 
 
