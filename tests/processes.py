@@ -1,4 +1,5 @@
 """Helpers of the tests that start `fflight launch`: its node processes, and what they recorded."""
+import signal
 import subprocess
 import time
 from pathlib import Path
@@ -57,10 +58,22 @@ def environment(pid) -> dict:
     return dict(item.decode().split("=", 1) for item in raw if b"=" in item)
 
 
-def wait_for_ticks(bag, deadline) -> None:
-    """Until the recording holds two chunks (about 500 ticks each) of a run."""
+def wait_for_ticks(bag, deadline, launcher) -> None:
+    """Until the recording holds two chunks (about 500 ticks each) of the run ``launcher`` started;
+    if it does not, the launcher is stopped and the assertion says what it wrote."""
     while time.monotonic() < deadline:
         if bag.exists() and bag.stat().st_size > 500_000:
             return
+        if launcher.poll() is not None:
+            break
         time.sleep(0.5)
-    raise AssertionError("the run did not get going")
+    size = bag.stat().st_size if bag.exists() else 0
+    if launcher.poll() is None:
+        launcher.send_signal(signal.SIGINT)
+    try:
+        _, err = launcher.communicate(timeout=30)
+    except subprocess.TimeoutExpired:
+        launcher.kill()
+        _, err = launcher.communicate()
+    raise AssertionError(f"the run did not get going ({size} bytes recorded, launcher status "
+                         f"{launcher.returncode}): {err[-2000:]}")

@@ -215,7 +215,7 @@ def test_ctrl_c_leaves_no_process_and_a_finalized_recording(tmp_path, when):
                                 stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
     try:
         if when == "running":
-            wait_for_ticks(bag, time.monotonic() + 120)
+            wait_for_ticks(bag, time.monotonic() + 120, launcher)
             kids = children(launcher.pid)
         else:
             # as soon as every node's process exists (they are still importing rclpy and starting):

@@ -54,7 +54,7 @@ def test_killed_node_stops_everything_within_the_bound(tmp_path, node):
     try:
         deadline = time.monotonic() + 120
         victim = _node(launcher, node, deadline)
-        wait_for_ticks(bag, deadline)
+        wait_for_ticks(bag, deadline, launcher)
         kids = children(launcher.pid)
         envs = [environment(k) for k in kids]
         assert {e.get("ROS_AUTOMATIC_DISCOVERY_RANGE") for e in envs} == {"LOCALHOST"}
