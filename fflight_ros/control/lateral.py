@@ -117,6 +117,9 @@ class LateralAutopilot:
         self.g = gains
         self.K = np.asarray(gains.K_dpdr, dtype=float)
         self.M = np.asarray(gains.M_dpdr, dtype=float)
+        # the same gains as rows of Python floats for the per-tick law: indexing an array gives
+        # numpy scalars, whose arithmetic costs several times a float's (the values are the same)
+        self._K_rows, self._M_rows = tuple(map(tuple, self.K.tolist())), tuple(map(tuple, self.M.tolist()))
         self.dt = dt
         self.pid = pid
         self.phi_max = math.radians(limits.roll_command_max_deg)
@@ -130,17 +133,18 @@ class LateralAutopilot:
 
     def step(self, m: LatMeasurement, y_c: float, beta_c: float = 0.0):
         """One tick: returns (delta_a command, delta_r command [rad], phi command [rad], any limit active)."""
-        g, K, M = self.g, self.K, self.M
+        g = self.g
+        (Ka, Kr), (Ma, Mr) = self._K_rows, self._M_rows
         e_y = y_c - m.y
         r_y = g.K_y_pid_i * (self.x_y + g.K_y_pid_p * e_y - g.K_y_pid_d * m.ydot) if self.pid else y_c
         ydot_c = g.K_y * (r_y - m.y)
         phi_c, sat_phi = clamp(g.K_ydot * (ydot_c - m.ydot), -self.phi_max, self.phi_max)
         beta = self.sideslip.step(m.beta, m.beta_inertial)
         x = (beta - self.trim.beta, m.p, m.r, m.phi - self.trim.phi)
-        da = self.trim.delta_a + M[0, 0] * phi_c + M[0, 1] * beta_c - (
-            K[0, 0] * x[0] + K[0, 1] * x[1] + K[0, 2] * x[2] + K[0, 3] * x[3])
-        dr = self.trim.delta_r + M[1, 0] * phi_c + M[1, 1] * beta_c - (
-            K[1, 0] * x[0] + K[1, 1] * x[1] + K[1, 2] * x[2] + K[1, 3] * x[3])
+        da = self.trim.delta_a + Ma[0] * phi_c + Ma[1] * beta_c - (
+            Ka[0] * x[0] + Ka[1] * x[1] + Ka[2] * x[2] + Ka[3] * x[3])
+        dr = self.trim.delta_r + Mr[0] * phi_c + Mr[1] * beta_c - (
+            Kr[0] * x[0] + Kr[1] * x[1] + Kr[2] * x[2] + Kr[3] * x[3])
         if self.roll_obs is not None:
             # the model's sideslip is the air data: the rolling moment is the air-relative sideslip's,
             # so a gust's is explained, and only what the model lacks (the wake) is cancelled

@@ -261,8 +261,9 @@ class FollowerInWake:
         m, b, t = self.models, self.models.span, k * self.dt
         self.field.push(leader_gust)
         x = self.aircraft.x
+        # Python floats from here on (the same values): numpy scalars' arithmetic costs several times more
         sep = separation((leader.north_m, leader.east_m, leader.down_m), leader_track(leader, self.track),
-                         x[9:12], b)
+                         x[9:12].tolist(), b)
         _check_bank("follower", x, t)
         if (sep.xi <= FORMATION_MIN_XI_B or sep.xi > FORMATION_MAX_XI_FACTOR * self.max_xi
                 or abs(sep.eta) > FORMATION_MAX_OFFSET_B or abs(sep.zeta) > FORMATION_MAX_OFFSET_B):
@@ -270,7 +271,8 @@ class FollowerInWake:
                              f"(xi {sep.xi:.2f}, eta {sep.eta:.2f}, zeta {sep.zeta:.2f} b)")
         t_star = time_separation(sep.xi, b, self.aircraft.air()[0])
         g_f = self.field.delayed(t_star)
-        eff = effective(sep, g_f[1], g_f[2], self.aircraft.air(g_f)[0])
+        _, v_gust, w_gust = g_f[:3].tolist()
+        eff = effective(sep, v_gust, w_gust, self.aircraft.air(g_f)[0])
         # a moved wake: the follower sees it as if displaced the other way
         d_eta, d_zeta = self.scenario.wake_offset(t)
         wake = m.wake_at(eff.eta - d_eta, eff.zeta - d_zeta, leader.lift_coefficient)
