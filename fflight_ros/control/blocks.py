@@ -47,8 +47,10 @@ class LowPass:
 
 @njit
 def _lti_step(Ad, Bd, C, D, x, u):
-    """y = C x + D u of this tick and the next state Ad x + Bd u (a SISO filter)."""
-    return C @ x + D * u, Ad @ x + Bd * u
+    """y = C x + D u of this tick; the state ``x`` advanced in place to Ad x + Bd u (a SISO filter)."""
+    y = C @ x + D * u
+    x[:] = Ad @ x + Bd * u
+    return y
 
 
 class DiscreteFilter:
@@ -71,8 +73,7 @@ class DiscreteFilter:
         self.x = np.zeros(Ad.shape[0])
 
     def step(self, u: float) -> float:
-        y, self.x = _lti_step(self.Ad, self.Bd, self.C, self.D, self.x, u)
-        return float(y)
+        return float(_lti_step(self.Ad, self.Bd, self.C, self.D, self.x, u))
 
     def settle(self, u: float) -> None:
         import numpy as np

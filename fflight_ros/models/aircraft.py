@@ -94,23 +94,25 @@ _FF = ENGINE_STATE.index("fuel_flow_kg_s")
 
 @njit
 def advance(c, x, u, surfaces, e, engines, de_c, da_c, dr_c, Th_c, dT_c, gust, wake, dt, substeps):
-    """One tick of one aircraft; returns the new state (12,) and whether it is finite.
+    """One tick of one aircraft: the state ``x`` (12,) advanced in place; whether it is finite.
 
     The commands drive the actuators (``surfaces``, actuators.move) and the engines
     (``engines``, engine.engine_pair_step), both updated in place, whose outputs, written
     into ``u`` (5,), are held while the rigid body takes ``substeps`` RK4 steps over ``dt`` [s].
+    In place, because a compiled kernel's new array costs more to hand back than the step's sums.
     """
     u[0] = move(surfaces[0], de_c, dt)
     u[1] = move(surfaces[1], da_c, dt)
     u[2] = move(surfaces[2], dr_c, dt)
     u[3], u[4] = engine_pair_step(e, engines, Th_c, dT_c)
-    x = rk4(c, x, u, gust, wake, dt / substeps, substeps)
-    return x, math.isfinite(np.sum(x))
+    x[:] = rk4(c, x, u, gust, wake, dt / substeps, substeps)
+    return math.isfinite(np.sum(x))
 
 
 @njit
-def report(c, x, u, engines, gust, wake, sensed_gusts):
-    """The values of a :class:`State`, shape (24,), in its field order, for state ``x`` and controls ``u``.
+def report(c, x, u, engines, gust, wake, sensed_gusts, out):
+    """The values of a :class:`State` into ``out`` (24,), in its field order, for state ``x`` and
+    controls ``u``.
 
     ``engines``: the engine set's states (the fuel flow); ``sensed_gusts``: body velocities
     and rates relative to the air instead of the rigid body's.
@@ -130,7 +132,6 @@ def report(c, x, u, engines, gust, wake, sensed_gusts):
     if sensed_gusts:
         U, V, W = Ur, Vr, Wr
         P, Q, R = P - gust[3], Q - gust[4], R - gust[5]
-    out = np.empty(24)
     out[0], out[1], out[2] = x[9], x[10], x[11]
     out[3], out[4], out[5], out[6], out[7], out[8] = U, V, W, P, Q, R
     out[9], out[10], out[11] = phi, theta, x[8]
@@ -140,7 +141,6 @@ def report(c, x, u, engines, gust, wake, sensed_gusts):
     out[17], out[18], out[19], out[20], out[21] = u[0], u[1], u[2], u[3], u[4]
     out[22] = 2.0 * (engines[0, _FF] + engines[1, _FF])
     out[23] = CL
-    return out
 
 
 class Aircraft:
@@ -175,24 +175,24 @@ class Aircraft:
         self.surfaces = SurfaceActuators(airframe.actuators, (trim.delta_e, trim.delta_a, trim.delta_r), dt)
         self.engines = EngineSet(engine, dt, trim.T_h, trim.delta_T)
         self.u = np.array(trim.controls)
+        self._report = np.empty(len(State._fields))
 
     def step(self, cmd: Commands, gust=NO_GUST, wake=NO_WAKE_VECTOR) -> np.ndarray:
         """Advance one tick with ``cmd``.
 
         gust : ndarray (6,), body-axis air motion; wake : ndarray (8,), WakeLoads.vector().
-        Returns the new state, ndarray (12,).
+        Returns the state, ndarray (12,): the aircraft's own, advanced in place (copy it to keep it).
         """
-        x, finite = advance(self.plant.c, self.x, self.u, self.surfaces.rows, self.engines.e, self.engines.states,
-                    cmd[0], cmd[1], cmd[2], cmd[3], cmd[4], gust, wake, self.dt, self.substeps)
-        if not finite:
+        x = self.x
+        if not advance(self.plant.c, x, self.u, self.surfaces.rows, self.engines.e, self.engines.states,
+                       cmd[0], cmd[1], cmd[2], cmd[3], cmd[4], gust, wake, self.dt, self.substeps):
             raise FloatingPointError("aircraft state diverged (non-finite)")
-        self.x = x
         return x
 
     def measure(self, gust=NO_GUST, wake=NO_WAKE_VECTOR) -> State:
         """The state report of this tick (before integrating it), in the gusts and wake acting now."""
-        return State._make(report(self.plant.c, self.x, self.u, self.engines.states, gust, wake,
-                                  self.sensed_gusts).tolist())
+        report(self.plant.c, self.x, self.u, self.engines.states, gust, wake, self.sensed_gusts, self._report)
+        return State._make(self._report.tolist())
 
     def air(self, gust=NO_GUST):
         """(airspeed [m/s], alpha [rad], beta [rad]) relative to the air."""

@@ -77,8 +77,11 @@ def forming_filters(sigma: float, L: float, V: float, b: float):
 
 @njit
 def _shaping_step(A, B, C, D, x, n, sigma):
-    """One tick of the forming filters: gusts sigma (C x + D n) and the next state A x + B n."""
-    return sigma * (C @ x + D @ n), A @ x + B @ n
+    """One tick of the forming filters: the gusts sigma (C x + D n); the state ``x`` advanced in
+    place to A x + B n (a kernel's new array costs more to hand back than these products)."""
+    y = sigma * (C @ x + D @ n)
+    x[:] = A @ x + B @ n
+    return y
 
 
 class Turbulence:
@@ -136,8 +139,7 @@ class Turbulence:
             self._next = 0
         n = self._noise[self._next]
         self._next += 1
-        y, self.x = _shaping_step(self.A, self.B, self.C, self.D, self.x, n, self.sigma)
-        return y
+        return _shaping_step(self.A, self.B, self.C, self.D, self.x, n, self.sigma)
 
 
 class FrozenField:
