@@ -15,7 +15,7 @@ from __future__ import annotations
 import math
 
 from ..models.aircraft import Commands
-from ..models.separation import leader_track, separation, separation_rate, state_course, state_ned_velocity
+from ..models.separation import leader_track, separation, separation_rate, state_motion
 from .autopilot import AutopilotConfig, inertial_sideslip, initialize_bumpless, thrust_range
 from .blocks import RateLimiter
 from .gains import Gains
@@ -57,11 +57,13 @@ class FormationHold:
     def measure(self, own, leader):
         """(separation, its rate, longitudinal and lateral measurements) from the follower's and the
         linked leader's states."""
-        track = leader_track(leader, self.track)
+        velocity_l, course_l = state_motion(leader)
+        velocity_f, course_f = state_motion(own)
+        track = leader_track(leader, self.track, course_l)
         sep = separation((leader.north_m, leader.east_m, leader.down_m), track,
                          (own.north_m, own.east_m, own.down_m), self.b)
-        rate = separation_rate(state_ned_velocity(leader), track, state_ned_velocity(own), self.b)
-        heading = state_course(own) if self.course else own.psi_rad
+        rate = separation_rate(velocity_l, track, velocity_f, self.b)
+        heading = course_f if self.course else own.psi_rad
         ml = LongMeasurement(sep.zeta * self.b, own.down_rate_m_s - leader.down_rate_m_s, own.down_accel_m_s2,
                              own.airspeed_m_s, own.alpha_rad, own.q_rad_s, own.elevator_rad)
         mt = LatMeasurement(sep.eta * self.b, own.airspeed_m_s * math.sin(heading - track), own.beta_rad,

@@ -16,8 +16,8 @@ from __future__ import annotations
 import math
 from typing import NamedTuple
 
-__all__ = ["Separation", "ned_velocity", "state_ned_velocity", "course", "state_course", "leader_track", "separation",
-           "separation_rate", "effective", "time_separation"]
+__all__ = ["Separation", "ned_velocity", "state_ned_velocity", "course", "state_course", "state_motion", "leader_track",
+           "separation", "separation_rate", "effective", "time_separation"]
 
 
 class Separation(NamedTuple):
@@ -61,13 +61,25 @@ def state_course(state) -> float:
     return course(state.u_m_s, state.v_m_s, state.w_m_s, state.phi_rad, state.theta_rad, state.psi_rad)
 
 
-def leader_track(state, frame: str) -> float:
+def state_motion(state) -> tuple[tuple[float, float, float], float]:
+    """(`state_ned_velocity`, `state_course`) of an AircraftState-like ``state``, the same values from
+    one rotation of its body velocities."""
+    psi = state.psi_rad
+    along, across, down = _heading_frame(state.u_m_s, state.v_m_s, state.w_m_s, state.phi_rad, state.theta_rad)
+    sps, cps = math.sin(psi), math.cos(psi)
+    return (cps * along - sps * across, sps * along + cps * across, down), psi + math.atan2(across, along)
+
+
+def leader_track(state, frame: str, course: float | None = None) -> float:
     """Eq. 3.14's Psi* [rad] of the leader's AircraftState-like ``state``.
 
     frame 'air': heading plus the air-data sideslip (the thesis read literally; in turbulence the
-    frame turns with the leader's lateral gust angle); 'ground': `state_course`.
+    frame turns with the leader's lateral gust angle); 'ground': `state_course` (``course``, when
+    the caller has it already).
     """
-    return state.psi_rad + state.beta_rad if frame == "air" else state_course(state)
+    if frame == "air":
+        return state.psi_rad + state.beta_rad
+    return state_course(state) if course is None else course
 
 
 def separation(leader_ned, leader_track: float, follower_ned, span: float) -> Separation:
