@@ -6,6 +6,7 @@ machine (the note it leaves, nodes/launch.py), with `--launch PID` on that launc
 """
 from __future__ import annotations
 
+import os
 import sys
 import time
 
@@ -22,8 +23,6 @@ __all__ = ["use_launch", "topic_list", "topic_echo", "topic_hz", "param_list", "
 
 def _find_launch() -> None:
     """Take the domain of the newest running launch when none is set (ROS_DOMAIN_ID wins)."""
-    import os
-
     from .launch import running_launches
     if os.environ.get("ROS_DOMAIN_ID"):
         return
@@ -46,7 +45,7 @@ def use_launch(pid: int) -> None:
 
 
 def _take(note: dict) -> None:
-    import os
+    """Look on the domain of the launch its ``note`` describes, and say which."""
     os.environ["ROS_DOMAIN_ID"] = str(note["domain"])
     os.environ.setdefault("ROS_AUTOMATIC_DISCOVERY_RANGE", "LOCALHOST")
     ns = f", namespace {note['namespace']}" if note.get("namespace") else ""
