@@ -105,3 +105,35 @@ def test_course_and_velocity_over_the_ground(models, leader):
     still, gusty = ac.measure(), ac.measure(np.array([0.0, 2.0, 0.0, 0.0, 0.0, 0.0]))
     assert gusty.beta_rad != pytest.approx(still.beta_rad, abs=1e-3)
     assert state_course(gusty) == state_course(still)
+
+
+def test_zoh_is_cont2discrete_bit_for_bit():
+    """models.discrete.zoh gives scipy.signal.cont2discrete(method="zoh")'s (Ad, Bd) exactly."""
+    from scipy.signal import cont2discrete
+
+    from fflight_ros.models.discrete import zoh
+    rng = np.random.default_rng(7)
+    for n, m in ((2, 1), (4, 1), (6, 1), (3, 2)):
+        for _ in range(20):
+            A, B = rng.normal(size=(n, n)), rng.normal(size=(n, m))
+            Ad, Bd, *_ = cont2discrete((A, B, np.eye(n), np.zeros((n, m))), 0.02, method="zoh")
+            ad, bd = zoh(A, B, 0.02)
+            assert np.array_equal(ad, Ad) and np.array_equal(bd, Bd)
+
+
+def test_nodes_without_filters_do_not_import_scipy_signal():
+    """The leader's, the follower's, formation-hold's, the complementary filter's and the link's
+    components are built without scipy.signal, whose import costs every such node process 0.5 s
+    of CPU at start (docs/speed.md)."""
+    import subprocess
+    import sys
+    code = ("import sys, numpy as np\n"
+            "from fflight_ros.sim.setup import Models\n"
+            "from fflight_ros.sim import components as C\n"
+            "s = C.RunSetup(Models(), Models().config.scenario('es_nominal'))\n"
+            "C.LeaderWithAutopilot(s).report(0, np.zeros(6))\n"
+            "C.FollowerInWake(s).report(0, np.zeros(6), s.initial_reports[0])\n"
+            "C.LinkedFormationHold(s); C.complementary_filter(s); C.Link(s)\n"
+            "print('scipy.signal' in sys.modules)\n")
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+    assert out.stdout.strip() == "False", out.stderr[-2000:]

@@ -4,6 +4,7 @@ from __future__ import annotations
 import math
 
 from ..models._jit import njit
+from ..models.discrete import zoh
 
 __all__ = ["clamp", "RateLimiter", "LowPass", "DiscreteFilter"]
 
@@ -64,12 +65,10 @@ class DiscreteFilter:
 
     def __init__(self, A, B, C, D, dt: float):
         import numpy as np
-        from scipy.signal import cont2discrete
-        Ad, Bd, Cd, Dd, _ = cont2discrete((np.atleast_2d(A), np.atleast_2d(B), np.atleast_2d(C),
-                                           np.atleast_2d(D)), dt, method="zoh")
+        Ad, Bd = zoh(A, B, dt)
         # contiguous copies: the compiled step takes one array layout
         self.Ad, self.Bd = np.ascontiguousarray(Ad), np.ascontiguousarray(Bd[:, 0])
-        self.C, self.D = np.ascontiguousarray(Cd[0]), float(Dd[0, 0])
+        self.C, self.D = np.ascontiguousarray(np.atleast_2d(C)[0]), float(np.atleast_2d(D)[0, 0])
         self.x = np.zeros(Ad.shape[0])
 
     def step(self, u: float) -> float:

@@ -21,6 +21,7 @@ import numpy as np
 
 from ..config import ConfigError, field_range, load
 from ._jit import njit
+from .discrete import zoh
 from .thrust import combine, distribute
 
 __all__ = ["ThrustDynamics", "EngineParams", "ENGINE_CONSTANTS", "ENGINE_STATE", "engine_vector", "engine_state",
@@ -74,8 +75,7 @@ def _zoh(d: ThrustDynamics, dt: float):
     w, z, zn = d.natural_frequency_rad_s, d.damping, d.zero_rad_s
     A = np.array([[-2.0 * z * w, 1.0], [-w * w, 0.0]])
     B = np.array([[w * w / zn], [w * w]])
-    from scipy.signal import cont2discrete  # here, not at the top: nodes without engines start faster
-    Ad, Bd, *_ = cont2discrete((A, B, np.eye(2), np.zeros((2, 1))), dt, method="zoh")
+    Ad, Bd = zoh(A, B, dt)
     return Ad, Bd, A, B
 
 
