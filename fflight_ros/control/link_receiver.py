@@ -115,12 +115,16 @@ class LeaderReceiver:
 
     def predict(self, k: int) -> State:
         """The leader at tick k: position dead-reckoned from the last accepted state, the rest held."""
-        age = (k - self.last_tick) * self.dt
-        if age == 0.0:
+        if k == self.last_tick:
             return self.last
+        n, e, d = self._position(k)
+        return self.last._replace(north_m=n, east_m=e, down_m=d)
+
+    def _position(self, k: int) -> tuple[float, float, float]:
+        """The leader's (N, E, D) [m] at tick k, dead-reckoned from the last accepted state."""
+        age = (k - self.last_tick) * self.dt
         s, v = self.last, self.velocity
-        return s._replace(north_m=s.north_m + v[0] * age, east_m=s.east_m + v[1] * age,
-                          down_m=s.down_m + v[2] * age)
+        return s.north_m + v[0] * age, s.east_m + v[1] * age, s.down_m + v[2] * age
 
     def _reject_reason(self, k: int, sent_tick: int, s: State) -> tuple[str, str] | None:
         """(counter, reason) when the frame must be rejected, else None."""
@@ -131,8 +135,7 @@ class LeaderReceiver:
         for i, lo, hi in self._limits:
             if not lo <= s[i] <= hi:
                 return "rejected_range", f"tick {k}: {State._fields[i]} = {s[i]:g} outside [{lo:g}, {hi:g}]"
-        expected = self.predict(sent_tick)
-        jump = math.dist((s.north_m, s.east_m, s.down_m), (expected.north_m, expected.east_m, expected.down_m))
+        jump = math.dist((s.north_m, s.east_m, s.down_m), self._position(sent_tick))
         gap = abs(sent_tick - self.last_tick) * self.dt
         allowed = self.params.max_position_jump_m + self.params.position_jump_growth_m_s * gap
         if jump > allowed:
