@@ -3,7 +3,8 @@
 The matrix exponential of the augmented system, computed as ``scipy.signal.cont2discrete(...,
 method="zoh")`` computes it (the same ``scipy.linalg.expm`` of the same matrix, so the same bits),
 without importing scipy.signal: that import costs about 0.5 s of CPU in every node process, and
-only the ES supervisor needs the rest of it (its Butterworth design).
+only the nodes that design filters need the rest of it (the ES supervisor's Butterworth
+band-passes, python-control's forming filters in the turbulence node).
 """
 from __future__ import annotations
 
