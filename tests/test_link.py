@@ -160,10 +160,3 @@ def test_retreat_keeps_the_side_and_moves_out_beyond_the_margin():
     assert retreat(SeparationPoint(10.0, 1.6, 0.0), params) == (10.0, least, 0.0)     # beyond 1.5, not 1.7
     assert retreat(SeparationPoint(10.0, 2.0, 0.3), params) == (10.0, 2.0, 0.3)
     assert retreat(SeparationPoint(10.0, 0.0, 0.3), dataclasses.replace(params, margin_b=0.0)) == (10.0, 1.5, 0.3)
-
-
-def test_report_counts_the_receivers_lost_statuses():
-    """sim/report.py keeps its own copy of the lost statuses (to stay light to import): they must agree."""
-    from fflight_ros.control.link_receiver import LOST_STATUSES
-    from fflight_ros.sim.report import _LOST_STATUSES
-    assert _LOST_STATUSES == LOST_STATUSES

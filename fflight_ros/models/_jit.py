@@ -2,26 +2,71 @@
 
 The rigid-body derivative runs four times per tick per aircraft; in plain Python its
 ~200 float operations cost ~10 us, compiled ~0.1 us. Kernels are compiled (cached on
-disk) when numba imports and ``FFLIGHT_JIT`` is not ``0``; otherwise they run as the
+disk) when numba is installed and ``FFLIGHT_JIT`` is not ``0``; otherwise they run as the
 plain Python they are written in, with identical results. No fastmath: results stay
 bit-for-bit reproducible.
+
+numba is imported when a kernel is first called, not when a module defining one is imported:
+a process that only moves messages (the clock, the recorder, the launcher, `fflight report`)
+never pays its import (about 0.3 s of CPU). Until then a kernel is a stand-in; the first call of
+any kernel makes every kernel defined so far a numba dispatcher and puts it in place of its
+stand-in in every fflight_ros module, so that a kernel calling another is compiled against the
+dispatcher. Kernels defined after that are dispatchers from the start.
 """
 from __future__ import annotations
 
+import importlib.util
 import os
-
-try:
-    import numba
-except ImportError:  # pragma: no cover - numba is pinned; this keeps the code usable without it
-    numba = None
+import sys
+import threading
 
 __all__ = ["ENABLED", "njit"]
 
-ENABLED = numba is not None and os.environ.get("FFLIGHT_JIT", "1") != "0"
+ENABLED = importlib.util.find_spec("numba") is not None and os.environ.get("FFLIGHT_JIT", "1") != "0"
+
+_numba = None               # the numba module, once a kernel has been called
+_pending: list = []         # stand-ins made before that
+_lock = threading.Lock()
+
+
+class _Kernel:
+    """A kernel's stand-in until numba is imported; called, it makes every kernel a dispatcher."""
+
+    def __init__(self, fn):
+        self.fn, self.dispatcher = fn, None
+        self.__name__, self.__doc__, self.__wrapped__ = fn.__name__, fn.__doc__, fn
+
+    def __call__(self, *args):
+        if self.dispatcher is None:
+            _compile_all()
+        return self.dispatcher(*args)
+
+
+def _compile_all() -> None:
+    global _numba
+    with _lock:
+        if _numba is not None:
+            return
+        import numba
+        for kernel in _pending:
+            kernel.dispatcher = numba.njit(cache=True, nogil=True)(kernel.fn)
+        _pending.clear()
+        for name, module in list(sys.modules.items()):
+            if name.split(".", 1)[0] == "fflight_ros":
+                space = vars(module)
+                for attr, value in list(space.items()):
+                    if type(value) is _Kernel:
+                        space[attr] = value.dispatcher
+        _numba = numba
 
 
 def njit(fn):
     """Compile ``fn`` in nopython mode (cached) if the JIT is enabled, else return it unchanged."""
     if not ENABLED:
         return fn
-    return numba.njit(cache=True, nogil=True)(fn)
+    with _lock:
+        if _numba is None:
+            kernel = _Kernel(fn)
+            _pending.append(kernel)
+            return kernel
+    return _numba.njit(cache=True, nogil=True)(fn)

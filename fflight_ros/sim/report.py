@@ -8,6 +8,7 @@ from pathlib import Path
 import numpy as np
 
 from ..config import FflightError
+from ..control.link_receiver import LOST_STATUSES
 from .messages import PACKAGE, message_type
 
 __all__ = ["SUMMARY_TOPICS", "REPORT_TOPICS", "open_recording", "read_topics", "summarize", "plot_run", "es_figures"]
@@ -18,9 +19,6 @@ _ES = "/follower/es_status"
 _LINK = "/follower/link_diagnostics"
 #: every topic the report reads
 REPORT_TOPICS = (*_NEEDED, _ES, _LINK)
-#: control.link_receiver.LOST_STATUSES, not imported: that import would pull the numba kernels into
-#: `fflight report` (0.45 s); tests/test_link.py checks the two agree
-_LOST_STATUSES = ("lost", "recovering")
 
 
 @contextmanager
@@ -190,7 +188,7 @@ def _link_summary(data) -> dict:
         return {k: None for k in ("link_lost_s", "link_first_lost_at_s", "link_max_data_age_s", "link_missing_pct",
                                   *(f"link_{r}" for r in rejected), "link_final_status")}
     t, D = data[_LINK]
-    lost = np.isin(D["status"], _LOST_STATUSES)
+    lost = np.isin(D["status"], LOST_STATUSES)
     dt = float(np.median(np.diff(t))) if len(t) > 1 else 0.0
     # counts since the start of the run: the window's share is the difference (all of it from t = 0)
     count = {k: int(D[k][-1] - (D[k][0] if t[0] > 0.0 else 0)) for k in ("missing", *rejected)}
@@ -298,7 +296,7 @@ def plot_run(path, out_dir, t_from: float = 0.0, t_to: float = math.inf, models=
         fig, ax = plt.subplots(2, 1, figsize=(10, 6), sharex=True, constrained_layout=True)
         ax[0].plot(td, D["data_age_s"])
         ax[0].set_ylabel("leader data age [s]")
-        lost = np.isin(D["status"], _LOST_STATUSES)
+        lost = np.isin(D["status"], LOST_STATUSES)
         ax[1].plot(ts, S["eta_b"], label=r"$\eta$")
         ax[1].fill_between(td, 0, 1, where=lost, transform=ax[1].get_xaxis_transform(), alpha=0.2,
                            label="link lost / recovering")
