@@ -3,8 +3,9 @@ build, and which of the heavy libraries it pulled in. Each role is measured in a
 
     .venv/bin/python scripts/startup_cost.py [SCENARIO]
 
-The build includes the trims and numba's first load of its cached kernels; rclpy's own start
-(context, node, endpoints) is not in it.
+The build is the component made and stepped once: the trims, and where a kernel runs, numba's
+import (the first kernel call imports it, models/_jit.py) and its first load of the cached kernels;
+rclpy's own start (context, node, endpoints) is not in it.
 """
 import subprocess
 import sys
@@ -15,10 +16,10 @@ ROLES = {
     "formation_hold": "C.LinkedFormationHold(s)",
     "complementary_filter": "C.complementary_filter(s)",
     "es_supervisor": "C.SeparationCommander(s)",
-    "turbulence": "C.TurbulenceSource(s)",
-    "state_link": "C.Link(s)",
+    "turbulence": "C.TurbulenceSource(s).step()",
+    "state_link": "C.Link(s).step(0, C.State(*[0.0] * len(C.State._fields)))",
 }
-HEAVY = ("scipy.signal", "scipy.optimize", "control")
+HEAVY = ("numba", "scipy.signal", "scipy.optimize", "control")
 
 CODE = """
 import sys, time
