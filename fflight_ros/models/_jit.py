@@ -7,11 +7,11 @@ plain Python they are written in, with identical results. No fastmath: results s
 bit-for-bit reproducible.
 
 numba is imported when a kernel is first called, not when a module defining one is imported:
-a process that only moves messages (the clock, the recorder, the launcher, `fflight report`)
-never pays its import (about 0.3 s of CPU). Until then a kernel is a stand-in; the first call of
-any kernel makes every kernel defined so far a numba dispatcher and puts it in place of its
-stand-in in every fflight_ros module, so that a kernel calling another is compiled against the
-dispatcher. Kernels defined after that are dispatchers from the start.
+a process that only moves messages (the clock, the recorder, the state link, the launcher,
+`fflight report`) never pays its import (about 0.3 s of CPU). Until then a kernel is a
+stand-in; the first call of any kernel makes every kernel defined so far a numba dispatcher and
+puts it in place of its stand-in in every fflight_ros module, so that a kernel calling another
+is compiled against the dispatcher. Kernels defined after that are dispatchers from the start.
 """
 from __future__ import annotations
 
@@ -36,10 +36,10 @@ class _Kernel:
         self.fn, self.dispatcher = fn, None
         self.__name__, self.__doc__, self.__wrapped__ = fn.__name__, fn.__doc__, fn
 
-    def __call__(self, *args):
+    def __call__(self, *args, **kwargs):
         if self.dispatcher is None:
             _compile_all()
-        return self.dispatcher(*args)
+        return self.dispatcher(*args, **kwargs)
 
 
 def _compile_all() -> None:
