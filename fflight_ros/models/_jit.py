@@ -33,8 +33,8 @@ class _Kernel:
     """A kernel's stand-in until numba is imported; called, it makes every kernel a dispatcher."""
 
     def __init__(self, fn):
-        self.fn, self.dispatcher = fn, None
         self.__name__, self.__doc__, self.__wrapped__ = fn.__name__, fn.__doc__, fn
+        self.dispatcher = None
 
     def __call__(self, *args, **kwargs):
         if self.dispatcher is None:
@@ -49,7 +49,7 @@ def _compile_all() -> None:
             return
         import numba
         for kernel in _pending:
-            kernel.dispatcher = numba.njit(cache=True, nogil=True)(kernel.fn)
+            kernel.dispatcher = numba.njit(cache=True, nogil=True)(kernel.__wrapped__)
         _pending.clear()
         for name, module in list(sys.modules.items()):
             if name.split(".", 1)[0] == "fflight_ros":
