@@ -54,7 +54,8 @@ def test_recordings_identical_with_and_without_jit(tmp_path):
 
 def test_numba_is_imported_by_the_first_kernel_call_only():
     """The clock, the recorder, the launcher's checks and the report import no numba (docs/speed.md);
-    the first kernel call makes every kernel, in every module that imported it, a numba dispatcher."""
+    the first kernel call makes every kernel, in every module that imported it, a numba dispatcher,
+    and leaves a jitable equation the plain function Python code calls."""
     code = ("import sys, numpy as np\n"
             "import fflight_ros.nodes.clock, fflight_ros.nodes.recorder, fflight_ros.sim.report\n"
             "from fflight_ros.sim.components import RunSetup\n"
@@ -62,11 +63,13 @@ def test_numba_is_imported_by_the_first_kernel_call_only():
             "m = Models()\n"
             "RunSetup(m, m.config.scenario('es_nominal'))\n"
             "before = 'numba' in sys.modules\n"
-            "from fflight_ros.models import aircraft, dynamics\n"
+            "from fflight_ros.models import aircraft, dynamics, encounter, separation\n"
             "from fflight_ros.models.dynamics import NO_GUST, NO_WAKE_VECTOR\n"
             "x = np.array(m.leader_trim.state())\n"
             "aircraft.derivatives(m.plant.c, x, np.array(m.leader_trim.controls), NO_GUST, NO_WAKE_VECTOR)\n"
-            "kinds = {type(f).__name__ for f in (aircraft.advance, aircraft.rk4, dynamics.derivatives)}\n"
-            "print(before, 'numba' in sys.modules, sorted(kinds))\n")
+            "kinds = {type(f).__name__ for f in (aircraft.advance, aircraft.rk4, dynamics.derivatives,"
+            " encounter.encounter)}\n"
+            "plain = {type(f).__name__ for f in (separation.separation, encounter.separation)}\n"
+            "print(before, 'numba' in sys.modules, sorted(kinds), sorted(plain))\n")
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
-    assert out.stdout.split() == ["False", "True", "['CPUDispatcher']"], out.stdout + out.stderr[-2000:]
+    assert out.stdout.split() == ["False", "True", "['CPUDispatcher']", "['function']"], out.stdout + out.stderr[-2000:]

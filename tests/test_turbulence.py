@@ -59,3 +59,7 @@ def test_frozen_field_delay():
     # newest sample is 299; 2.53 s ago = 126.5 ticks
     assert f.delayed(2.53)[0] == pytest.approx(299 - 126.5)
     assert f.delayed(0.0)[0] == 299.0
+    # the ring holds 5 s and two samples: 5.02 s ago is the oldest kept, later than that is refused
+    assert f.delayed(5.02)[0] == pytest.approx(299 - 251)
+    with pytest.raises(ValueError, match="beyond the delay line"):
+        f.delayed(5.04)

@@ -12,6 +12,10 @@ a process that only moves messages (the clock, the recorder, the state link, the
 stand-in; the first call of any kernel makes every kernel defined so far a numba dispatcher and
 puts it in place of its stand-in in every fflight_ros module, so that a kernel calling another
 is compiled against the dispatcher. Kernels defined after that are dispatchers from the start.
+
+A small equation that Python code calls per tick as well as kernels is :func:`jitable`: Python
+calls it as the plain function it is (a dispatcher's call would cost more than its arithmetic),
+a kernel compiles it in (numba's ``register_jitable``), so the equation has one source.
 """
 from __future__ import annotations
 
@@ -20,12 +24,13 @@ import os
 import sys
 import threading
 
-__all__ = ["ENABLED", "njit"]
+__all__ = ["ENABLED", "njit", "jitable"]
 
 ENABLED = importlib.util.find_spec("numba") is not None and os.environ.get("FFLIGHT_JIT", "1") != "0"
 
 _numba = None               # the numba module, once a kernel has been called
 _pending: list = []         # stand-ins made before that
+_plain: list = []           # jitable functions registered before that
 _lock = threading.Lock()
 
 
@@ -48,6 +53,10 @@ def _compile_all() -> None:
         if _numba is not None:
             return
         import numba
+        from numba.extending import register_jitable
+        for fn in _plain:
+            register_jitable(fn)
+        _plain.clear()
         for kernel in _pending:
             kernel.dispatcher = numba.njit(cache=True, nogil=True)(kernel.__wrapped__)
         _pending.clear()
@@ -70,3 +79,15 @@ def njit(fn):
             _pending.append(kernel)
             return kernel
     return _numba.njit(cache=True, nogil=True)(fn)
+
+
+def jitable(fn):
+    """``fn`` itself for Python callers; a kernel calling it compiles it in (when the JIT is enabled)."""
+    if not ENABLED:
+        return fn
+    with _lock:
+        if _numba is None:
+            _plain.append(fn)
+            return fn
+    from numba.extending import register_jitable
+    return register_jitable(fn)

@@ -14,7 +14,7 @@ import math
 
 import numpy as np
 
-from ._jit import njit
+from ._jit import jitable, njit
 
 __all__ = ["AERO_CONSTANTS", "aero_constants", "air_data", "stability_coefficients"]
 
@@ -59,6 +59,7 @@ def aero_constants(airframe, atmosphere) -> np.ndarray:
     return np.array([values[name] for name in AERO_CONSTANTS], dtype=np.float64)
 
 
+@jitable
 def air_data(U: float, V: float, W: float) -> tuple[float, float, float]:
     """Airspeed [m/s], alpha [rad], beta [rad] from air-relative body velocities (Table 3.1)."""
     Vt = math.sqrt(U * U + V * V + W * W)

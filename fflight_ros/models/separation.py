@@ -16,6 +16,8 @@ from __future__ import annotations
 import math
 from typing import NamedTuple
 
+from ._jit import jitable
+
 __all__ = ["Separation", "ned_velocity", "state_ned_velocity", "course", "state_course", "state_motion", "leader_track",
            "separation", "separation_rate", "effective", "time_separation"]
 
@@ -82,6 +84,7 @@ def leader_track(state, frame: str, course: float | None = None) -> float:
     return state_course(state) if course is None else course
 
 
+@jitable
 def separation(leader_ned, leader_track: float, follower_ned, span: float) -> Separation:
     """Eq. 3.14 with the signs of docs/model-choices.md D5.
 
@@ -112,6 +115,7 @@ def separation_rate(leader_vel_ned, leader_track: float, follower_vel_ned, span:
     return separation(leader_vel_ned, leader_track, follower_vel_ned, span)
 
 
+@jitable
 def effective(sep: Separation, v_gust: float, w_gust: float, airspeed: float) -> Separation:
     """Eq. 3.15, linearised: eta* = eta - xi v_a / V, zeta* = zeta - xi w_a / V.
 
@@ -122,6 +126,7 @@ def effective(sep: Separation, v_gust: float, w_gust: float, airspeed: float) ->
     return Separation(sep.xi, sep.eta - sep.xi * v_gust / airspeed, sep.zeta - sep.xi * w_gust / airspeed)
 
 
+@jitable
 def time_separation(xi: float, span: float, airspeed: float) -> float:
     """t* = xi b / V [s]: how long the frozen field takes from leader to follower."""
     return xi * span / airspeed

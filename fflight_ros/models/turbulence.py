@@ -17,13 +17,12 @@ later (:class:`FrozenField`).
 from __future__ import annotations
 
 import math
-from collections import deque
 from dataclasses import dataclass, field
 
 import numpy as np
 
 from ..config import ConfigError, field_range, load
-from ._jit import njit
+from ._jit import jitable, njit
 
 __all__ = ["TurbulenceParams", "forming_filters", "Turbulence", "FrozenField", "load_turbulence"]
 
@@ -142,34 +141,56 @@ class Turbulence:
         return _shaping_step(self.A, self.B, self.C, self.D, self.x, n, self.sigma)
 
 
+@jitable
+def delayed_into(samples, newest: int, count: int, ticks: float, out) -> bool:
+    """The sample ``ticks`` [ticks, >= 0] older than the newest into ``out`` (6,), linearly interpolated
+    (zero before the history is that long); False when that is beyond the delay line.
+
+    samples : (n, 6), a ring whose row ``newest`` is the newest of ``count`` samples.
+    """
+    n = samples.shape[0]
+    i = int(ticks)
+    if i + 1 >= count:
+        if i + 1 >= n:
+            return False
+        out[:] = 0.0
+        return True
+    f = ticks - i
+    a, b = samples[(newest - i) % n], samples[(newest - i - 1) % n]
+    for j in range(6):
+        out[j] = a[j] + f * (b[j] - a[j])
+    return True
+
+
 class FrozenField:
     """Delay line: the follower sees the leader's gust history t* later (linear interpolation).
 
     ``push(gust)`` once per tick with the leader's sample; ``delayed(t_star)``
     returns the sample t_star seconds old (zero before the history is long enough).
+    The history is a ring of rows, ``samples`` (n, 6), ``newest`` the row of the last push.
     """
 
     def __init__(self, dt: float, max_delay_s: float):
         self.dt = dt
-        self.buffer = deque(maxlen=int(math.ceil(max_delay_s / dt)) + 2)
+        self.samples = np.zeros((int(math.ceil(max_delay_s / dt)) + 2, 6))
+        self.newest = -1
+        self.count = 0
 
     def push(self, gust) -> None:
         """Add the leader's gust sample of this tick, ndarray (6,)."""
-        self.buffer.appendleft(np.asarray(gust, dtype=np.float64))
+        self.newest = (self.newest + 1) % len(self.samples)
+        self.samples[self.newest] = gust
+        if self.count < len(self.samples):
+            self.count += 1
 
     def delayed(self, t_star: float) -> np.ndarray:
         """The gust sample of t_star seconds ago, ndarray (6,)."""
         if t_star < 0.0:
             raise ValueError("negative time separation: follower ahead of the leader")
-        pos = t_star / self.dt
-        i = int(pos)
-        if i + 1 >= len(self.buffer):
-            if i + 1 >= self.buffer.maxlen:
-                raise ValueError(f"time separation {t_star:.2f} s beyond the delay line")
-            return np.zeros(6)
-        f = pos - i
-        a = self.buffer[i]
-        return a + f * (self.buffer[i + 1] - a)
+        out = np.empty(6)
+        if not delayed_into(self.samples, self.newest, self.count, t_star / self.dt, out):
+            raise ValueError(f"time separation {t_star:.2f} s beyond the delay line")
+        return out
 
 
 def load_turbulence(directory=None, overrides=None) -> TurbulenceParams:

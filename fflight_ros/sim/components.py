@@ -33,10 +33,12 @@ from ..control.formation_hold import FormationHold
 from ..control.gains import Gains
 from ..control.link_receiver import LOST_STATUSES, LeaderReceiver, LinkDiagnostics, retreat
 from ..models.aircraft import Aircraft, Commands, State
+from ..models.encounter import ENCOUNTER_FIELDS, NEGATIVE_DELAY, OK, encounter
 from ..models.lift_balance import wake_lift_alpha
 from ..models.link import Channel, LinkFrame
-from ..models.separation import Separation, effective, leader_track, separation, time_separation
+from ..models.separation import Separation, leader_track
 from ..models.turbulence import FrozenField, Turbulence
+from ..models.wake import WakeLoads
 from .parameters import check_overrides, configure, tunables
 from .scenario import SeparationPoint
 
@@ -254,32 +256,33 @@ class FollowerInWake:
         self.max_xi = s.max_xi
         self.scenario = s.scenario
         self.track = s.scenario.separation_track
+        self._encounter = np.empty(len(ENCOUNTER_FIELDS))
+        self._total_lift = s.models.wake_geometry.total_lift
         self._pending = None
 
     def report(self, k: int, leader_gust, leader: State) -> FollowerReport:
         """The follower's report of tick k; raises RunStopped when control or the formation is lost."""
-        m, b, t = self.models, self.models.span, k * self.dt
-        self.field.push(leader_gust)
-        x = self.aircraft.x
-        # Python floats from here on (the same values): numpy scalars' arithmetic costs several times more
-        sep = separation((leader.north_m, leader.east_m, leader.down_m), leader_track(leader, self.track),
-                         x[9:12].tolist(), b)
-        _check_bank("follower", x, t)
-        if (sep.xi <= FORMATION_MIN_XI_B or sep.xi > FORMATION_MAX_XI_FACTOR * self.max_xi
-                or abs(sep.eta) > FORMATION_MAX_OFFSET_B or abs(sep.zeta) > FORMATION_MAX_OFFSET_B):
-            raise RunStopped(f"follower lost the formation at t = {t:.1f} s "
-                             f"(xi {sep.xi:.2f}, eta {sep.eta:.2f}, zeta {sep.zeta:.2f} b)")
-        t_star = time_separation(sep.xi, b, self.aircraft.air()[0])
-        g_f = self.field.delayed(t_star)
-        _, v_gust, w_gust = g_f[:3].tolist()
-        eff = effective(sep, v_gust, w_gust, self.aircraft.air(g_f)[0])
-        # a moved wake: the follower sees it as if displaced the other way
+        t = k * self.dt
+        field, x, out = self.field, self.aircraft.x, self._encounter
+        field.push(leader_gust)
+        g_f, wv = np.empty(6), np.empty(8)
         d_eta, d_zeta = self.scenario.wake_offset(t)
-        wake = m.wake_at(eff.eta - d_eta, eff.zeta - d_zeta, leader.lift_coefficient)
-        wv = wake.vector()
+        outcome = encounter(leader.north_m, leader.east_m, leader.down_m, leader_track(leader, self.track),
+                            leader.lift_coefficient, x, field.samples, field.newest, field.count, self.dt,
+                            self.models.span, d_eta, d_zeta, self.models.wake_geometry, out, g_f, wv)
+        xi, eta, zeta, xi_eff, eta_eff, zeta_eff, t_star = out.tolist()
+        _check_bank("follower", x, t)
+        if (xi <= FORMATION_MIN_XI_B or xi > FORMATION_MAX_XI_FACTOR * self.max_xi
+                or abs(eta) > FORMATION_MAX_OFFSET_B or abs(zeta) > FORMATION_MAX_OFFSET_B):
+            raise RunStopped(f"follower lost the formation at t = {t:.1f} s "
+                             f"(xi {xi:.2f}, eta {eta:.2f}, zeta {zeta:.2f} b)")
+        if outcome != OK:     # unreachable while the formation checks above hold
+            raise ValueError("follower ahead of the leader" if outcome == NEGATIVE_DELAY
+                             else "time separation beyond the frozen field's delay line")
         state = self.aircraft.measure(g_f, wv)
         self._pending = (g_f, wv)
-        return FollowerReport(state, sep, eff, t_star, g_f, wake)
+        return FollowerReport(state, Separation(xi, eta, zeta), Separation(xi_eff, eta_eff, zeta_eff), t_star,
+                              g_f, WakeLoads(*wv[:7].tolist(), self._total_lift))
 
     def integrate(self, cmd: Commands) -> None:
         """Integrate to the next tick with this tick's command (after :meth:`report`)."""
