@@ -4,10 +4,23 @@ import math
 import numpy as np
 import pytest
 
-from fflight_ros.control.lateral import SideslipBlend
+from fflight_ros.control import lateral
 from fflight_ros.models.aircraft import Aircraft
 
 DT = 0.02
+
+
+class SideslipBlend:
+    """control.lateral.sideslip_blend on its own slots of the law's constants and states."""
+
+    def __init__(self, tau: float, dt: float):
+        self.c = np.zeros(len(lateral.PARAMS))
+        self.c[lateral.BLEND] = float(tau > 0.0)
+        self.c[lateral.BLEND_STEP] = 1.0 - math.exp(-dt / tau) if tau > 0.0 else 0.0
+        self.x = np.zeros(5)
+
+    def step(self, beta_air: float, beta_inertial: float) -> float:
+        return lateral.sideslip_blend(self.c, self.x, beta_air, beta_inertial)
 
 
 def test_zero_time_constant_is_air_data():

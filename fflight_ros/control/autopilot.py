@@ -96,8 +96,8 @@ def initialize_bumpless(lon: LongitudinalAutopilot, lat: LateralAutopilot, ml: L
     gl, ref_l = lat.g, lat.trim
     x = np.array([mt.beta - ref_l.beta, mt.p, mt.r, mt.phi - ref_l.phi])
     need = np.array([trim.delta_a - ref_l.delta_a, trim.delta_r - ref_l.delta_r]) + lat.K @ x
-    if lat.roll_obs is not None:
-        lat.roll_obs.start(mt.beta - ref_l.beta, mt.p, mt.r, mt.aileron - ref_l.delta_a, mt.rudder - ref_l.delta_r)
+    if lat.roll_observer:
+        lat.start_roll_observer(mt.beta - ref_l.beta, mt.p, mt.r, mt.aileron - ref_l.delta_a, mt.rudder - ref_l.delta_r)
     phi_c = float(np.linalg.lstsq(lat.M[:, :1], need, rcond=None)[0][0])
     if lat.pid:  # invert phi_c = K_ydot (K_y (r_y - y) - ydot), r_y = K_yi (x_y - K_yd ydot) at zero error
         r_y = (phi_c / gl.K_ydot + mt.ydot) / gl.K_y + mt.y

@@ -3,12 +3,13 @@ from __future__ import annotations
 
 import math
 
-from ..models._jit import njit
+from ..models._jit import jitable, njit
 from ..models.discrete import zoh
 
 __all__ = ["clamp", "RateLimiter", "LowPass", "DiscreteFilter"]
 
 
+@jitable
 def clamp(value: float, lo: float, hi: float) -> tuple[float, bool]:
     """``value`` limited to [lo, hi], and whether the limit was active."""
     if value > hi:

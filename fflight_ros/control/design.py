@@ -373,7 +373,7 @@ def _design_dpdr(lin, spec, gravity):
 def roll_disturbance_loop(lin, g: LateralGains, observer: bool = True):
     """The DPDR loop (linear) with the roll-axis disturbance observer if ``observer``: inputs
     (phi_c, a p-dot disturbance [rad/s^2], a rolling moment per roll inertia), output phi. States:
-    beta, p, r, phi and the observer's two low-passes and wash-out (control.lateral.RollObserver)."""
+    beta, p, r, phi and the observer's two low-passes and wash-out (control.lateral.roll_observer)."""
     A, B = lin.A_lat, lin.B_lat[:, :2]
     K, M0 = np.array(g.K_dpdr), np.array(g.M_dpdr)[:, 0]
     n = 7 if observer else 4

@@ -7,12 +7,12 @@ formation a PID around them removes the wake side force's steady error (L1887),
 reconstructed like the altitude PID (§6.1.3, L1868-L1938; docs/controller-design.md K3). y is positive to
 starboard of the track.
 
-The law's sideslip is a complementary blend (:class:`SideslipBlend`): the inertial sideslip
+The law's sideslip is a complementary blend (:func:`sideslip_blend`): the inertial sideslip
 of the velocity over the ground, plus the low-passed difference of the air-data sideslip from
 it, so the steady air-relative sideslip is kept and the gusts' fast part does not reach the
 rudder (docs/controller-design.md K17).
 
-In formation a roll-axis disturbance observer (:class:`RollObserver`) cancels with aileron the
+In formation a roll-axis disturbance observer (:func:`roll_observer`) cancels with aileron the
 roll acceleration the isolated model does not explain: a step of the wake's rolling moment is
 otherwise a bank error the proportional law leaves to the 30 s cross-track loop, after the
 follower has drifted (K18).
@@ -24,10 +24,12 @@ from typing import NamedTuple
 
 import numpy as np
 
-from .blocks import LowPass, clamp
+from ..models._jit import jitable, njit
+from .blocks import clamp
 from .gains import LateralGains
 
-__all__ = ["LatMeasurement", "SideslipBlend", "RollObserver", "LateralAutopilot"]
+__all__ = ["LatMeasurement", "PARAMS", "sideslip_blend", "roll_model", "roll_observer", "lateral_law",
+           "LateralAutopilot"]
 
 
 class LatMeasurement(NamedTuple):
@@ -46,58 +48,97 @@ class LatMeasurement(NamedTuple):
     beta_inertial: float
 
 
-class SideslipBlend:
-    """beta_hat = beta_i + LPF(beta_air - beta_i), LPF = 1 / (tau s + 1).
+#: the law's constants in :attr:`LateralAutopilot.params`, in order: the DPDR rows (K: beta, p, r, phi;
+#: M: phi_c, beta_c) of aileron then rudder, the cross-track gains, the bank command limit, the trim,
+#: the surfaces' limits, the sideslip blend's low-pass step 1 - exp(-dt / tau), the roll observer's
+#: model row, low-pass T [s] and the steps of its low-pass and wash-out, the tick [s], and the switches
+#: (1.0 on): cross-track PID, sideslip blend, roll observer
+PARAMS = ("K_beta_a", "K_p_a", "K_r_a", "K_phi_a", "K_beta_r", "K_p_r", "K_r_r", "K_phi_r", "M_phi_a", "M_beta_a",
+          "M_phi_r", "M_beta_r", "K_ydot", "K_y", "K_y_pid_p", "K_y_pid_i", "K_y_pid_d", "phi_c_max", "beta_trim",
+          "phi_trim", "delta_a_trim", "delta_r_trim", "delta_a_min", "delta_a_max", "delta_r_min", "delta_r_max",
+          "blend_step", "L_beta", "L_p", "L_r", "L_da", "L_dr", "T_observer", "observer_step", "washout_step", "dt",
+          "pid", "blend", "observer")
+(K_BETA_A, K_P_A, K_R_A, K_PHI_A, K_BETA_R, K_P_R, K_R_R, K_PHI_R, M_PHI_A, M_BETA_A, M_PHI_R, M_BETA_R, K_YDOT, K_Y,
+ K_Y_PID_P, K_Y_PID_I, K_Y_PID_D, PHI_MAX, BETA_TRIM, PHI_TRIM, DA_TRIM, DR_TRIM, DA_MIN, DA_MAX, DR_MIN, DR_MAX,
+ BLEND_STEP, L_BETA, L_P, L_R, L_DA, L_DR, T_OBS, OBS_STEP, WO_STEP, DT, PID, BLEND, OBSERVER) = range(len(PARAMS))
+#: the states in :attr:`LateralAutopilot.x`: the cross-track integrator [m s], the sideslip blend's
+#: low-pass [rad], the roll observer's low-passes of p [rad/s] and of the model [rad/s^2], its wash-out
+X_Y, X_BLEND, X_OBS_P, X_OBS_M, X_OBS_WO = range(5)
+
+
+@jitable
+def sideslip_blend(c, x, beta_air, beta_inertial):
+    """The law's sideslip [rad]: beta_hat = beta_i + LPF(beta_air - beta_i), LPF = 1 / (tau s + 1).
 
     Equivalently LPF(beta_air) + HPF(beta_i): the air data below 1/tau [rad/s], the inertial
-    sideslip above. tau [s] = 0 passes the air data alone (the thesis' law, Eq. 5.21).
+    sideslip above. Off (the thesis' law, Eq. 5.21): the air data alone. c, x: the law's.
     """
-
-    __slots__ = ("lp",)
-
-    def __init__(self, tau: float, dt: float):
-        self.lp = LowPass(tau, dt) if tau > 0.0 else None
-
-    def step(self, beta_air: float, beta_inertial: float) -> float:
-        """The law's sideslip of this tick [rad]."""
-        if self.lp is None:
-            return beta_air
-        return beta_inertial + self.lp.step(beta_air - beta_inertial)
+    if c[BLEND] == 0.0:
+        return beta_air
+    x[X_BLEND] += c[BLEND_STEP] * ((beta_air - beta_inertial) - x[X_BLEND])
+    return beta_inertial + x[X_BLEND]
 
 
-class RollObserver:
-    """Roll-axis disturbance observer: d = Q(s) [s p - (L_beta beta + L_p p + L_r r + L_da da + L_dr dr)],
-    Q = 1 / (T s + 1), the roll acceleration [rad/s^2] the isolated linear model does not explain.
+@jitable
+def roll_model(c, beta, p, r, da, dr):
+    """The design model's roll acceleration [rad/s^2] for these deviations from the isolated trim."""
+    return c[L_BETA] * beta + c[L_P] * p + c[L_R] * r + c[L_DA] * da + c[L_DR] * dr
 
-    The model row is the design model's p-dot row (deviations from the isolated trim; da, dr the
-    surfaces' actual positions); s p is taken through Q as (p - Q p) / T, so nothing is
-    differentiated. The law cancels d with aileron, d / L_da.
+
+@jitable
+def roll_observer(c, x, beta, p, r, da, dr):
+    """Roll-axis disturbance estimate [rad/s^2]: d = Q(s) [s p - (L_beta beta + L_p p + L_r r + L_da da +
+    L_dr dr)], Q = 1 / (T s + 1), the roll acceleration the isolated linear model does not explain, washed out.
+
+    The deviations from the isolated trim (da, dr the surfaces' actual positions); s p is taken through
+    Q as (p - Q p) / T, so nothing is differentiated. The law cancels d with aileron, d / L_da.
     """
+    x[X_OBS_P] += c[OBS_STEP] * (p - x[X_OBS_P])
+    d = (p - x[X_OBS_P]) / c[T_OBS]
+    x[X_OBS_M] += c[OBS_STEP] * (roll_model(c, beta, p, r, da, dr) - x[X_OBS_M])
+    d = d - x[X_OBS_M]
+    x[X_OBS_WO] += c[WO_STEP] * (d - x[X_OBS_WO])
+    return d - x[X_OBS_WO]
 
-    __slots__ = ("row", "T", "lp_p", "lp_m", "wo")
 
-    def __init__(self, row, T: float, T_washout: float, dt: float):
-        self.row = tuple(float(v) for v in row)     # L_beta, L_p, L_r, L_da, L_dr
-        self.T = T
-        self.lp_p = LowPass(T, dt)
-        self.lp_m = LowPass(T, dt)
-        self.wo = LowPass(T_washout, dt)
+@jitable
+def lateral_law(c, x, y, ydot, beta, p, r, phi, aileron, rudder, beta_inertial, y_c, beta_c):
+    """One tick of the lateral loops: (delta_a, delta_r commands [rad], phi command [rad], any limit active).
 
-    def _model(self, beta: float, p: float, r: float, da: float, dr: float) -> float:
-        """The model's roll acceleration [rad/s^2] for these deviations."""
-        Lb, Lp, Lr, Lda, Ldr = self.row
-        return Lb * beta + Lp * p + Lr * r + Lda * da + Ldr * dr
+    c : PARAMS values (39,); x : the states (5,), advanced in place; the measurement as
+    :class:`LatMeasurement`'s fields; y_c [m], beta_c [rad]: the commands.
+    """
+    pid = c[PID] != 0.0
+    e_y = y_c - y
+    r_y = c[K_Y_PID_I] * (x[X_Y] + c[K_Y_PID_P] * e_y - c[K_Y_PID_D] * ydot) if pid else y_c
+    ydot_c = c[K_Y] * (r_y - y)
+    phi_c, sat_phi = clamp(c[K_YDOT] * (ydot_c - ydot), -c[PHI_MAX], c[PHI_MAX])
+    b = sideslip_blend(c, x, beta, beta_inertial)
+    x0, x1, x2, x3 = b - c[BETA_TRIM], p, r, phi - c[PHI_TRIM]
+    da = c[DA_TRIM] + c[M_PHI_A] * phi_c + c[M_BETA_A] * beta_c - (
+        c[K_BETA_A] * x0 + c[K_P_A] * x1 + c[K_R_A] * x2 + c[K_PHI_A] * x3)
+    dr = c[DR_TRIM] + c[M_PHI_R] * phi_c + c[M_BETA_R] * beta_c - (
+        c[K_BETA_R] * x0 + c[K_P_R] * x1 + c[K_R_R] * x2 + c[K_PHI_R] * x3)
+    if c[OBSERVER] != 0.0:
+        # the model's sideslip is the air data: the rolling moment is the air-relative sideslip's,
+        # so a gust's is explained, and only what the model lacks (the wake) is cancelled
+        d = roll_observer(c, x, beta - c[BETA_TRIM], p, r, aileron - c[DA_TRIM], rudder - c[DR_TRIM])
+        da -= d / c[L_DA]
+    # anti-windup on the surfaces' actual positions: the raw demand may exceed a limit that the
+    # complementary filter then relieves, which is not a saturation of this loop (§5.3, L1686-L1706)
+    sat_a = not (c[DA_MIN] < aileron < c[DA_MAX])
+    sat_r = not (c[DR_MIN] < rudder < c[DR_MAX])
+    if pid and not (sat_phi or sat_a or sat_r):
+        x[X_Y] += c[DT] * e_y
+    return da, dr, phi_c, sat_phi or sat_a or sat_r
 
-    def step(self, beta: float, p: float, r: float, da: float, dr: float) -> float:
-        """The disturbance estimate [rad/s^2] from this tick's deviations."""
-        d = (p - self.lp_p.step(p)) / self.T - self.lp_m.step(self._model(beta, p, r, da, dr))
-        return d - self.wo.step(d)
 
-    def start(self, beta: float, p: float, r: float, da: float, dr: float) -> None:
-        """At rest: the estimate starts at the steady residual, washed out."""
-        self.lp_p.value = p
-        self.lp_m.value = self._model(beta, p, r, da, dr)
-        self.wo.value = -self.lp_m.value
+_step = njit(lateral_law)
+
+
+def _step_toward(tau: float, dt: float) -> float:
+    """A first-order low-pass's step 1 - exp(-dt / tau) (blocks.LowPass's)."""
+    return 1.0 - math.exp(-dt / tau)
 
 
 class LateralAutopilot:
@@ -107,9 +148,11 @@ class LateralAutopilot:
     ----------
     gains : LateralGains (config/gains.yaml); limits : autopilot limits (bank command)
     trim : TrimResult; aileron, rudder : ActuatorLimits; dt : tick [s]; pid : cross-track PID on
-    sideslip_tau : the sideslip blend's time constant [s] (:class:`SideslipBlend`; 0: air data)
-    roll_observer : the aileron also cancels :class:`RollObserver`'s estimate (gains roll_model,
+    sideslip_tau : the sideslip blend's time constant [s] (:func:`sideslip_blend`; 0: air data)
+    roll_observer : the aileron also cancels :func:`roll_observer`'s estimate (gains roll_model,
         T_roll_observer, T_roll_observer_washout)
+
+    The law (:func:`lateral_law`) runs on ``params`` (PARAMS) and the states ``x``.
     """
 
     def __init__(self, gains: LateralGains, limits, trim, aileron, rudder, dt: float, pid: bool = True,
@@ -117,44 +160,29 @@ class LateralAutopilot:
         self.g = gains
         self.K = np.asarray(gains.K_dpdr, dtype=float)
         self.M = np.asarray(gains.M_dpdr, dtype=float)
-        # the same gains as rows of Python floats for the per-tick law: indexing an array gives
-        # numpy scalars, whose arithmetic costs several times a float's (the values are the same)
-        self._K_rows, self._M_rows = tuple(map(tuple, self.K.tolist())), tuple(map(tuple, self.M.tolist()))
-        self.dt = dt
         self.pid = pid
-        self.phi_max = math.radians(limits.roll_command_max_deg)
-        self.da_lim = (math.radians(aileron.min_deg), math.radians(aileron.max_deg))
-        self.dr_lim = (math.radians(rudder.min_deg), math.radians(rudder.max_deg))
         self.trim = trim
-        self.x_y = 0.0
-        self.sideslip = SideslipBlend(sideslip_tau, dt)
-        self.roll_obs = RollObserver(gains.roll_model, gains.T_roll_observer,
-                                     gains.T_roll_observer_washout, dt) if roll_observer else None
+        self.roll_observer = roll_observer
+        (Ka, Kr), (Ma, Mr) = gains.K_dpdr, gains.M_dpdr
+        values = (*Ka, *Kr, *Ma, *Mr, gains.K_ydot, gains.K_y, gains.K_y_pid_p, gains.K_y_pid_i, gains.K_y_pid_d,
+                  math.radians(limits.roll_command_max_deg), trim.beta, trim.phi, trim.delta_a, trim.delta_r,
+                  math.radians(aileron.min_deg), math.radians(aileron.max_deg), math.radians(rudder.min_deg),
+                  math.radians(rudder.max_deg), _step_toward(sideslip_tau, dt) if sideslip_tau > 0.0 else 0.0,
+                  *gains.roll_model, gains.T_roll_observer, _step_toward(gains.T_roll_observer, dt),
+                  _step_toward(gains.T_roll_observer_washout, dt), dt,
+                  float(pid), float(sideslip_tau > 0.0), float(roll_observer))
+        self.params = np.array(values, dtype=np.float64)
+        self.x = np.zeros(5)
+
+    x_y = property(lambda self: float(self.x[X_Y]), lambda self, v: self.x.__setitem__(X_Y, v),
+                   doc="the cross-track integrator [m s]")
+
+    def start_roll_observer(self, beta: float, p: float, r: float, da: float, dr: float) -> None:
+        """At rest (deviations from the isolated trim): the estimate starts at the steady residual, washed out."""
+        self.x[X_OBS_P] = p
+        self.x[X_OBS_M] = roll_model(self.params, beta, p, r, da, dr)
+        self.x[X_OBS_WO] = -self.x[X_OBS_M]
 
     def step(self, m: LatMeasurement, y_c: float, beta_c: float = 0.0):
         """One tick: returns (delta_a command, delta_r command [rad], phi command [rad], any limit active)."""
-        g = self.g
-        (Ka, Kr), (Ma, Mr) = self._K_rows, self._M_rows
-        e_y = y_c - m.y
-        r_y = g.K_y_pid_i * (self.x_y + g.K_y_pid_p * e_y - g.K_y_pid_d * m.ydot) if self.pid else y_c
-        ydot_c = g.K_y * (r_y - m.y)
-        phi_c, sat_phi = clamp(g.K_ydot * (ydot_c - m.ydot), -self.phi_max, self.phi_max)
-        beta = self.sideslip.step(m.beta, m.beta_inertial)
-        x = (beta - self.trim.beta, m.p, m.r, m.phi - self.trim.phi)
-        da = self.trim.delta_a + Ma[0] * phi_c + Ma[1] * beta_c - (
-            Ka[0] * x[0] + Ka[1] * x[1] + Ka[2] * x[2] + Ka[3] * x[3])
-        dr = self.trim.delta_r + Mr[0] * phi_c + Mr[1] * beta_c - (
-            Kr[0] * x[0] + Kr[1] * x[1] + Kr[2] * x[2] + Kr[3] * x[3])
-        if self.roll_obs is not None:
-            # the model's sideslip is the air data: the rolling moment is the air-relative sideslip's,
-            # so a gust's is explained, and only what the model lacks (the wake) is cancelled
-            d = self.roll_obs.step(m.beta - self.trim.beta, m.p, m.r, m.aileron - self.trim.delta_a,
-                                   m.rudder - self.trim.delta_r)
-            da -= d / self.roll_obs.row[3]
-        # anti-windup on the surfaces' actual positions: the raw demand may exceed a limit that the
-        # complementary filter then relieves, which is not a saturation of this loop (§5.3, L1686-L1706)
-        sat_a = not (self.da_lim[0] < m.aileron < self.da_lim[1])
-        sat_r = not (self.dr_lim[0] < m.rudder < self.dr_lim[1])
-        if self.pid and not (sat_phi or sat_a or sat_r):
-            self.x_y += self.dt * e_y
-        return da, dr, phi_c, sat_phi or sat_a or sat_r
+        return _step(self.params, self.x, *m, y_c, beta_c)
