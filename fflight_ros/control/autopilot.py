@@ -3,18 +3,20 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
+from operator import attrgetter
 
 import numpy as np
 
 from ..config import field_range, load
+from ..models._jit import jitable, njit
 from ..models.aerodynamics import air_data
 from ..models.aircraft import Commands
 from .gains import Gains
-from .lateral import LateralAutopilot, LatMeasurement
-from .longitudinal import LongitudinalAutopilot, LongMeasurement
+from .lateral import LateralAutopilot, LatMeasurement, lateral_law
+from .longitudinal import LongitudinalAutopilot, LongMeasurement, longitudinal_law
 
 __all__ = ["Limits", "FormationSettings", "FilterSettings", "AutopilotConfig", "load_autopilot",
-           "ConventionalAutopilot", "inertial_sideslip", "thrust_range", "initialize_bumpless"]
+           "ConventionalAutopilot", "MEASURED", "measured", "inertial_sideslip", "thrust_range", "initialize_bumpless"]
 
 
 @dataclass(frozen=True)
@@ -104,6 +106,43 @@ def initialize_bumpless(lon: LongitudinalAutopilot, lat: LateralAutopilot, ml: L
         lat.x_y = r_y / gl.K_y_pid_i + gl.K_y_pid_d * mt.ydot
 
 
+#: the AircraftState fields the autopilots feed back, in the order their laws take them
+MEASURED = ("north_m", "east_m", "down_m", "u_m_s", "v_m_s", "w_m_s", "p_rad_s", "q_rad_s", "r_rad_s", "phi_rad",
+            "theta_rad", "psi_rad", "down_rate_m_s", "down_accel_m_s2", "airspeed_m_s", "alpha_rad", "beta_rad",
+            "elevator_rad", "aileron_rad", "rudder_rad")
+#: an AircraftState's MEASURED values, as a tuple
+measured = attrgetter(*MEASURED)
+
+
+@jitable
+def conventional_measurement(track, north_source, east_source, north_m, east_m, down_m, u_m_s, v_m_s, w_m_s, p_rad_s,
+                             q_rad_s, r_rad_s, phi_rad, theta_rad, psi_rad, down_rate_m_s, down_accel_m_s2,
+                             airspeed_m_s, alpha_rad, beta_rad, elevator_rad, aileron_rad, rudder_rad):
+    """(LongMeasurement, LatMeasurement) values of the MEASURED fields, for the track through
+    (north_source, east_source) [m] along ``track`` [rad]."""
+    c, sn = math.cos(track), math.sin(track)
+    y = -sn * (north_m - north_source) + c * (east_m - east_source)
+    ydot = airspeed_m_s * math.sin(psi_rad - track)
+    ml = (down_m, down_rate_m_s, down_accel_m_s2, airspeed_m_s, alpha_rad, q_rad_s, elevator_rad)
+    mt = (y, ydot, beta_rad, p_rad_s, r_rad_s, phi_rad, aileron_rad, rudder_rad, air_data(u_m_s, v_m_s, w_m_s)[2])
+    return ml, mt
+
+
+@njit
+def _conventional_step(lon_c, lon_x, lat_c, lat_x, down_c, airspeed_c, track, north_source, east_source, north_m,
+                       east_m, down_m, u_m_s, v_m_s, w_m_s, p_rad_s, q_rad_s, r_rad_s, phi_rad, theta_rad, psi_rad,
+                       down_rate_m_s, down_accel_m_s2, airspeed_m_s, alpha_rad, beta_rad, elevator_rad, aileron_rad,
+                       rudder_rad):
+    """(delta_e, delta_a, delta_r, T_h) of ConventionalAutopilot.step, the laws' states advanced in place."""
+    ml, mt = conventional_measurement(track, north_source, east_source, north_m, east_m, down_m, u_m_s, v_m_s,
+                                      w_m_s, p_rad_s, q_rad_s, r_rad_s, phi_rad, theta_rad, psi_rad, down_rate_m_s,
+                                      down_accel_m_s2, airspeed_m_s, alpha_rad, beta_rad, elevator_rad, aileron_rad,
+                                      rudder_rad)
+    de, T, _ = longitudinal_law(lon_c, lon_x, ml[0], ml[1], ml[2], ml[3], ml[4], ml[5], ml[6], down_c, airspeed_c)
+    da, dr, _, _ = lateral_law(lat_c, lat_x, mt[0], mt[1], mt[2], mt[3], mt[4], mt[5], mt[6], mt[7], mt[8], 0.0, 0.0)
+    return de, da, dr, T
+
+
 class ConventionalAutopilot:
     """The leader's autopilot: holds its initial altitude (the altitude PID, §5.1.4), the trim airspeed
     and its initial track (Eq. 5.31's P-P cascade).
@@ -126,18 +165,11 @@ class ConventionalAutopilot:
 
     def measure(self, s):
         """Longitudinal and lateral measurements from an AircraftState."""
-        c, sn = math.cos(self.track), math.sin(self.track)
-        y = -sn * (s.north_m - self.source[0]) + c * (s.east_m - self.source[1])
-        ydot = s.airspeed_m_s * math.sin(s.psi_rad - self.track)
-        ml = LongMeasurement(s.down_m, s.down_rate_m_s, s.down_accel_m_s2, s.airspeed_m_s, s.alpha_rad, s.q_rad_s,
-                             s.elevator_rad)
-        mt = LatMeasurement(y, ydot, s.beta_rad, s.p_rad_s, s.r_rad_s, s.phi_rad, s.aileron_rad, s.rudder_rad,
-                            inertial_sideslip(s))
-        return ml, mt
+        ml, mt = conventional_measurement(self.track, *self.source, *measured(s))
+        return LongMeasurement._make(ml), LatMeasurement._make(mt)
 
     def step(self, s) -> Commands:
         """Commands for AircraftState ``s``."""
-        ml, mt = self.measure(s)
-        de, T, _ = self.lon.step(ml, self.D_ref, self.trim.airspeed)
-        da, dr, _, _ = self.lat.step(mt, 0.0)
+        de, da, dr, T = _conventional_step(self.lon.params, self.lon.x, self.lat.params, self.lat.x, self.D_ref,
+                                           self.trim.airspeed, self.track, *self.source, *measured(s))
         return Commands(de, da, dr, T, 0.0)

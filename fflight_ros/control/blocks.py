@@ -6,7 +6,7 @@ import math
 from ..models._jit import jitable, njit
 from ..models.discrete import zoh
 
-__all__ = ["clamp", "RateLimiter", "LowPass", "DiscreteFilter"]
+__all__ = ["clamp", "rate_limited", "LowPass", "DiscreteFilter"]
 
 
 @jitable
@@ -19,18 +19,11 @@ def clamp(value: float, lo: float, hi: float) -> tuple[float, bool]:
     return value, False
 
 
-class RateLimiter:
-    """Output follows the input at most ``rate`` [unit/s]; starts at ``initial``."""
-
-    __slots__ = ("step_max", "value")
-
-    def __init__(self, rate: float, dt: float, initial: float):
-        self.step_max = rate * dt
-        self.value = initial
-
-    def step(self, target: float) -> float:
-        self.value += min(max(target - self.value, -self.step_max), self.step_max)
-        return self.value
+@jitable
+def rate_limited(value: float, target: float, step_max: float) -> float:
+    """A rate limiter's next output: ``value`` moved toward ``target`` by at most ``step_max``
+    (the rate [unit/s] times the tick [s])."""
+    return value + min(max(target - value, -step_max), step_max)
 
 
 class LowPass:

@@ -13,16 +13,78 @@ y-dot comes from the heading (Eq. 5.32) or the follower's ground course (K15).
 from __future__ import annotations
 
 import math
+from operator import attrgetter
 
+import numpy as np
+
+from ..models._jit import jitable, njit
+from ..models.aerodynamics import air_data
 from ..models.aircraft import Commands
-from ..models.separation import leader_track, separation, separation_rate, state_motion
-from .autopilot import AutopilotConfig, inertial_sideslip, initialize_bumpless, thrust_range
-from .blocks import RateLimiter
+from ..models.separation import Separation, motion, separation, separation_rate
+from .autopilot import AutopilotConfig, initialize_bumpless, measured, thrust_range
+from .blocks import rate_limited
 from .gains import Gains
-from .lateral import LateralAutopilot, LatMeasurement
-from .longitudinal import LongitudinalAutopilot, LongMeasurement
+from .lateral import LateralAutopilot, LatMeasurement, lateral_law
+from .longitudinal import LongitudinalAutopilot, LongMeasurement, longitudinal_law
 
-__all__ = ["FormationHold"]
+__all__ = ["LEADER_MEASURED", "PARAMS", "hold_measurement", "FormationHold"]
+
+#: the linked leader's AircraftState fields formation-hold uses, in the order its law takes them
+LEADER_MEASURED = ("north_m", "east_m", "down_m", "u_m_s", "v_m_s", "w_m_s", "phi_rad", "theta_rad", "psi_rad",
+                   "beta_rad", "down_rate_m_s")
+#: formation-hold's constants in :attr:`FormationHold.params`, in order: the span [m], the xi loop's
+#: K_xi [1/s] and T_xi_d [s], the trim airspeed [m/s], the command rate limiters' steps [m], and the
+#: switches (1.0 on): y-dot from the ground course, Psi* from the leader's air data
+PARAMS = ("span", "K_xi", "T_xi_d", "airspeed_trim", "xi_step", "eta_step", "zeta_step", "course", "air_track")
+SPAN, K_XI, T_XI_D, V_TRIM, XI_STEP, ETA_STEP, ZETA_STEP, COURSE, AIR_TRACK = range(len(PARAMS))
+
+
+@jitable
+def hold_measurement(c, north_m, east_m, down_m, u_m_s, v_m_s, w_m_s, p_rad_s, q_rad_s, r_rad_s, phi_rad, theta_rad,
+                     psi_rad, down_rate_m_s, down_accel_m_s2, airspeed_m_s, alpha_rad, beta_rad, elevator_rad,
+                     aileron_rad, rudder_rad, leader_north_m, leader_east_m, leader_down_m, leader_u_m_s, leader_v_m_s,
+                     leader_w_m_s, leader_phi_rad, leader_theta_rad, leader_psi_rad, leader_beta_rad,
+                     leader_down_rate_m_s):
+    """(separation, its rate, LongMeasurement values, LatMeasurement values) from the follower's
+    MEASURED fields and the linked leader's LEADER_MEASURED ones (``leader_`` before each)."""
+    b = c[SPAN]
+    velocity_l, course_l = motion(leader_u_m_s, leader_v_m_s, leader_w_m_s, leader_phi_rad, leader_theta_rad,
+                                  leader_psi_rad)
+    velocity_f, course_f = motion(u_m_s, v_m_s, w_m_s, phi_rad, theta_rad, psi_rad)
+    track = leader_psi_rad + leader_beta_rad if c[AIR_TRACK] != 0.0 else course_l    # models.separation.leader_track
+    sep = separation((leader_north_m, leader_east_m, leader_down_m), track, (north_m, east_m, down_m), b)
+    rate = separation_rate(velocity_l, track, velocity_f, b)
+    heading = course_f if c[COURSE] != 0.0 else psi_rad
+    ml = (sep.zeta * b, down_rate_m_s - leader_down_rate_m_s, down_accel_m_s2, airspeed_m_s, alpha_rad, q_rad_s,
+          elevator_rad)
+    mt = (sep.eta * b, airspeed_m_s * math.sin(heading - track), beta_rad, p_rad_s, r_rad_s, phi_rad, aileron_rad,
+          rudder_rad, air_data(u_m_s, v_m_s, w_m_s)[2])
+    return sep, rate, ml, mt
+
+
+@njit
+def _hold_step(c, commanded, lon_c, lon_x, lat_c, lat_x, xi_b, eta_b, zeta_b, north_m, east_m, down_m, u_m_s, v_m_s,
+               w_m_s, p_rad_s, q_rad_s, r_rad_s, phi_rad, theta_rad, psi_rad, down_rate_m_s, down_accel_m_s2,
+               airspeed_m_s, alpha_rad, beta_rad, elevator_rad, aileron_rad, rudder_rad, leader_north_m,
+               leader_east_m, leader_down_m, leader_u_m_s, leader_v_m_s, leader_w_m_s, leader_phi_rad,
+               leader_theta_rad, leader_psi_rad, leader_beta_rad, leader_down_rate_m_s):
+    """(delta_e, delta_a, delta_r, T_h) of FormationHold.step; the rate-limited commands ``commanded`` (3,)
+    [m] and the laws' states advanced in place."""
+    sep, rate, ml, mt = hold_measurement(
+        c, north_m, east_m, down_m, u_m_s, v_m_s, w_m_s, p_rad_s, q_rad_s, r_rad_s, phi_rad, theta_rad, psi_rad,
+        down_rate_m_s, down_accel_m_s2, airspeed_m_s, alpha_rad, beta_rad, elevator_rad, aileron_rad, rudder_rad,
+        leader_north_m, leader_east_m, leader_down_m, leader_u_m_s, leader_v_m_s, leader_w_m_s, leader_phi_rad,
+        leader_theta_rad, leader_psi_rad, leader_beta_rad, leader_down_rate_m_s)
+    b = c[SPAN]
+    commanded[0] = xi_c = rate_limited(commanded[0], xi_b * b, c[XI_STEP])
+    commanded[1] = eta_c = rate_limited(commanded[1], eta_b * b, c[ETA_STEP])
+    commanded[2] = zeta_c = rate_limited(commanded[2], zeta_b * b, c[ZETA_STEP])
+    # follower too far behind (xi > xi_c) or falling back (xi' > 0) -> fly faster
+    airspeed_c = c[V_TRIM] + c[K_XI] * (sep.xi * b - xi_c + c[T_XI_D] * rate.xi * b)
+    de, T, _ = longitudinal_law(lon_c, lon_x, ml[0], ml[1], ml[2], ml[3], ml[4], ml[5], ml[6], zeta_c, airspeed_c)
+    da, dr, _, _ = lateral_law(lat_c, lat_x, mt[0], mt[1], mt[2], mt[3], mt[4], mt[5], mt[6], mt[7], mt[8], eta_c,
+                               0.0)
+    return de, da, dr, T
 
 
 class FormationHold:
@@ -45,31 +107,17 @@ class FormationHold:
                                     sideslip_tau=config.sideslip.blend_time_constant_s,
                                     roll_observer=config.formation.roll_observer)
         f = config.formation
-        self.course = f.cross_track_rate_from == "course"
-        self.track = track
-        self.b = span
-        self.K_xi, self.T_xi_d = gains.xi_hold.K_xi, gains.xi_hold.T_xi_d
-        self.trim = trim
-        self.rl_xi = RateLimiter(f.xi_command_rate_m_s, dt, initial.xi_b * span)
-        self.rl_eta = RateLimiter(f.eta_command_rate_m_s, dt, initial.eta_b * span)
-        self.rl_zeta = RateLimiter(f.zeta_command_rate_m_s, dt, initial.zeta_b * span)
+        self.params = np.array([span, gains.xi_hold.K_xi, gains.xi_hold.T_xi_d, trim.airspeed,
+                                f.xi_command_rate_m_s * dt, f.eta_command_rate_m_s * dt, f.zeta_command_rate_m_s * dt,
+                                float(f.cross_track_rate_from == "course"), float(track == "air")])
+        #: the rate-limited separation command (xi, eta, zeta) [m]
+        self.commanded = np.array([initial.xi_b * span, initial.eta_b * span, initial.zeta_b * span])
 
     def measure(self, own, leader):
         """(separation, its rate, longitudinal and lateral measurements) from the follower's and the
         linked leader's states."""
-        velocity_l, course_l = state_motion(leader)
-        velocity_f, course_f = state_motion(own)
-        track = leader_track(leader, self.track, course_l)
-        sep = separation((leader.north_m, leader.east_m, leader.down_m), track,
-                         (own.north_m, own.east_m, own.down_m), self.b)
-        rate = separation_rate(velocity_l, track, velocity_f, self.b)
-        heading = course_f if self.course else own.psi_rad
-        ml = LongMeasurement(sep.zeta * self.b, own.down_rate_m_s - leader.down_rate_m_s, own.down_accel_m_s2,
-                             own.airspeed_m_s, own.alpha_rad, own.q_rad_s, own.elevator_rad)
-        mt = LatMeasurement(sep.eta * self.b, own.airspeed_m_s * math.sin(heading - track), own.beta_rad,
-                            own.p_rad_s, own.r_rad_s, own.phi_rad, own.aileron_rad, own.rudder_rad,
-                            inertial_sideslip(own))
-        return sep, rate, ml, mt
+        sep, rate, ml, mt = hold_measurement(self.params, *measured(own), *_leader_measured(leader))
+        return Separation._make(sep), Separation._make(rate), LongMeasurement._make(ml), LatMeasurement._make(mt)
 
     def initialize(self, own, leader, trim) -> None:
         """Start the integrators at the follower's trim (bumpless)."""
@@ -78,12 +126,10 @@ class FormationHold:
 
     def step(self, own, leader, command) -> Commands:
         """Demand for this tick; ``command`` has xi_b, eta_b, zeta_b."""
-        sep, rate, ml, mt = self.measure(own, leader)
-        xi_c = self.rl_xi.step(command.xi_b * self.b)
-        eta_c = self.rl_eta.step(command.eta_b * self.b)
-        zeta_c = self.rl_zeta.step(command.zeta_b * self.b)
-        # follower too far behind (xi > xi_c) or falling back (xi' > 0) -> fly faster
-        airspeed_c = self.trim.airspeed + self.K_xi * (sep.xi * self.b - xi_c + self.T_xi_d * rate.xi * self.b)
-        de, T, _ = self.lon.step(ml, zeta_c, airspeed_c)
-        da, dr, _, _ = self.lat.step(mt, eta_c)
+        de, da, dr, T = _hold_step(self.params, self.commanded, self.lon.params, self.lon.x, self.lat.params,
+                                   self.lat.x, command.xi_b, command.eta_b, command.zeta_b, *measured(own),
+                                   *_leader_measured(leader))
         return Commands(de, da, dr, T, 0.0)
+
+
+_leader_measured = attrgetter(*LEADER_MEASURED)

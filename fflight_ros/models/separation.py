@@ -18,7 +18,7 @@ from typing import NamedTuple
 
 from ._jit import jitable
 
-__all__ = ["Separation", "ned_velocity", "state_ned_velocity", "course", "state_course", "state_motion", "leader_track",
+__all__ = ["Separation", "ned_velocity", "state_ned_velocity", "course", "state_course", "motion", "leader_track",
            "separation", "separation_rate", "effective", "time_separation"]
 
 
@@ -30,6 +30,7 @@ class Separation(NamedTuple):
     zeta: float
 
 
+@jitable
 def _heading_frame(u, v, w, phi, theta):
     """The velocity (along the heading, across it, down) [m/s]: the body velocities rotated by phi, then theta."""
     sph, cph, sth, cth = math.sin(phi), math.cos(phi), math.sin(theta), math.cos(theta)
@@ -63,11 +64,11 @@ def state_course(state) -> float:
     return course(state.u_m_s, state.v_m_s, state.w_m_s, state.phi_rad, state.theta_rad, state.psi_rad)
 
 
-def state_motion(state) -> tuple[tuple[float, float, float], float]:
-    """(`state_ned_velocity`, `state_course`) of an AircraftState-like ``state``, the same values from
-    one rotation of its body velocities."""
-    psi = state.psi_rad
-    along, across, down = _heading_frame(state.u_m_s, state.v_m_s, state.w_m_s, state.phi_rad, state.theta_rad)
+@jitable
+def motion(u: float, v: float, w: float, phi: float, theta: float, psi: float):
+    """(`ned_velocity`, `course`) of the body velocity states u, v, w [m/s] and the Euler angles [rad],
+    the same values from one rotation."""
+    along, across, down = _heading_frame(u, v, w, phi, theta)
     sps, cps = math.sin(psi), math.cos(psi)
     return (cps * along - sps * across, sps * along + cps * across, down), psi + math.atan2(across, along)
 
@@ -105,6 +106,7 @@ def wake_point_ned(leader_ned, leader_track: float, xi: float, eta: float, zeta:
             leader_ned[2] + span * zeta)
 
 
+@jitable
 def separation_rate(leader_vel_ned, leader_track: float, follower_vel_ned, span: float) -> Separation:
     """(xi', eta', zeta') [b/s]: Eq. 3.14 differentiated at a constant track angle Psi* [rad].
 
