@@ -5,7 +5,7 @@ import numpy as np
 import pytest
 
 from fflight_ros.models.actuators import Actuator
-from fflight_ros.models.aircraft import Aircraft, Commands
+from fflight_ros.models.aircraft import Aircraft, Commands, State
 from fflight_ros.models.dynamics import NO_GUST, NO_WAKE_VECTOR, derivatives
 from fflight_ros.models.engine import Engine, EngineSet
 from fflight_ros.models.separation import course, effective, ned_velocity, separation, state_course, time_separation
@@ -138,3 +138,26 @@ def test_nodes_without_filters_do_not_import_scipy_signal():
             "print('scipy.signal' in sys.modules)\n")
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
     assert out.stdout.strip() == "False", out.stderr[-2000:]
+
+
+def _source(kernel):
+    """A kernel's Python function, whether it is a numba dispatcher, its stand-in or plain."""
+    return getattr(kernel, "py_func", None) or getattr(kernel, "__wrapped__", kernel)
+
+
+def test_autopilot_kernels_take_the_state_fields_by_name():
+    """The compiled steps get the AircraftState fields as positional arguments: their parameters carry the
+    fields' names, in MEASURED's (and LEADER_MEASURED's) order."""
+    import inspect
+
+    from fflight_ros.control import autopilot, formation_hold
+    own = list(autopilot.MEASURED)
+    lead = ["leader_" + name for name in formation_hold.LEADER_MEASURED]
+    assert set(autopilot.MEASURED + formation_hold.LEADER_MEASURED) <= set(State._fields)
+
+    def params(fn):
+        return list(inspect.signature(_source(fn)).parameters)
+    assert params(formation_hold.hold_measurement)[1:] == own + lead
+    assert params(formation_hold._hold_step)[9:] == own + lead
+    assert params(autopilot.conventional_measurement)[3:] == own
+    assert params(autopilot._conventional_step)[9:] == own
