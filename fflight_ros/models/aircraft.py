@@ -175,7 +175,8 @@ class Aircraft:
         self.surfaces = SurfaceActuators(airframe.actuators, (trim.delta_e, trim.delta_a, trim.delta_r), dt)
         self.engines = EngineSet(engine, dt, trim.T_h, trim.delta_T)
         self.u = np.array(trim.controls)
-        self._report = np.empty(len(State._fields))
+        #: the values of the last state report (24,), in State's field order
+        self.report_values = np.empty(len(State._fields))
 
     def step(self, cmd: Commands, gust=NO_GUST, wake=NO_WAKE_VECTOR) -> np.ndarray:
         """Advance one tick with ``cmd``.
@@ -191,8 +192,8 @@ class Aircraft:
 
     def measure(self, gust=NO_GUST, wake=NO_WAKE_VECTOR) -> State:
         """The state report of this tick (before integrating it), in the gusts and wake acting now."""
-        report(self.plant.c, self.x, self.u, self.engines.states, gust, wake, self.sensed_gusts, self._report)
-        return State._make(self._report.tolist())
+        report(self.plant.c, self.x, self.u, self.engines.states, gust, wake, self.sensed_gusts, self.report_values)
+        return State._make(self.report_values.tolist())
 
     def air(self, gust=NO_GUST):
         """(airspeed [m/s], alpha [rad], beta [rad]) relative to the air."""

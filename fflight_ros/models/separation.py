@@ -50,6 +50,7 @@ def state_ned_velocity(state) -> tuple[float, float, float]:
     return ned_velocity(state.u_m_s, state.v_m_s, state.w_m_s, state.phi_rad, state.theta_rad, state.psi_rad)
 
 
+@jitable
 def course(u: float, v: float, w: float, phi: float, theta: float, psi: float) -> float:
     """Course over the ground chi [rad] from the body velocity states u, v, w [m/s] and the Euler angles [rad].
 

@@ -21,10 +21,10 @@ from typing import NamedTuple
 import numpy as np
 
 from ..config import field_range, load
-from ._jit import njit
+from ._jit import jitable, njit
 
 __all__ = [
-    "WakeParams", "WakeGeometry", "Influence", "WakeLoads", "Increments",
+    "WakeParams", "WakeGeometry", "geometry_of", "Influence", "WakeLoads", "Increments",
     "influence", "influence_quadrature", "wake_loads", "increments", "in_vortex_core",
     "circulation", "load_wake", "vortex_lines",
 ]
@@ -96,6 +96,17 @@ class WakeGeometry(NamedTuple):
             h_minus_h0=params.cg_position_mac - params.ac_position_mac,
             total_lift=params.follower_lift == "total",
         )
+
+    def vector(self) -> np.ndarray:
+        """The geometry as a kernel takes it, shape (13,) (total_lift as 0.0 / 1.0; `geometry_of` inverts
+        it): a compiled call takes a named tuple about 1.5 us slower than an array."""
+        return np.array(self, dtype=np.float64)
+
+
+@jitable
+def geometry_of(v) -> WakeGeometry:
+    """The WakeGeometry of its `WakeGeometry.vector` ``v`` (13,)."""
+    return WakeGeometry(v[0], v[1], v[2], v[3], v[4], v[5], v[6], v[7], v[8], v[9], v[10], v[11], v[12] != 0.0)
 
 
 class Influence(NamedTuple):

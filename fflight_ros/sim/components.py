@@ -21,6 +21,7 @@ from __future__ import annotations
 import dataclasses
 import math
 from functools import cached_property
+from operator import attrgetter
 from typing import NamedTuple
 
 import numpy as np
@@ -33,10 +34,10 @@ from ..control.formation_hold import FormationHold
 from ..control.gains import Gains
 from ..control.link_receiver import LOST_STATUSES, LeaderReceiver, LinkDiagnostics, retreat
 from ..models.aircraft import Aircraft, Commands, State
-from ..models.encounter import ENCOUNTER_FIELDS, NEGATIVE_DELAY, OK, encounter
+from ..models.encounter import ENCOUNTER_FIELDS, LEADER_FIELDS, NEGATIVE_DELAY, OK, encounter
 from ..models.lift_balance import wake_lift_alpha
 from ..models.link import Channel, LinkFrame
-from ..models.separation import Separation, leader_track
+from ..models.separation import Separation
 from ..models.turbulence import FrozenField, Turbulence
 from ..models.wake import WakeLoads
 from .parameters import check_overrides, configure, tunables
@@ -242,6 +243,9 @@ class FollowerReport(NamedTuple):
     wake: object             # WakeLoads
 
 
+_encounter_leader = attrgetter(*LEADER_FIELDS)
+
+
 class FollowerInWake:
     """The follower in the leader's wake; the frozen field t* behind the leader's gusts.
 
@@ -255,23 +259,24 @@ class FollowerInWake:
         self.field = FrozenField(s.dt, FORMATION_MAX_XI_FACTOR * s.max_xi * b / V + DELAY_MARGIN_S)
         self.max_xi = s.max_xi
         self.scenario = s.scenario
-        self.track = s.scenario.separation_track
+        self._air_track = s.scenario.separation_track == "air"
         self._encounter = np.empty(len(ENCOUNTER_FIELDS))
         self._total_lift = s.models.wake_geometry.total_lift
+        self._geometry = s.models.wake_geometry.vector()
         self._pending = None
 
     def report(self, k: int, leader_gust, leader: State) -> FollowerReport:
         """The follower's report of tick k; raises RunStopped when control or the formation is lost."""
         t = k * self.dt
-        field, x, out = self.field, self.aircraft.x, self._encounter
+        field, ac, out = self.field, self.aircraft, self._encounter
         field.push(leader_gust)
         g_f, wv = np.empty(6), np.empty(8)
         d_eta, d_zeta = self.scenario.wake_offset(t)
-        outcome = encounter(leader.north_m, leader.east_m, leader.down_m, leader_track(leader, self.track),
-                            leader.lift_coefficient, x, field.samples, field.newest, field.count, self.dt,
-                            self.models.span, d_eta, d_zeta, self.models.wake_geometry, out, g_f, wv)
+        outcome = encounter(self._air_track, field.samples, field.newest, field.count, self.dt, self.models.span,
+                            d_eta, d_zeta, self._geometry, ac.plant.c, ac.x, ac.u, ac.engines.states,
+                            ac.sensed_gusts, out, g_f, wv, ac.report_values, *_encounter_leader(leader))
         xi, eta, zeta, xi_eff, eta_eff, zeta_eff, t_star = out.tolist()
-        _check_bank("follower", x, t)
+        _check_bank("follower", ac.x, t)
         if (xi <= FORMATION_MIN_XI_B or xi > FORMATION_MAX_XI_FACTOR * self.max_xi
                 or abs(eta) > FORMATION_MAX_OFFSET_B or abs(zeta) > FORMATION_MAX_OFFSET_B):
             raise RunStopped(f"follower lost the formation at t = {t:.1f} s "
@@ -279,10 +284,10 @@ class FollowerInWake:
         if outcome != OK:     # unreachable while the formation checks above hold
             raise ValueError("follower ahead of the leader" if outcome == NEGATIVE_DELAY
                              else "time separation beyond the frozen field's delay line")
-        state = self.aircraft.measure(g_f, wv)
         self._pending = (g_f, wv)
-        return FollowerReport(state, Separation(xi, eta, zeta), Separation(xi_eff, eta_eff, zeta_eff), t_star,
-                              g_f, WakeLoads(*wv[:7].tolist(), self._total_lift))
+        return FollowerReport(State._make(ac.report_values.tolist()), Separation(xi, eta, zeta),
+                              Separation(xi_eff, eta_eff, zeta_eff), t_star, g_f,
+                              WakeLoads(*wv[:7].tolist(), self._total_lift))
 
     def integrate(self, cmd: Commands) -> None:
         """Integrate to the next tick with this tick's command (after :meth:`report`)."""
