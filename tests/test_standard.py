@@ -126,7 +126,7 @@ def test_markers_draw_the_wake_model_at_their_tick(recording, models):
         track = leader_track(s, "ground")
         got = np.array([list(separation((s.north_m, s.east_m, s.down_m), track, p, span)) for p in ned])
         shift = (0.2, 0.1) if k * 0.02 >= 6.0 else (0.0, 0.0)
-        assert np.allclose(got, vortex_lines(20.0, *shift).reshape(-1, 3), rtol=0, atol=1e-9), k
+        assert np.allclose(got, np.reshape(vortex_lines(20.0, *shift), (-1, 3)), rtol=0, atol=1e-9), k
         c = by_ns["command"].pose.position
         sep = separation((s.north_m, s.east_m, s.down_m), track, _NED_ENU @ [c.x, c.y, c.z], span)
         want = [commands[f][k] for f in ("xi_b", "eta_b", "zeta_b")]

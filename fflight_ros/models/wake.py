@@ -36,13 +36,13 @@ _PI2 = math.pi ** 2
 _PI3 = math.pi ** 3
 
 
-def vortex_lines(length_b: float, eta_b: float = 0.0, zeta_b: float = 0.0) -> np.ndarray:
-    """The leader's horseshoe vortex as three segments, ndarray (3, 2, 3) of (xi, eta, zeta) [b]
-    points: the bound vortex across the leader (xi = 0, eta from -pi/8 to pi/8) and the two
-    trailing vortices from its ends ``length_b`` aft; the whole wake moved by (eta_b, zeta_b)."""
-    ends = np.array([[0.0, -_E, 0.0], [0.0, _E, 0.0]])
-    aft = ends + [length_b, 0.0, 0.0]
-    return np.stack([ends, [ends[0], aft[0]], [ends[1], aft[1]]]) + [0.0, eta_b, zeta_b]
+def vortex_lines(length_b: float, eta_b: float = 0.0, zeta_b: float = 0.0) -> tuple:
+    """The leader's horseshoe vortex as three segments, each two (xi, eta, zeta) [b] points (an
+    ndarray of it is (3, 2, 3)): the bound vortex across the leader (xi = 0, eta from -pi/8 to pi/8)
+    and the two trailing vortices from its ends ``length_b`` aft; the whole wake moved by (eta_b, zeta_b).
+    Floats, not arrays: the viewer draws it every few ticks, and numpy costs more on six points."""
+    port, starboard = (0.0, -_E + eta_b, zeta_b), (0.0, _E + eta_b, zeta_b)
+    return ((port, starboard), (port, (length_b, port[1], zeta_b)), (starboard, (length_b, starboard[1], zeta_b)))
 
 
 @dataclass(frozen=True)

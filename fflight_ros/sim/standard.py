@@ -176,13 +176,13 @@ def _outline(geometry) -> np.ndarray:
 
 class MarkerScene(NamedTuple):
     """What the markers of one tick show, in the ENU world frame [m]: each aircraft's pose
-    (x, y, z, qx, qy, qz, qw), the horseshoe vortex's three segments (6 points, (6, 3)), the
+    (x, y, z, qx, qy, qz, qw), the horseshoe vortex's three segments (6 (x, y, z) points), the
     separation command's and the ES estimate's positions (3,), and whether the ES seeks (the
     estimate is drawn only then)."""
 
     leader: tuple
     follower: tuple
-    wake: np.ndarray
+    wake: tuple
     command: tuple
     estimate: tuple
     seeking: bool
@@ -191,10 +191,10 @@ class MarkerScene(NamedTuple):
 def marker_scene(leader, follower, command, status, track: float, span: float, lines) -> MarkerScene:
     """The MarkerScene of ``leader``, ``follower`` (States), ``command`` (SeparationPoint) and
     ``status`` (EsStatus): ``lines`` the vortex segments' points (xi, eta, zeta) [b] in the wake frame
-    of track Psi* [rad] (models.wake.vortex_lines, (3, 2, 3)); the estimate at the command's xi."""
+    of track Psi* [rad] (models.wake.vortex_lines: three segments of two points); the estimate at the
+    command's xi."""
     lead = (leader.north_m, leader.east_m, leader.down_m)
-    p = np.reshape(lines, (-1, 3))
-    wake = np.column_stack(_enu(*wake_point_ned(lead, track, p[:, 0], p[:, 1], p[:, 2], span)))
+    wake = tuple(_enu(*wake_point_ned(lead, track, *p, span)) for segment in lines for p in segment)
     point = _enu(*wake_point_ned(lead, track, command.xi_b, command.eta_b, command.zeta_b, span))
     estimate = _enu(*wake_point_ned(lead, track, command.xi_b, status.eta_hat_b, status.zeta_hat_b, span))
     return MarkerScene((*enu_position(leader), *flu_orientation(leader)),
@@ -237,7 +237,8 @@ class MarkerPacker:
         values = {name: tuple(next(doubles) for _ in range(n)) for name, n in self._BLOCKS}
         stamps = [(2_000_000_001 + i, 3_000_000_001 + i) for i in range(5)]
         action = 1_500_000_001
-        scene = MarkerScene(values["leader"], values["follower"], np.reshape(values["wake"], (6, 3)),
+        wake = values["wake"]
+        scene = MarkerScene(values["leader"], values["follower"], tuple(wake[i:i + 3] for i in range(0, 18, 3)),
                             values["command"], values["estimate"], True)
         template = markers_message(stamps, scene, outline, wake_width_m, action)
         self.template = template
@@ -251,7 +252,7 @@ class MarkerPacker:
         sec, nsec = divmod(k * dt_ns, 1_000_000_000)
         for offset in self.stamps:
             _STAMP_ONLY.pack_into(buf, offset, sec, nsec)
-        values = (scene.leader, scene.follower, scene.wake.ravel().tolist(), scene.command, scene.estimate)
+        values = (scene.leader, scene.follower, [c for p in scene.wake for c in p], scene.command, scene.estimate)
         for (offset, layout), v in zip(self.blocks, values):
             layout.pack_into(buf, offset, *v)
         _ACTION.pack_into(buf, self.action, 0 if scene.seeking else 2)     # Marker.ADD, Marker.DELETE
