@@ -107,6 +107,7 @@ class LeaderReceiver:
         self.velocity = state_ned_velocity(initial)
         self._limits = [(State._fields.index(n), lo, hi) for n, (lo, hi) in params.limits.items()]
         self._recover_ticks = int(round(params.recovered_after_s / dt))
+        self._velocity_step = 1.0 - math.exp(-dt / params.velocity_time_constant_s)
         self._good_ticks = 0
         self.status = "ok"
         self.counts = dict(received=0, accepted_total=0, missing=0, rejected_nonfinite=0, rejected_range=0,
@@ -146,13 +147,15 @@ class LeaderReceiver:
         return None
 
     def _accept(self, sent_tick: int, s: State) -> None:
-        span = (sent_tick - self.last_tick) * self.dt
-        if span > 0.0:
-            last = self.last
-            measured = ((s.north_m - last.north_m) / span, (s.east_m - last.east_m) / span,
-                        (s.down_m - last.down_m) / span)
-            a = 1.0 - math.exp(-span / self.params.velocity_time_constant_s)
-            self.velocity = tuple(v + a * (m - v) for v, m in zip(self.velocity, measured))
+        ticks = sent_tick - self.last_tick
+        if ticks > 0:
+            span, last = ticks * self.dt, self.last
+            # the velocity's low-pass over the span (one tick's step kept: nearly every frame is the next tick's)
+            a = self._velocity_step if ticks == 1 else 1.0 - math.exp(-span / self.params.velocity_time_constant_s)
+            vn, ve, vd = self.velocity
+            self.velocity = (vn + a * ((s.north_m - last.north_m) / span - vn),
+                             ve + a * ((s.east_m - last.east_m) / span - ve),
+                             vd + a * ((s.down_m - last.down_m) / span - vd))
         self.last, self.last_tick, self._linked = s, sent_tick, True
 
     def step(self, k: int, frame) -> tuple[State, LinkDiagnostics]:
