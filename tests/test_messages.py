@@ -138,6 +138,30 @@ def test_packer_and_reader_place_fields_by_name(path):
         mt.reader(("tick",))(b"\x00\x00" + expected[2:])
 
 
+@pytest.mark.parametrize("path", MSGS, ids=lambda p: p.stem)
+def test_tick_packer_writes_what_pack_writes(path):
+    """tick_packer (the in-process recording's write) gives pack's bytes, for every frame length modulo
+    8, for a type whose fields are the tick, constants (its strings, if it has strings before the data),
+    then the data; and refuses a type laid out otherwise."""
+    mt = message_type(path.stem)
+    leading = 1
+    while leading < len(mt.field_names) and mt.fields[leading][0] == "string":
+        leading += 1
+    names = mt.field_names[leading:]
+    if mt.field_names[0] != "tick" or any(t == "string" for t, n in mt.fields if n in names):
+        with pytest.raises(FflightError, match="not the tick, the constants and then"):
+            mt.tick_packer("ned", names, {n: "x" for n in mt.field_names[1:leading]})
+        return
+    for j, frame in enumerate(("ned", "", "ab", "abcdefg", "a", "abcde", "abcdef", "follower/base_link")):
+        samples = (_sample(t, i + j, "x" * ((i + j) % 9)) for i, (t, _) in enumerate(mt.fields))
+        values = dict(zip(mt.field_names, samples))
+        constants = {n: values[n] for n in mt.field_names[1:leading]}
+        pack = mt.tick_packer(frame, names, constants)
+        assert pack(3, 5, values["tick"], [values[n] for n in names]) == mt.pack(3, 5, frame, list(values.values()))
+    with pytest.raises(FflightError, match="not the tick, the constants and then"):
+        mt.tick_packer("ned", (*names, "tick"), constants)
+
+
 def test_every_topic_decodes_to_what_was_encoded():
     """topics.decode inverts topics.encode for every data topic of a flown tick (the objects the nodes
     exchange), and encoding the decoded object gives the same bytes."""

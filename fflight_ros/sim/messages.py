@@ -285,6 +285,33 @@ class MessageType:
             return packed(*arguments((sec, nanosec, *values, *strings, *fixed_tuple)))
         return pack_strings
 
+    def tick_packer(self, frame_id: str, names, constants=None):
+        """``pack(sec, nanosec, tick, values)``: the bytes :meth:`packer` gives for the fields
+        ("tick", *names) with (tick, *values) and ``constants``, for a type whose fields are the tick,
+        the constants, then ``names``, in that order, with no string among ``names``. The values go to
+        the Struct in one call, with no tuple between (half the cost of a packer's write)."""
+        constants = dict(constants or {})
+        names = tuple(names)
+        expected = ("tick", *(n for n in self.field_names if n in constants), *names)
+        if self.field_names != expected or any(t == "string" for t, n in self.fields if n in names):
+            raise FflightError(f"{self.name}: not the tick, the constants and then {', '.join(names)}")
+        frame = frame_id.encode()
+        lead, lengths = [], [len(frame)]
+        for ftype, name in self.fields:
+            if name not in constants:
+                continue
+            if ftype == "string":
+                data = str(constants[name]).encode()
+                lead += (len(data) + 1, data)
+                lengths.append(len(data))
+            else:
+                lead.append(constants[name])
+        packed, lead, frame_length = self._padded(tuple(lengths)), tuple(lead), len(frame) + 1
+
+        def pack(sec: int, nanosec: int, tick: int, values) -> bytes:
+            return packed(_CDR_LE, sec, nanosec, frame_length, frame, tick, *lead, *values)
+        return pack
+
     def _padded(self, lengths):
         """``Struct.pack`` of the layout for these string lengths, padded to 4 bytes as :func:`_pad4` pads."""
         layout = self._layout(lengths)

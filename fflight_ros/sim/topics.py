@@ -167,16 +167,22 @@ _SEPARATION_EFF = tuple(f"{n}_eff_b" for n in Separation._fields)
 _SEPARATION_COMMAND = ("xi_b", "eta_b", "zeta_b")
 _WAKE = tuple(_WAKE_FIELDS[n] for n in Increments._fields)
 
-#: per type, the message field each value of :data:`_VALUES` fills, in the order it lists them (a
-#: topic's aircraft and the carried state's frame are the topic's constants, :func:`_constants`)
+#: per type without a variable string: the message fields after the tick (and the topic's constants),
+#: and their values from the component output (see :func:`encode`), packed by a tick packer
+_BODIES = {
+    "Gust": (_GUST_FIELDS, lambda gust: np.asarray(gust, dtype=float).tolist()),
+    "AircraftState": (State._fields, lambda state: state),
+    "ActuatorCommand": (_COMMAND, lambda cmd: cmd),
+    "Separation": ((*_SEPARATION, *_SEPARATION_EFF, "time_separation_s"), lambda sep: (*sep[0], *sep[1], sep[2])),
+    "WakeLoads": (_WAKE, lambda wake: increments(*wake)),
+    "SeparationCommand": (_SEPARATION_COMMAND, lambda point: (point.xi_b, point.eta_b, point.zeta_b)),
+}
+
+#: per type with a variable string, the message field each value of :data:`_VALUES` fills, in the
+#: order it lists them (a topic's aircraft and the carried state's frame are the topic's constants,
+#: :func:`_constants`)
 _VALUE_FIELDS = {
-    "Gust": ("tick", *_GUST_FIELDS),
-    "AircraftState": ("tick", *State._fields),
-    "ActuatorCommand": ("tick", *_COMMAND),
     "LinkFrame": ("tick", "received", "fault", *_STAMP, f"{_LEADER}tick", *_LEADER_STATE),
-    "Separation": ("tick", *_SEPARATION, *_SEPARATION_EFF, "time_separation_s"),
-    "WakeLoads": ("tick", *_WAKE),
-    "SeparationCommand": ("tick", *_SEPARATION_COMMAND),
     "EsStatus": ("tick", *EsStatus._fields),
     "LinkDiagnostics": ("tick", *LinkDiagnostics._fields),
 }
@@ -188,15 +194,9 @@ def _link_values(k: int, dt_ns: int, link: LinkFrame) -> tuple:
     return (k, link.received, link.fault, sec, nsec, link.sent_tick, *state)
 
 
-#: per type, the values of tick k's message from the component output (see :func:`encode`)
+#: per type of :data:`_VALUE_FIELDS`, the values of tick k's message from the component output
 _VALUES = {
-    "Gust": lambda k, dt_ns, gust: (k, *np.asarray(gust, dtype=float).tolist()),
-    "AircraftState": lambda k, dt_ns, state: (k, *state),
-    "ActuatorCommand": lambda k, dt_ns, cmd: (k, *cmd),
     "LinkFrame": _link_values,
-    "Separation": lambda k, dt_ns, sep: (k, *sep[0], *sep[1], sep[2]),
-    "WakeLoads": lambda k, dt_ns, wake: (k, *increments(*wake)),
-    "SeparationCommand": lambda k, dt_ns, point: (k, point.xi_b, point.eta_b, point.zeta_b),
     "EsStatus": lambda k, dt_ns, status: (k, *status),
     "LinkDiagnostics": lambda k, dt_ns, diag: (k, *diag),
 }
@@ -214,10 +214,17 @@ def _constants(topic: str) -> dict:
 _ENCODERS: dict = {}
 
 
-def _values_and_packer(topic: str):
-    """(values(k, dt_ns, obj), pack(sec, nanosec, values)) of a data topic (of TOPICS)."""
+def _tick_pack(topic: str):
+    """``pack(sec, nanosec, k, dt_ns, obj)``: the CDR bytes of data topic ``topic`` (of TOPICS) at tick k,
+    stamped (sec, nanosec), from the component output ``obj``."""
     kind = TOPICS[topic]
-    return _VALUES[kind], message_type(kind).packer(FRAMES[topic], _VALUE_FIELDS[kind], _constants(topic))
+    if kind in _BODIES:
+        names, body = _BODIES[kind]
+        packed = message_type(kind).tick_packer(FRAMES[topic], names, _constants(topic))
+        return lambda sec, nsec, k, dt_ns, obj: packed(sec, nsec, k, body(obj))
+    values = _VALUES[kind]
+    packed = message_type(kind).packer(FRAMES[topic], _VALUE_FIELDS[kind], _constants(topic))
+    return lambda sec, nsec, k, dt_ns, obj: packed(sec, nsec, values(k, dt_ns, obj))
 
 
 def _encoder(topic: str):
@@ -226,11 +233,10 @@ def _encoder(topic: str):
         enc = (lambda k, dt_ns, markers: markers) if topic == MARKERS_TOPIC else (
             lambda k, dt_ns, state: odometry(k, dt_ns, state, aircraft))
     else:
-        values, pack = _values_and_packer(topic)
+        pack = _tick_pack(topic)
 
         def enc(k: int, dt_ns: int, obj) -> bytes:
-            sec, nsec = stamp(k, dt_ns)
-            return pack(sec, nsec, values(k, dt_ns, obj))
+            return pack(*stamp(k, dt_ns), k, dt_ns, obj)
     _ENCODERS[topic] = enc
     return enc
 
@@ -311,7 +317,8 @@ def tick_messages(k: int, dt_ns: int, out, topics=TOPICS) -> list[tuple[str, byt
 class TickEncoder:
     """The /clock message and the data ``topics``' (of TOPICS) of in-process ticks (runner.TickOutput):
     ``encoder(out)`` gives the bytes :func:`encode_clock` and :func:`tick_messages` give, in the order
-    of ``encoder.topics``, each topic's output, values and packer bound once, the stamp made once a tick."""
+    of ``encoder.topics``, each topic's output and packer bound once, the stamp made once a tick; the
+    types without a variable string packed in one call each (:meth:`MessageType.tick_packer`)."""
 
     def __init__(self, topics, dt_ns: int):
         unknown = [t for t in topics if t not in TOPICS]
@@ -319,14 +326,23 @@ class TickEncoder:
             raise FflightError(f"{unknown[0]}: not a data topic of the tick")
         self.topics = (CLOCK_TOPIC, *topics)
         self.dt_ns = dt_ns
-        self._steps = tuple((_OUTPUT[t], *_values_and_packer(t)) for t in topics)
+        steps = []
+        for t in topics:
+            kind = TOPICS[t]
+            if kind in _BODIES:
+                names, body = _BODIES[kind]
+                steps.append((_OUTPUT[t], body, message_type(kind).tick_packer(FRAMES[t], names, _constants(t)),
+                              None))
+            else:
+                steps.append((_OUTPUT[t], None, None, _tick_pack(t)))
+        self._steps = tuple(steps)
 
     def __call__(self, out) -> list:
         k, dt_ns = out.tick, self.dt_ns
         sec, nsec = stamp(k, dt_ns)
         datas = [encode_clock(k, dt_ns)]
-        for get, values, pack in self._steps:
-            datas.append(pack(sec, nsec, values(k, dt_ns, get(out))))
+        for get, body, packed, pack in self._steps:
+            datas.append(packed(sec, nsec, k, body(get(out))) if pack is None else pack(sec, nsec, k, dt_ns, get(out)))
         return datas
 
 
