@@ -134,13 +134,15 @@ class ChunkWriter:
         numbers counting from ``first_sequence``: a tick's messages with the chunk's bookkeeping in one loop."""
         publish_time = log_time if publish_time is None else publish_time
         pack, opcode, h = _MESSAGE.pack, Opcode.MESSAGE, _MESSAGE.size
-        parts, index, size = self._parts, self._index, self._size
-        sequence = first_sequence
+        parts, index, size, limit = self._parts, self._index, self._size, self._chunk_size
+        sequence, opened = first_sequence, True
         for channel_id, data in zip(channel_ids, datas):
-            if self._messages == 0 or log_time < self._start:
-                self._start = log_time
-            if log_time > self._end:
-                self._end = log_time
+            if opened:      # the call's first message in this chunk: the one log time bounds the chunk
+                if self._messages == 0 or log_time < self._start:
+                    self._start = log_time
+                if log_time > self._end:
+                    self._end = log_time
+                opened = False
             entries = index.get(channel_id)
             if entries is None:
                 entries = index[channel_id] = []
@@ -152,10 +154,10 @@ class ChunkWriter:
             parts.append(data)
             sequence += 1
             size += h + n
-            if size > self._chunk_size:
+            if size > limit:
                 self._size = size
                 self._finish_chunk()
-                parts, index, size = self._parts, self._index, self._size
+                parts, index, size, opened = self._parts, self._index, self._size, True
         self._size = size
 
     def add_metadata(self, name: str, data: dict) -> None:
