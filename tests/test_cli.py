@@ -1,5 +1,6 @@
 """The fflight command line: JSON contracts and one-line errors with exit status 2."""
 import json
+import os
 import subprocess
 import sys
 from pathlib import Path
@@ -115,3 +116,14 @@ def test_run_records_only_the_topics_named(tmp_path, capsys):
     info = yaml.safe_load(recording_metadata(some)["rosbag2"]["serialized_metadata"])
     listed = [t["topic_metadata"]["name"] for t in info["rosbag2_bagfile_information"]["topics_with_message_count"]]
     assert listed == ["/clock", *SUMMARY_TOPICS]
+
+
+def test_a_reader_that_leaves_gets_no_traceback():
+    """`fflight trim | head -1`: the pipe closes under the print; no traceback, the shell's status for
+    SIGPIPE."""
+    r, w = os.pipe()
+    os.close(r)         # the reader has already gone: the first write fails
+    done = subprocess.run([sys.executable, "-m", "fflight_ros.cli", "trim"], stdout=w, stderr=subprocess.PIPE,
+                          text=True, cwd=ROOT)
+    os.close(w)
+    assert done.returncode == 141 and done.stderr == ""
