@@ -3,16 +3,18 @@
 ``mcap.writer.Writer.add_message`` builds a Message record object and serialises it field by field,
 about 4.6 us a message: at seventeen messages a tick that is more than the simulation's own
 arithmetic. :class:`ChunkWriter` packs each message's record header with one ``struct`` call into
-the open chunk and leaves everything else (schemas, channels, metadata, chunk and message indexes,
-statistics, summary, footer) to the mcap library's record classes, laid out as ``Writer`` lays them
-out with its defaults (zstd chunks, every index, CRCs): tests/test_recording.py checks that both
-write the same bytes for the same calls.
+the open chunk, compresses a full chunk on a thread of its own (zstd releases the interpreter's
+lock, so on two cores the simulation goes on meanwhile), and leaves everything else (schemas,
+channels, metadata, chunk and message indexes, statistics, summary, footer) to the mcap library's
+record classes, laid out as ``Writer`` lays them out with its defaults (zstd chunks, every index,
+CRCs): tests/test_recording.py checks that both write the same bytes for the same calls.
 """
 from __future__ import annotations
 
 import struct
 import zlib
 from collections import defaultdict
+from concurrent.futures import ThreadPoolExecutor
 
 import zstandard
 from mcap.data_stream import RecordBuilder
@@ -51,10 +53,12 @@ class ChunkWriter:
     ``start(profile, library)``, ``register_schema``, ``register_channel``, ``add_message``,
     ``add_metadata``, ``flush`` and ``finish`` as mcap's ``Writer`` has them. ``stream`` is a new
     unbuffered binary file (or BytesIO): the file grows a whole record or chunk (with its message
-    indexes) at a time. A write that fails (OSError: the disk is full) is undone, the file truncated to
-    the last whole chunk, and raised; no chunk follows a lost one, but metadata and ``finish`` still
-    try (they are small, and the lost chunk freed its space), so the part written stays a readable
-    MCAP with its summary. ``statistics`` and the summary count the chunks written.
+    indexes) at a time, a few milliseconds after the chunk filled (its compression). A write that fails
+    (OSError: the disk is full) is undone, the file truncated to the last whole chunk, and raised by
+    the call that wrote it (the next one after the compression, or flush, metadata, finish); no chunk
+    follows a lost one, but metadata and ``finish`` still try (they are small, and the lost chunk
+    freed its space), so the part written stays a readable MCAP with its summary. ``statistics`` and
+    the summary count the chunks written.
     """
 
     def __init__(self, stream, chunk_size: int = 1 << 20):
@@ -71,11 +75,13 @@ class ChunkWriter:
         self.size = 0
         #: the OSError that lost a chunk (None: every write went through)
         self.failed: OSError | None = None
+        self._compressor = zstandard.ZstdCompressor()
+        self._pool = ThreadPoolExecutor(max_workers=1, thread_name_prefix="mcap-zstd")
+        self._pending = None            # (future of the compression, the chunk's bookkeeping) in flight
         self._new_chunk()
 
     def _new_chunk(self) -> None:
-        self._parts: list = []          # the open chunk's records, as bytes
-        self._size = 0                  # their length
+        self._records = bytearray()     # the open chunk's records
         self._index: dict[int, list] = {}   # channel id -> [log time, offset in the chunk, log time, ...]
         self._messages = 0
         self._start = self._end = 0
@@ -104,10 +110,8 @@ class ChunkWriter:
         self._emit(MCAP0_MAGIC, self._record(Header(profile=profile, library=library)))
 
     def _add_to_chunk(self, record) -> None:
-        data = self._record(record)
-        self._parts.append(data)
-        self._size += len(data)
-        if self._size > self._chunk_size:
+        self._records += self._record(record)
+        if len(self._records) > self._chunk_size:
             self._finish_chunk()
 
     def register_schema(self, name: str, encoding: str, data: bytes) -> int:
@@ -133,8 +137,10 @@ class ChunkWriter:
         """Messages of one log time (and publish time: the log time by default) in this order, sequence
         numbers counting from ``first_sequence``: a tick's messages with the chunk's bookkeeping in one loop."""
         publish_time = log_time if publish_time is None else publish_time
-        pack, opcode, h = _MESSAGE.pack, Opcode.MESSAGE, _MESSAGE.size
-        parts, index, size, limit = self._parts, self._index, self._size, self._chunk_size
+        if self._pending is not None and self._pending[0].done():
+            self._write_pending()
+        pack, opcode = _MESSAGE.pack, Opcode.MESSAGE
+        records, index, limit = self._records, self._index, self._chunk_size
         sequence, opened = first_sequence, True
         for channel_id, data in zip(channel_ids, datas):
             if opened:      # the call's first message in this chunk: the one log time bounds the chunk
@@ -147,21 +153,19 @@ class ChunkWriter:
             if entries is None:
                 entries = index[channel_id] = []
             entries.append(log_time)
-            entries.append(size)
+            entries.append(len(records))
             self._messages += 1
-            n = len(data)
-            parts.append(pack(opcode, _MESSAGE_FIELDS_SIZE + n, channel_id, sequence, log_time, publish_time))
-            parts.append(data)
+            records += pack(opcode, _MESSAGE_FIELDS_SIZE + len(data), channel_id, sequence, log_time, publish_time)
+            records += data
             sequence += 1
-            size += h + n
-            if size > limit:
-                self._size = size
+            if len(records) > limit:
                 self._finish_chunk()
-                parts, index, size, opened = self._parts, self._index, self._size, True
-        self._size = size
+                records, index, opened = self._records, self._index, True
 
     def add_metadata(self, name: str, data: dict) -> None:
-        """A metadata record, written to the file at once (before the open chunk, as ``Writer`` does)."""
+        """A metadata record, written to the file at once (after the chunks finished before it, before
+        the open chunk, as ``Writer`` does)."""
+        self._write_pending()
         record = self._record(Metadata(name=name, metadata=data))
         offset = self.size
         self._emit(record)
@@ -171,28 +175,44 @@ class ChunkWriter:
     def flush(self) -> None:
         """The open chunk to the file now (if it holds a message)."""
         self._finish_chunk()
+        self._write_pending()
 
     def _finish_chunk(self) -> None:
-        """The open chunk to the file, with its message indexes (nothing without a message); the
-        statistics count it once it is written."""
+        """Close the open chunk (nothing without a message): its compression starts on the writer's
+        thread (zstd lets the interpreter go meanwhile), and the chunk before it, if still in flight, is
+        written first. The chunk reaches the file at the next message added after its compression ends,
+        or at the next metadata, flush or finish, whichever comes first."""
         if self._messages == 0:
             return
         if self.failed is not None:     # a chunk is lost: no later one, so the file holds no gap in time
             raise self.failed
-        records = b"".join(self._parts)
-        compressed = zstandard.compress(records)
-        chunk = self._record(Chunk(compression="zstd", data=compressed, message_start_time=self._start,
-                                   message_end_time=self._end, uncompressed_crc=zlib.crc32(records),
-                                   uncompressed_size=len(records)))
+        records, index, n, first, last = self._records, self._index, self._messages, self._start, self._end
+        self._new_chunk()               # written or lost, the next message opens a new chunk
+        self._write_pending()
+        self._pending = (self._pool.submit(self._compress, records), index, n, first, last)
+
+    def _compress(self, records: bytearray) -> tuple:
+        """The chunk's zstd frame (``zstandard.compress``'s bytes) and CRC, off the interpreter's lock."""
+        compressed = self._compressor.multi_compress_to_buffer([records])[0].tobytes()
+        return compressed, zlib.crc32(records), len(records)
+
+    def _write_pending(self) -> None:
+        """The chunk in flight to the file, with its message indexes; the statistics count it once it
+        is written. A write that fails loses it (and raises)."""
+        if self._pending is None:
+            return
+        future, index, n, first, last = self._pending
+        self._pending = None
+        compressed, crc, size = future.result()
+        chunk = self._record(Chunk(compression="zstd", data=compressed, message_start_time=first,
+                                   message_end_time=last, uncompressed_crc=crc, uncompressed_size=size))
         start = self.size
         offsets, indexes, at = {}, [], start + len(chunk)
-        for channel_id, entries in self._index.items():
+        for channel_id, entries in index.items():
             offsets[channel_id] = at
             indexes.append(_message_index(channel_id, entries))
             at += len(indexes[-1])
         index_data = b"".join(indexes)
-        index, n, first, last = self._index, self._messages, self._start, self._end
-        self._new_chunk()               # written or lost, the next message opens a new chunk
         self._emit(chunk, index_data)
         stats = self.statistics
         stats.chunk_count += 1
@@ -204,7 +224,7 @@ class ChunkWriter:
         self._chunk_indexes.append(ChunkIndex(
             message_start_time=first, message_end_time=last, chunk_start_offset=start,
             chunk_length=len(chunk), message_index_offsets=offsets, message_index_length=len(index_data),
-            compression="zstd", compressed_size=len(compressed), uncompressed_size=len(records)))
+            compression="zstd", compressed_size=len(compressed), uncompressed_size=size))
 
     def finish(self) -> None:
         """The open chunk, the data end, the summary (schemas, channels, statistics, chunk and metadata
@@ -212,6 +232,8 @@ class ChunkWriter:
         of the chunks written (an OSError again if even that does not fit)."""
         if self.failed is None:
             self._finish_chunk()
+            self._write_pending()
+        self._pool.shutdown()
         data_end = self._record(DataEnd(data_section_crc=0))
         summary_start = self.size + len(data_end)
         summary, offsets = RecordBuilder(), []
