@@ -141,25 +141,32 @@ def test_packer_and_reader_place_fields_by_name(path):
 @pytest.mark.parametrize("path", MSGS, ids=lambda p: p.stem)
 def test_tick_packer_writes_what_pack_writes(path):
     """tick_packer (the in-process recording's write) gives pack's bytes, for every frame length modulo
-    8, for a type whose fields are the tick, constants (its strings, if it has strings before the data),
-    then the data; and refuses a type laid out otherwise."""
+    8 and string lengths modulo 9, with no constant, the strings before the data constant (the one-call
+    layout), or every third field constant (runs between them, strings variable); and refuses values
+    out of field order."""
     mt = message_type(path.stem)
+    if mt.field_names[0] != "tick":
+        with pytest.raises(FflightError, match="not the tick and then"):
+            mt.tick_packer("ned", mt.field_names)
+        return
     leading = 1
     while leading < len(mt.field_names) and mt.fields[leading][0] == "string":
         leading += 1
-    names = mt.field_names[leading:]
-    if mt.field_names[0] != "tick" or any(t == "string" for t, n in mt.fields if n in names):
-        with pytest.raises(FflightError, match="not the tick, the constants and then"):
-            mt.tick_packer("ned", names, {n: "x" for n in mt.field_names[1:leading]})
-        return
+    choices = ((), mt.field_names[1:leading], mt.field_names[1::3])
     for j, frame in enumerate(("ned", "", "ab", "abcdefg", "a", "abcde", "abcdef", "follower/base_link")):
-        samples = (_sample(t, i + j, "x" * ((i + j) % 9)) for i, (t, _) in enumerate(mt.fields))
-        values = dict(zip(mt.field_names, samples))
-        constants = {n: values[n] for n in mt.field_names[1:leading]}
-        pack = mt.tick_packer(frame, names, constants)
-        assert pack(3, 5, values["tick"], [values[n] for n in names]) == mt.pack(3, 5, frame, list(values.values()))
-    with pytest.raises(FflightError, match="not the tick, the constants and then"):
-        mt.tick_packer("ned", (*names, "tick"), constants)
+        for fixed in choices:
+            names = [n for n in mt.field_names[1:] if n not in fixed]
+            pack, constant = None, {}
+            for shift in range(9):      # one packer, every string length modulo 9 (layouts made and reused)
+                samples = (_sample(t, i + j, "x" * ((i + j + shift) % 9)) for i, (t, _) in enumerate(mt.fields))
+                values = {**dict(zip(mt.field_names, samples)), **constant}   # constants keep their values
+                if pack is None:
+                    constant = {n: values[n] for n in fixed}
+                    pack = mt.tick_packer(frame, names, constant)
+                expected = mt.pack(3, 5, frame, list(values.values()))
+                assert pack(3, 5, values["tick"], [values[n] for n in names]) == expected, (fixed, shift)
+    with pytest.raises(FflightError, match="not the tick and then"):
+        mt.tick_packer("ned", (*mt.field_names[2:], mt.field_names[1]))
 
 
 def test_every_topic_decodes_to_what_was_encoded():

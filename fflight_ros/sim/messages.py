@@ -152,6 +152,10 @@ class Fields(NamedTuple):
     fields: dict
 
 
+#: the kinds of a tick packer's steps: consecutive values, a variable string, constants
+_RUN, _STRING, _FIXED = 0, 1, 2
+
+
 class MessageType:
     """Packs and unpacks one fflight_msgs type (CDR little endian, with its 4-byte encapsulation).
 
@@ -287,30 +291,75 @@ class MessageType:
 
     def tick_packer(self, frame_id: str, names, constants=None):
         """``pack(sec, nanosec, tick, values)``: the bytes :meth:`packer` gives for the fields
-        ("tick", *names) with (tick, *values) and ``constants``, for a type whose fields are the tick,
-        the constants, then ``names``, in that order, with no string among ``names``. The values go to
-        the Struct in one call, with no tuple between (half the cost of a packer's write)."""
+        ("tick", *names) with (tick, *values) and ``constants``, for a type whose fields besides the
+        constants are the tick and then ``names``, in that order (the in-process recording's write).
+        Where the tick and the constants lead and no string is among ``names``, the values go to the
+        Struct in one call with no tuple between (half the cost of a packer's write); otherwise in
+        runs of consecutive fields, each variable string as its length and bytes."""
         constants = dict(constants or {})
         names = tuple(names)
-        expected = ("tick", *(n for n in self.field_names if n in constants), *names)
-        if self.field_names != expected or any(t == "string" for t, n in self.fields if n in names):
-            raise FflightError(f"{self.name}: not the tick, the constants and then {', '.join(names)}")
+        if tuple(n for n in self.field_names if n not in constants) != ("tick", *names):
+            raise FflightError(f"{self.name}: not the tick and then {', '.join(names)} besides the constants")
         frame = frame_id.encode()
-        lead, lengths = [], [len(frame)]
+        frame_length = len(frame) + 1
+        plan, lengths = [], [len(frame)]    # (_RUN, first, end) | (_STRING, at, 0) | (_FIXED, items, 0)
+        at = 0                              # place in (tick, *values)
         for ftype, name in self.fields:
-            if name not in constants:
+            if name in constants:
+                if ftype == "string":
+                    data = str(constants[name]).encode()
+                    items = (len(data) + 1, data)
+                    lengths.append(len(data))
+                else:
+                    items = (constants[name],)
+                if plan and plan[-1][0] == _FIXED:
+                    items = plan.pop()[1] + items
+                plan.append((_FIXED, items, 0))
                 continue
             if ftype == "string":
-                data = str(constants[name]).encode()
-                lead += (len(data) + 1, data)
-                lengths.append(len(data))
+                plan.append((_STRING, at, 0))
+                lengths.append(None)
+            elif plan and plan[-1][0] == _RUN:
+                plan[-1] = (_RUN, plan[-1][1], at + 1)
             else:
-                lead.append(constants[name])
-        packed, lead, frame_length = self._padded(tuple(lengths)), tuple(lead), len(frame) + 1
+                plan.append((_RUN, at, at + 1))
+            at += 1
+        kinds = [kind for kind, _, _ in plan]
+        if kinds == [_RUN] or (kinds[:2] == [_RUN, _FIXED] and plan[0][2] == 1 and kinds[2:] in ([], [_RUN])):
+            # the tick, the constants, the values: one call
+            packed = self._padded(tuple(lengths))
+            lead = plan[1][1] if kinds[1:2] == [_FIXED] else ()
 
-        def pack(sec: int, nanosec: int, tick: int, values) -> bytes:
-            return packed(_CDR_LE, sec, nanosec, frame_length, frame, tick, *lead, *values)
-        return pack
+            def pack(sec: int, nanosec: int, tick: int, values) -> bytes:
+                return packed(_CDR_LE, sec, nanosec, frame_length, frame, tick, *lead, *values)
+            return pack
+        slots = [i for i, n in enumerate(lengths) if n is None]
+        layouts: dict = {}
+        # the tick is the first field, an argument of its own: the rest index ``values``
+        plan = tuple((kind, max(a - 1, 0), b - 1) if kind == _RUN else (kind, a - 1, 0) if kind == _STRING
+                     else (kind, a, b) for kind, a, b in plan if (kind, a, b) != (_RUN, 0, 1))
+
+        def pack_runs(sec: int, nanosec: int, tick: int, values) -> bytes:
+            args = [_CDR_LE, sec, nanosec, frame_length, frame, tick]
+            key = []
+            for kind, a, b in plan:
+                if kind == _RUN:
+                    args += values[a:b]
+                elif kind == _STRING:
+                    data = values[a].encode()
+                    args += (len(data) + 1, data)
+                    key.append(len(data))
+                else:
+                    args += a
+            key = tuple(key)
+            packed = layouts.get(key)
+            if packed is None:
+                full = list(lengths)
+                for slot, n in zip(slots, key):
+                    full[slot] = n
+                packed = layouts[key] = self._padded(tuple(full))
+            return packed(*args)
+        return pack_runs
 
     def _padded(self, lengths):
         """``Struct.pack`` of the layout for these string lengths, padded to 4 bytes as :func:`_pad4` pads."""

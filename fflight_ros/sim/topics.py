@@ -167,38 +167,25 @@ _SEPARATION_EFF = tuple(f"{n}_eff_b" for n in Separation._fields)
 _SEPARATION_COMMAND = ("xi_b", "eta_b", "zeta_b")
 _WAKE = tuple(_WAKE_FIELDS[n] for n in Increments._fields)
 
-#: per type without a variable string: the message fields after the tick (and the topic's constants),
-#: and their values from the component output (see :func:`encode`), packed by a tick packer
-_BODIES = {
-    "Gust": (_GUST_FIELDS, lambda gust: np.asarray(gust, dtype=float).tolist()),
-    "AircraftState": (State._fields, lambda state: state),
-    "ActuatorCommand": (_COMMAND, lambda cmd: cmd),
-    "Separation": ((*_SEPARATION, *_SEPARATION_EFF, "time_separation_s"), lambda sep: (*sep[0], *sep[1], sep[2])),
-    "WakeLoads": (_WAKE, lambda wake: increments(*wake)),
-    "SeparationCommand": (_SEPARATION_COMMAND, lambda point: (point.xi_b, point.eta_b, point.zeta_b)),
-}
-
-#: per type with a variable string, the message field each value of :data:`_VALUES` fills, in the
-#: order it lists them (a topic's aircraft and the carried state's frame are the topic's constants,
-#: :func:`_constants`)
-_VALUE_FIELDS = {
-    "LinkFrame": ("tick", "received", "fault", *_STAMP, f"{_LEADER}tick", *_LEADER_STATE),
-    "EsStatus": ("tick", *EsStatus._fields),
-    "LinkDiagnostics": ("tick", *LinkDiagnostics._fields),
-}
-
-
-def _link_values(k: int, dt_ns: int, link: LinkFrame) -> tuple:
+def _link_body(link: LinkFrame, dt_ns: int) -> tuple:
     sec, nsec = stamp(link.sent_tick, dt_ns)
-    state = link.state if link.received else _NO_STATE
-    return (k, link.received, link.fault, sec, nsec, link.sent_tick, *state)
+    return (link.received, link.fault, sec, nsec, link.sent_tick, *(link.state if link.received else _NO_STATE))
 
 
-#: per type of :data:`_VALUE_FIELDS`, the values of tick k's message from the component output
-_VALUES = {
-    "LinkFrame": _link_values,
-    "EsStatus": lambda k, dt_ns, status: (k, *status),
-    "LinkDiagnostics": lambda k, dt_ns, diag: (k, *diag),
+#: per type: the message fields after the tick, in field order (a topic's aircraft and the carried
+#: state's frame are the topic's constants, :func:`_constants`), and ``body(obj, dt_ns)``, their values
+#: from the component output (see :func:`encode`), packed by a tick packer
+_BODIES = {
+    "Gust": (_GUST_FIELDS, lambda gust, dt_ns: np.asarray(gust, dtype=float).tolist()),
+    "AircraftState": (State._fields, lambda state, dt_ns: state),
+    "ActuatorCommand": (_COMMAND, lambda cmd, dt_ns: cmd),
+    "Separation": ((*_SEPARATION, *_SEPARATION_EFF, "time_separation_s"),
+                   lambda sep, dt_ns: (*sep[0], *sep[1], sep[2])),
+    "WakeLoads": (_WAKE, lambda wake, dt_ns: increments(*wake)),
+    "SeparationCommand": (_SEPARATION_COMMAND, lambda point, dt_ns: (point.xi_b, point.eta_b, point.zeta_b)),
+    "LinkFrame": (("received", "fault", *_STAMP, f"{_LEADER}tick", *_LEADER_STATE), _link_body),
+    "EsStatus": (EsStatus._fields, lambda status, dt_ns: status),
+    "LinkDiagnostics": (LinkDiagnostics._fields, lambda diag, dt_ns: diag),
 }
 
 
@@ -217,14 +204,14 @@ _ENCODERS: dict = {}
 def _tick_pack(topic: str):
     """``pack(sec, nanosec, k, dt_ns, obj)``: the CDR bytes of data topic ``topic`` (of TOPICS) at tick k,
     stamped (sec, nanosec), from the component output ``obj``."""
-    kind = TOPICS[topic]
-    if kind in _BODIES:
-        names, body = _BODIES[kind]
-        packed = message_type(kind).tick_packer(FRAMES[topic], names, _constants(topic))
-        return lambda sec, nsec, k, dt_ns, obj: packed(sec, nsec, k, body(obj))
-    values = _VALUES[kind]
-    packed = message_type(kind).packer(FRAMES[topic], _VALUE_FIELDS[kind], _constants(topic))
-    return lambda sec, nsec, k, dt_ns, obj: packed(sec, nsec, values(k, dt_ns, obj))
+    body, packed = _body_packer(topic)
+    return lambda sec, nsec, k, dt_ns, obj: packed(sec, nsec, k, body(obj, dt_ns))
+
+
+def _body_packer(topic: str):
+    """(body, tick packer) of data topic ``topic``: its values from the component output, and their bytes."""
+    names, body = _BODIES[TOPICS[topic]]
+    return body, message_type(TOPICS[topic]).tick_packer(FRAMES[topic], names, _constants(topic))
 
 
 def _encoder(topic: str):
@@ -317,8 +304,8 @@ def tick_messages(k: int, dt_ns: int, out, topics=TOPICS) -> list[tuple[str, byt
 class TickEncoder:
     """The /clock message and the data ``topics``' (of TOPICS) of in-process ticks (runner.TickOutput):
     ``encoder(out)`` gives the bytes :func:`encode_clock` and :func:`tick_messages` give, in the order
-    of ``encoder.topics``, each topic's output and packer bound once, the stamp made once a tick; the
-    types without a variable string packed in one call each (:meth:`MessageType.tick_packer`)."""
+    of ``encoder.topics``, each topic's output and packer (:meth:`MessageType.tick_packer`) bound once,
+    the stamp made once a tick."""
 
     def __init__(self, topics, dt_ns: int):
         unknown = [t for t in topics if t not in TOPICS]
@@ -326,23 +313,14 @@ class TickEncoder:
             raise FflightError(f"{unknown[0]}: not a data topic of the tick")
         self.topics = (CLOCK_TOPIC, *topics)
         self.dt_ns = dt_ns
-        steps = []
-        for t in topics:
-            kind = TOPICS[t]
-            if kind in _BODIES:
-                names, body = _BODIES[kind]
-                steps.append((_OUTPUT[t], body, message_type(kind).tick_packer(FRAMES[t], names, _constants(t)),
-                              None))
-            else:
-                steps.append((_OUTPUT[t], None, None, _tick_pack(t)))
-        self._steps = tuple(steps)
+        self._steps = tuple((_OUTPUT[t], *_body_packer(t)) for t in topics)
 
     def __call__(self, out) -> list:
         k, dt_ns = out.tick, self.dt_ns
         sec, nsec = stamp(k, dt_ns)
         datas = [encode_clock(k, dt_ns)]
-        for get, body, packed, pack in self._steps:
-            datas.append(packed(sec, nsec, k, body(get(out))) if pack is None else pack(sec, nsec, k, dt_ns, get(out)))
+        for get, body, packed in self._steps:
+            datas.append(packed(sec, nsec, k, body(get(out), dt_ns)))
         return datas
 
 
