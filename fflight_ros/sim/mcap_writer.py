@@ -15,7 +15,9 @@ import struct
 import zlib
 from collections import defaultdict
 from concurrent.futures import ThreadPoolExecutor
+from itertools import chain, repeat
 
+import numpy as np
 import zstandard
 from mcap.data_stream import RecordBuilder
 from mcap.opcode import Opcode
@@ -41,9 +43,13 @@ _MESSAGE = struct.Struct("<BQHIQQ")
 _MESSAGE_FIELDS_SIZE = 2 + 4 + 8 + 8
 
 
-def _message_index(channel_id: int, entries: list) -> bytes:
-    """A MessageIndex record (mcap.records.MessageIndex's bytes) of [log time, offset, ...] in one call."""
+def _message_index(channel_id: int, entries) -> bytes:
+    """A MessageIndex record (mcap.records.MessageIndex's bytes) of [log time, offset, ...] (a list, or
+    a uint64 array) in one call."""
     n = len(entries)
+    if isinstance(entries, np.ndarray):
+        head = struct.pack("<BQHI", Opcode.MESSAGE_INDEX, 2 + 4 + 8 * n, channel_id, 8 * n)
+        return head + entries.astype("<u8").tobytes()
     return struct.pack(f"<BQHI{n}Q", Opcode.MESSAGE_INDEX, 2 + 4 + 8 * n, channel_id, 8 * n, *entries)
 
 
@@ -78,6 +84,7 @@ class ChunkWriter:
         self._compressor = zstandard.ZstdCompressor()
         self._pool = ThreadPoolExecutor(max_workers=1, thread_name_prefix="mcap-zstd")
         self._pending = None            # (future of the compression, the chunk's bookkeeping) in flight
+        self._layouts: dict = {}        # (channels, message lengths) -> add_messages' layout
         self._new_chunk()
 
     def _new_chunk(self) -> None:
@@ -85,6 +92,13 @@ class ChunkWriter:
         self._index: dict[int, list] = {}   # channel id -> [log time, offset in the chunk, log time, ...]
         self._messages = 0
         self._start = self._end = 0
+        # the calls of one set of channels written whole (see add_messages), their index entries made
+        # when the chunk is finished: the channels, and each call's log time, offset and layout's offsets
+        self._batch: tuple | None = None
+        self._batch_set: frozenset = frozenset()
+        self._times: list = []
+        self._bases: list = []
+        self._offsets: list = []
 
     def _emit(self, *parts: bytes) -> None:
         """Write ``parts`` to the file whole, or not at all (the file truncated back, the error raised)."""
@@ -135,10 +149,51 @@ class ChunkWriter:
     def add_messages(self, channel_ids, log_time: int, datas, first_sequence: int,
                      publish_time: int | None = None) -> None:
         """Messages of one log time (and publish time: the log time by default) in this order, sequence
-        numbers counting from ``first_sequence``: a tick's messages with the chunk's bookkeeping in one loop."""
+        numbers counting from ``first_sequence``: a tick's messages in one call. Calls on the same
+        channels in the same order (an in-process run's ticks) that fit in the open chunk pack their
+        records with one ``struct`` call and leave their index entries to the chunk's end."""
         publish_time = log_time if publish_time is None else publish_time
         if self._pending is not None and self._pending[0].done():
             self._write_pending()
+        channels, m = tuple(channel_ids), len(datas)
+        layout = self._layouts.get((channels, tuple(map(len, datas))))
+        if layout is None:
+            layout = self._layout(channels, datas)
+        pack, lengths, offsets, size = layout
+        records = self._records
+        if m < 2 or len(records) + size > self._chunk_size or self._batch not in (None, channels):
+            self._add_each(channels, log_time, datas, first_sequence, publish_time)
+            return
+        if self._messages == 0 or log_time < self._start:
+            self._start = log_time
+        if log_time > self._end:
+            self._end = log_time
+        if self._batch is None:         # the index lists its channels in the order they first appear
+            for channel_id in channels:
+                self._index.setdefault(channel_id, [])
+            self._batch, self._batch_set = channels, frozenset(channels)
+        self._times.append(log_time)
+        self._bases.append(len(records))
+        self._offsets.append(offsets)
+        self._messages += m
+        records += pack(*chain.from_iterable(zip(repeat(Opcode.MESSAGE, m), lengths, channels,
+                                                 range(first_sequence, first_sequence + m), repeat(log_time, m),
+                                                 repeat(publish_time, m), datas)))
+
+    def _layout(self, channels: tuple, datas) -> tuple:
+        """(Struct.pack of the records of messages of these lengths, their record lengths, their offsets
+        from the first, their size) for :meth:`add_messages`, made once per set of lengths."""
+        lengths = tuple(map(len, datas))
+        pack = struct.Struct("<" + "".join(f"BQHIQQ{n}s" for n in lengths)).pack
+        records = tuple(_MESSAGE_FIELDS_SIZE + n for n in lengths)
+        offsets = tuple(sum(_MESSAGE.size + n for n in lengths[:i]) for i in range(len(lengths)))
+        layout = self._layouts[(channels, lengths)] = (pack, records, offsets, sum(records) + 9 * len(records))
+        return layout
+
+    def _add_each(self, channel_ids, log_time: int, datas, first_sequence: int, publish_time: int) -> None:
+        """:meth:`add_messages` one message at a time, the chunk finished after the message that fills it."""
+        if self._batch_set and not self._batch_set.isdisjoint(channel_ids):
+            self._index_batch()         # their entries first: each channel's stay in the order written
         pack, opcode = _MESSAGE.pack, Opcode.MESSAGE
         records, index, limit = self._records, self._index, self._chunk_size
         sequence, opened = first_sequence, True
@@ -161,6 +216,28 @@ class ChunkWriter:
             if len(records) > limit:
                 self._finish_chunk()
                 records, index, opened = self._records, self._index, True
+
+    def _batch_entries(self) -> dict:
+        """{channel id: its entries (log time, offset, ...) of the calls written whole}, uint64 arrays."""
+        times = np.array(self._times, dtype=np.uint64)
+        offsets = np.array(self._bases, dtype=np.uint64)[:, None] + np.array(self._offsets, dtype=np.uint64)
+        out = {}
+        for channel_id in dict.fromkeys(self._batch):
+            columns = [i for i, c in enumerate(self._batch) if c == channel_id]
+            pairs = np.empty((len(times), 2 * len(columns)), dtype=np.uint64)
+            pairs[:, 0::2] = times[:, None]
+            pairs[:, 1::2] = offsets[:, columns]
+            out[channel_id] = pairs.ravel()
+        return out
+
+    def _index_batch(self) -> None:
+        """The calls written whole into the index's lists (a call writing one of their channels one at a
+        time follows them); the next whole call starts a new batch."""
+        if self._times:
+            for channel_id, entries in self._batch_entries().items():
+                self._index[channel_id] += entries.tolist()
+        self._batch, self._batch_set = None, frozenset()
+        self._times, self._bases, self._offsets = [], [], []
 
     def add_metadata(self, name: str, data: dict) -> None:
         """A metadata record, written to the file at once (after the chunks finished before it, before
@@ -186,7 +263,12 @@ class ChunkWriter:
             return
         if self.failed is not None:     # a chunk is lost: no later one, so the file holds no gap in time
             raise self.failed
-        records, index, n, first, last = self._records, self._index, self._messages, self._start, self._end
+        index = self._index
+        if self._times:
+            for channel_id, entries in self._batch_entries().items():
+                index[channel_id] = (np.concatenate((np.array(index[channel_id], dtype=np.uint64), entries))
+                                     if index[channel_id] else entries)
+        records, n, first, last = self._records, self._messages, self._start, self._end
         self._new_chunk()               # written or lost, the next message opens a new chunk
         self._write_pending()
         self._pending = (self._pool.submit(self._compress, records), index, n, first, last)

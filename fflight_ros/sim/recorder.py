@@ -66,6 +66,7 @@ class McapRecorder:
         self._channels: dict[str, int] = {}
         self._types: dict[str, str] = {}
         self._qos: dict[str, list] = {}
+        self._many: dict[tuple, tuple] = {}     # write_many's topics -> their channel ids
         self._seq = 0
 
     def add_topic(self, topic: str, type_name: str, qos=None) -> None:
@@ -94,11 +95,14 @@ class McapRecorder:
 
     def write_many(self, topics, t_ns: int, datas) -> None:
         """Messages of one sim time ``t_ns`` [ns] in this order, as :meth:`write` of each would write them."""
-        channels = self._channels
+        topics = topics if type(topics) is tuple else tuple(topics)
+        channels = self._many.get(topics)
+        if channels is None:
+            channels = self._many[topics] = tuple(self._channels[t] for t in topics)
         first = self._seq + 1
         self._seq += len(datas)
         try:
-            self._writer.add_messages([channels[t] for t in topics], t_ns, datas, first)
+            self._writer.add_messages(channels, t_ns, datas, first)
         except OSError as exc:
             raise self._failed(exc) from None
 
