@@ -43,72 +43,54 @@ def test_chunk_writer_writes_what_mcap_writes():
     assert sum(1 for _ in reader.iter_messages()) == 3000
 
 
-def _tick_of_fixed_channels(rng, k: int) -> list:
-    """An in-process tick's messages: channels 1-5 in the same order each tick (one twice), lengths
-    that vary a little (the strings); every third tick a message on channel 6 (the odometry), every
-    seventh one on channel 2 again (a channel of the tick, alone)."""
-    tick = [(c, rng.bytes(40 + 8 * c + int(rng.integers(0, 3)))) for c in (1, 2, 3, 4, 2, 5)]
-    return tick, [(6, rng.bytes(100))] * (k % 3 == 0) + [(2, rng.bytes(30))] * (k % 7 == 0)
+def _ticks_written(ticks, channels: int, together: bool) -> bytes:
+    """The file of ``ticks`` ([(channel, data) of the tick], [(channel, data) added alone after it]),
+    20 ms apart, on ``channels`` channels: each tick with one add_messages or an add_message each."""
+    out = io.BytesIO()
+    w = ChunkWriter(out, chunk_size=4096)
+    w.start(profile="ros2", library="fflight_ros")
+    s = w.register_schema("pkg/msg/A", "ros2msg", b"float64 x\n")
+    for c in range(channels):
+        w.register_channel(f"/{c}", "cdr", s)
+    seq = 1
+    for k, (tick, alone) in enumerate(ticks):
+        t = k * 20_000_000
+        if together:
+            w.add_messages([c for c, _ in tick], t, [d for _, d in tick], seq)
+        else:
+            for i, (c, d) in enumerate(tick):
+                w.add_message(c, t, d, t, seq + i)
+        seq += len(tick)
+        for c, d in alone:
+            w.add_message(c, t, d, t, seq)
+            seq += 1
+    w.finish()
+    return out.getvalue()
 
 
 def test_ticks_on_fixed_channels_added_together_are_the_messages_added_one_by_one():
     """add_messages of the same channels tick after tick (packed whole, indexed at the chunk's end),
     between messages added alone on other channels and on theirs, writes what add_message of each
-    writes, over many chunks."""
+    writes, over many chunks. The tick: channels 1-5 in the same order (one twice), lengths that vary
+    a little (the strings); every third tick a message on channel 6 (the odometry), every seventh one
+    on channel 2 again (a channel of the tick, alone)."""
     rng = np.random.default_rng(5)
-    ticks = [_tick_of_fixed_channels(rng, k) for k in range(3000)]
-    files = []
-    for together in (False, True):
-        out = io.BytesIO()
-        w = ChunkWriter(out, chunk_size=4096)
-        w.start(profile="ros2", library="fflight_ros")
-        s = w.register_schema("pkg/msg/A", "ros2msg", b"float64 x\n")
-        for topic in ("/a", "/b", "/c", "/d", "/e", "/odom"):
-            w.register_channel(topic, "cdr", s)
-        seq = 1
-        for k, (tick, alone) in enumerate(ticks):
-            t = k * 20_000_000
-            if together:
-                w.add_messages([c for c, _ in tick], t, [d for _, d in tick], seq)
-            else:
-                for i, (c, d) in enumerate(tick):
-                    w.add_message(c, t, d, t, seq + i)
-            seq += len(tick)
-            for c, d in alone:
-                w.add_message(c, t, d, t, seq)
-                seq += 1
-        w.finish()
-        files.append(out.getvalue())
-    assert files[0] == files[1]
-    assert make_reader(io.BytesIO(files[1])).get_summary().statistics.chunk_count > 100
+    ticks = [([(c, rng.bytes(40 + 8 * c + int(rng.integers(0, 3)))) for c in (1, 2, 3, 4, 2, 5)],
+              [(6, rng.bytes(100))] * (k % 3 == 0) + [(2, rng.bytes(30))] * (k % 7 == 0)) for k in range(3000)]
+    ours = _ticks_written(ticks, 6, together=True)
+    assert ours == _ticks_written(ticks, 6, together=False)
+    assert make_reader(io.BytesIO(ours)).get_summary().statistics.chunk_count > 100
 
 
 def test_messages_added_together_are_the_messages_added_one_by_one():
     """add_messages (one log time, many channels: the in-process run's tick) writes what add_message of
     each writes, chunk boundaries falling inside a call included."""
     rng = np.random.default_rng(3)
-    ticks = [[(int(rng.integers(1, 4)), rng.bytes(int(rng.integers(0, 300)))) for _ in range(14)] for _ in range(400)]
-    files = []
-    for together in (False, True):
-        out = io.BytesIO()
-        w = ChunkWriter(out, chunk_size=4096)
-        w.start(profile="ros2", library="fflight_ros")
-        s = w.register_schema("pkg/msg/A", "ros2msg", b"float64 x\n")
-        for topic in ("/a", "/b", "/c"):
-            w.register_channel(topic, "cdr", s)
-        seq = 1
-        for k, messages in enumerate(ticks):
-            t = k * 20_000_000
-            if together:
-                w.add_messages([c for c, _ in messages], t, [d for _, d in messages], seq)
-            else:
-                for i, (c, d) in enumerate(messages):
-                    w.add_message(c, t, d, t, seq + i)
-            seq += len(messages)
-        w.finish()
-        files.append(out.getvalue())
-    assert files[0] == files[1]
-    assert make_reader(io.BytesIO(files[1])).get_summary().statistics.chunk_count > 100
+    ticks = [([(int(rng.integers(1, 4)), rng.bytes(int(rng.integers(0, 300)))) for _ in range(14)], [])
+             for _ in range(400)]
+    ours = _ticks_written(ticks, 3, together=True)
+    assert ours == _ticks_written(ticks, 3, together=False)
+    assert make_reader(io.BytesIO(ours)).get_summary().statistics.chunk_count > 100
 
 
 class _SmallDisk(io.BytesIO):

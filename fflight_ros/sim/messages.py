@@ -269,9 +269,8 @@ class MessageType:
             def pack(sec: int, nanosec: int, values) -> bytes:
                 return packed(*arguments((sec, nanosec, *values, *fixed_tuple)))
             return pack
-        slots = [i for i, n in enumerate(lengths) if n is None]
         in_values = [where[name] for name in variable]
-        layouts: dict = {}
+        packed_for = self._padded_by_strings(lengths)
 
         def pack_strings(sec: int, nanosec: int, values) -> bytes:
             strings, key = [], []
@@ -279,14 +278,7 @@ class MessageType:
                 data = values[i].encode()
                 strings += (len(data) + 1, data)
                 key.append(len(data))
-            key = tuple(key)
-            packed = layouts.get(key)
-            if packed is None:
-                full = list(lengths)
-                for slot, n in zip(slots, key):
-                    full[slot] = n
-                packed = layouts[key] = self._padded(tuple(full))
-            return packed(*arguments((sec, nanosec, *values, *strings, *fixed_tuple)))
+            return packed_for(tuple(key))(*arguments((sec, nanosec, *values, *strings, *fixed_tuple)))
         return pack_strings
 
     def tick_packer(self, frame_id: str, names, constants=None):
@@ -333,8 +325,7 @@ class MessageType:
             def pack(sec: int, nanosec: int, tick: int, values) -> bytes:
                 return packed(_CDR_LE, sec, nanosec, frame_length, frame, tick, *lead, *values)
             return pack
-        slots = [i for i, n in enumerate(lengths) if n is None]
-        layouts: dict = {}
+        packed_for = self._padded_by_strings(lengths)
         # the tick is the first field, an argument of its own: the rest index ``values``
         plan = tuple((kind, max(a - 1, 0), b - 1) if kind == _RUN else (kind, a - 1, 0) if kind == _STRING
                      else (kind, a, b) for kind, a, b in plan if (kind, a, b) != (_RUN, 0, 1))
@@ -351,15 +342,24 @@ class MessageType:
                     key.append(len(data))
                 else:
                     args += a
-            key = tuple(key)
+            return packed_for(tuple(key))(*args)
+        return pack_runs
+
+    def _padded_by_strings(self, lengths):
+        """``packed_for(key)``: :meth:`_padded` of the layout of ``lengths`` (None where a variable string
+        goes) with the variable strings' lengths ``key`` filled in, each made once."""
+        slots = [i for i, n in enumerate(lengths) if n is None]
+        layouts: dict = {}
+
+        def packed_for(key: tuple):
             packed = layouts.get(key)
             if packed is None:
                 full = list(lengths)
                 for slot, n in zip(slots, key):
                     full[slot] = n
                 packed = layouts[key] = self._padded(tuple(full))
-            return packed(*args)
-        return pack_runs
+            return packed
+        return packed_for
 
     def _padded(self, lengths):
         """``Struct.pack`` of the layout for these string lengths, padded to 4 bytes as :func:`_pad4` pads."""
