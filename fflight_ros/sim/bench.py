@@ -68,13 +68,16 @@ def bench_physics(models, duration_s: float, turbulence: str = "light", seed: in
 
 
 def bench_scenario(models, scenario, duration_s: float) -> dict:
-    """Real-time factor of a whole scenario in-process (every component), without and with MCAP recording."""
+    """Real-time factor of a whole scenario in-process (every component), without and with MCAP recording,
+    after an untimed simulated second that loads the compiled kernels (a process's start-up, which
+    `fflight launch`'s figures include)."""
     import dataclasses
     import os
     import tempfile
 
     from .recorder import McapRecorder
     from .runner import run
+    run(models, dataclasses.replace(scenario, warmup_s=0.0, duration_s=1.0), None, progress=False)
     scen = dataclasses.replace(scenario, warmup_s=0.0, duration_s=duration_s)
     bare = run(models, scen, None, progress=False)
     fd, path = tempfile.mkstemp(suffix=".mcap")
