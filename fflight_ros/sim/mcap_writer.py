@@ -144,7 +144,9 @@ class ChunkWriter:
         return channel.id
 
     def add_message(self, channel_id: int, log_time: int, data: bytes, publish_time: int, sequence: int = 0) -> None:
-        self.add_messages((channel_id,), log_time, (data,), sequence, publish_time)
+        if self._pending is not None and self._pending[0].done():
+            self._write_pending()
+        self._add_each((channel_id,), log_time, (data,), sequence, publish_time)
 
     def add_messages(self, channel_ids, log_time: int, datas, first_sequence: int,
                      publish_time: int | None = None) -> None:
@@ -156,12 +158,15 @@ class ChunkWriter:
         if self._pending is not None and self._pending[0].done():
             self._write_pending()
         channels, m = tuple(channel_ids), len(datas)
+        if m < 2:
+            self._add_each(channels, log_time, datas, first_sequence, publish_time)
+            return
         layout = self._layouts.get((channels, tuple(map(len, datas))))
         if layout is None:
             layout = self._layout(channels, datas)
         pack, lengths, offsets, size = layout
         records = self._records
-        if m < 2 or len(records) + size > self._chunk_size or self._batch not in (None, channels):
+        if len(records) + size > self._chunk_size or self._batch not in (None, channels):
             self._add_each(channels, log_time, datas, first_sequence, publish_time)
             return
         if self._messages == 0 or log_time < self._start:
