@@ -15,7 +15,6 @@ import struct
 import zlib
 from collections import defaultdict
 from concurrent.futures import ThreadPoolExecutor
-from itertools import chain, repeat
 
 import numpy as np
 import zstandard
@@ -164,7 +163,7 @@ class ChunkWriter:
         layout = self._layouts.get((channels, tuple(map(len, datas))))
         if layout is None:
             layout = self._layout(channels, datas)
-        pack, lengths, offsets, size = layout
+        pack, args, offsets, size = layout
         records = self._records
         if len(records) + size > self._chunk_size or self._batch not in (None, channels):
             self._add_each(channels, log_time, datas, first_sequence, publish_time)
@@ -181,18 +180,24 @@ class ChunkWriter:
         self._bases.append(len(records))
         self._offsets.append(offsets)
         self._messages += m
-        records += pack(*chain.from_iterable(zip(repeat(Opcode.MESSAGE, m), lengths, channels,
-                                                 range(first_sequence, first_sequence + m), repeat(log_time, m),
-                                                 repeat(publish_time, m), datas)))
+        # each record's (opcode, length, channel, sequence, log time, publish time, data): the last four set
+        args[3::7] = range(first_sequence, first_sequence + m)
+        args[4::7] = [log_time] * m
+        args[5::7] = [publish_time] * m
+        args[6::7] = datas
+        records += pack(*args)
 
     def _layout(self, channels: tuple, datas) -> tuple:
-        """(Struct.pack of the records of messages of these lengths, their record lengths, their offsets
-        from the first, their size) for :meth:`add_messages`, made once per set of lengths."""
+        """(Struct.pack of the records of messages on ``channels`` of these lengths, its arguments with
+        each record's opcode, length and channel in place, the records' offsets from the first, their
+        size) for :meth:`add_messages`, made once per set of lengths."""
         lengths = tuple(map(len, datas))
         pack = struct.Struct("<" + "".join(f"BQHIQQ{n}s" for n in lengths)).pack
-        records = tuple(_MESSAGE_FIELDS_SIZE + n for n in lengths)
+        args = []
+        for channel_id, n in zip(channels, lengths):
+            args += (Opcode.MESSAGE, _MESSAGE_FIELDS_SIZE + n, channel_id, 0, 0, 0, b"")
         offsets = tuple(sum(_MESSAGE.size + n for n in lengths[:i]) for i in range(len(lengths)))
-        layout = self._layouts[(channels, lengths)] = (pack, records, offsets, sum(records) + 9 * len(records))
+        layout = self._layouts[(channels, lengths)] = (pack, args, offsets, sum(lengths) + _MESSAGE.size * len(lengths))
         return layout
 
     def _add_each(self, channel_ids, log_time: int, datas, first_sequence: int, publish_time: int) -> None:

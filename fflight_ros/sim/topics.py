@@ -11,6 +11,7 @@ never a node's clock reading: that keeps runs reproducible to the bit.
 from __future__ import annotations
 
 import struct
+from operator import attrgetter
 from typing import NamedTuple
 
 import numpy as np
@@ -174,18 +175,18 @@ def _link_body(link: LinkFrame, dt_ns: int) -> tuple:
 
 #: per type: the message fields after the tick, in field order (a topic's aircraft and the carried
 #: state's frame are the topic's constants, :func:`_constants`), and ``body(obj, dt_ns)``, their values
-#: from the component output (see :func:`encode`), packed by a tick packer
+#: from the component output (see :func:`encode`; None: the output is those values), packed by a tick packer
 _BODIES = {
     "Gust": (_GUST_FIELDS, lambda gust, dt_ns: np.asarray(gust, dtype=float).tolist()),
-    "AircraftState": (State._fields, lambda state, dt_ns: state),
-    "ActuatorCommand": (_COMMAND, lambda cmd, dt_ns: cmd),
+    "AircraftState": (State._fields, None),
+    "ActuatorCommand": (_COMMAND, None),
     "Separation": ((*_SEPARATION, *_SEPARATION_EFF, "time_separation_s"),
                    lambda sep, dt_ns: (*sep[0], *sep[1], sep[2])),
     "WakeLoads": (_WAKE, lambda wake, dt_ns: increments(*wake)),
     "SeparationCommand": (_SEPARATION_COMMAND, lambda point, dt_ns: (point.xi_b, point.eta_b, point.zeta_b)),
     "LinkFrame": (("received", "fault", *_STAMP, f"{_LEADER}tick", *_LEADER_STATE), _link_body),
-    "EsStatus": (EsStatus._fields, lambda status, dt_ns: status),
-    "LinkDiagnostics": (LinkDiagnostics._fields, lambda diag, dt_ns: diag),
+    "EsStatus": (EsStatus._fields, None),
+    "LinkDiagnostics": (LinkDiagnostics._fields, None),
 }
 
 
@@ -205,6 +206,8 @@ def _tick_pack(topic: str):
     """``pack(sec, nanosec, k, dt_ns, obj)``: the CDR bytes of data topic ``topic`` (of TOPICS) at tick k,
     stamped (sec, nanosec), from the component output ``obj``."""
     body, packed = _body_packer(topic)
+    if body is None:
+        return lambda sec, nsec, k, dt_ns, obj: packed(sec, nsec, k, obj)
     return lambda sec, nsec, k, dt_ns, obj: packed(sec, nsec, k, body(obj, dt_ns))
 
 
@@ -283,15 +286,15 @@ def decode(topic: str, data: bytes):
 
 #: topic -> the object :func:`encode` takes, from an in-process tick's output (a runner.TickOutput)
 _OUTPUT = {
-    "/leader/gust": lambda out: out.gust_leader, "/follower/gust": lambda out: out.follower.gust,
-    "/leader/state": lambda out: out.leader, "/leader/command": lambda out: out.leader_cmd,
-    "/link/leader_state": lambda out: out.link, "/follower/state": lambda out: out.follower.state,
+    "/leader/gust": attrgetter("gust_leader"), "/follower/gust": attrgetter("follower.gust"),
+    "/leader/state": attrgetter("leader"), "/leader/command": attrgetter("leader_cmd"),
+    "/link/leader_state": attrgetter("link"), "/follower/state": attrgetter("follower.state"),
     "/follower/separation": lambda out: (out.follower.sep, out.follower.eff, out.follower.t_star),
     "/follower/wake_loads": lambda out: (out.follower.wake, out.follower.state.lift_coefficient),
-    "/follower/separation_command": lambda out: out.sep_cmd, "/follower/demand": lambda out: out.demand,
-    "/follower/command": lambda out: out.cmd, "/follower/es_status": lambda out: out.es,
-    "/follower/link_diagnostics": lambda out: out.link_diagnostics,
-    "/leader/odom": lambda out: out.leader, "/follower/odom": lambda out: out.follower.state,
+    "/follower/separation_command": attrgetter("sep_cmd"), "/follower/demand": attrgetter("demand"),
+    "/follower/command": attrgetter("cmd"), "/follower/es_status": attrgetter("es"),
+    "/follower/link_diagnostics": attrgetter("link_diagnostics"),
+    "/leader/odom": attrgetter("leader"), "/follower/odom": attrgetter("follower.state"),
 }
 
 
@@ -318,9 +321,10 @@ class TickEncoder:
     def __call__(self, out) -> list:
         k, dt_ns = out.tick, self.dt_ns
         sec, nsec = stamp(k, dt_ns)
-        datas = [encode_clock(k, dt_ns)]
+        datas = [_CLOCK.pack(b"\x00\x01", sec, nsec)]     # encode_clock's
         for get, body, packed in self._steps:
-            datas.append(packed(sec, nsec, k, body(get(out), dt_ns)))
+            obj = get(out)
+            datas.append(packed(sec, nsec, k, obj if body is None else body(obj, dt_ns)))
         return datas
 
 
