@@ -2,10 +2,11 @@
 
 ``mcap.writer.Writer.add_message`` builds a Message record object and serialises it field by field,
 about 4.6 us a message: at seventeen messages a tick that is more than the simulation's own
-arithmetic. :class:`ChunkWriter` packs each message's record header with one ``struct`` call into
-the open chunk, compresses a full chunk on a thread of its own (zstd releases the interpreter's
-lock, so on two cores the simulation goes on meanwhile), and leaves everything else (schemas,
-channels, metadata, chunk and message indexes, statistics, summary, footer) to the mcap library's
+arithmetic. :class:`ChunkWriter` packs a message's record header, or a whole tick's records, with
+one ``struct`` call into the open chunk, builds a tick's message index entries with numpy when the
+chunk is full, compresses the chunk on a thread of its own (zstd releases the interpreter's lock,
+so on two cores the simulation goes on meanwhile), and leaves everything else (schemas, channels,
+metadata, chunk and message index records, statistics, summary, footer) to the mcap library's
 record classes, laid out as ``Writer`` lays them out with its defaults (zstd chunks, every index,
 CRCs): tests/test_recording.py checks that both write the same bytes for the same calls.
 """
