@@ -109,10 +109,9 @@ def test_nested_type_is_expanded_in_place():
 
 
 @pytest.mark.parametrize("path", MSGS, ids=lambda p: p.stem)
-def test_packer_and_reader_place_fields_by_name(path):
-    """packer (the nodes' write) gives pack's bytes from values named in any order and constants,
-    strings constant or not, for every frame length modulo 8; reader (their read) gives each named
-    group's values as unpack does, a group of one name as the value itself."""
+def test_reader_places_fields_by_name(path):
+    """reader (the nodes' read) gives each named group's values as unpack does, a group of one name
+    as the value itself, for every frame length modulo 8 and strings of every length modulo 9."""
     mt = message_type(path.stem)
     strings = [n for t, n in mt.fields if t == "string"]
     for j, frame in enumerate(("ned", "", "ab", "abcdefg", "a", "abcde", "abcdef", "follower/base_link")):
@@ -120,10 +119,6 @@ def test_packer_and_reader_place_fields_by_name(path):
         values = dict(zip(mt.field_names, samples))
         expected = mt.pack(3, 5, frame, list(values.values()))
         names = list(reversed(mt.field_names))
-        assert mt.packer(frame, names)(3, 5, [values[n] for n in names]) == expected
-        constants = {n: values[n] for n in [*strings, mt.field_names[-1]]}   # every string constant: one layout
-        rest = [n for n in names if n not in constants]
-        assert mt.packer(frame, rest, constants)(3, 5, [values[n] for n in rest]) == expected
         groups = [(mt.field_names[-1],), tuple(names[:3]), *([tuple(strings)] if strings else [])]
         read = mt.reader(*groups)(expected)
         assert read[0] == values[mt.field_names[-1]]
@@ -132,8 +127,6 @@ def test_packer_and_reader_place_fields_by_name(path):
             assert read[2] == (tuple(values[n] for n in strings) if len(strings) > 1 else values[strings[0]])
     with pytest.raises(FflightError, match="no field 'nope'"):
         mt.reader(("nope",))
-    with pytest.raises(FflightError, match="no value for 'tick'"):
-        mt.packer("ned", mt.field_names[1:])
     with pytest.raises(FflightError, match="not a little-endian CDR"):
         mt.reader(("tick",))(b"\x00\x00" + expected[2:])
 

@@ -162,7 +162,7 @@ class MessageType:
     ``pack_fields(sec, nanosec, frame_id, fields)`` takes the primitives after the header by name, a
     nested type's expanded in place (``field_names`` are dotted: ``leader.north_m``), and
     ``unpack_fields(data)`` returns (sec, nanosec, frame_id, fields). ``pack`` and ``unpack`` are
-    their bulk forms on values in ``field_names`` order; :meth:`reader` and :meth:`packer` bind a set
+    their bulk forms on values in ``field_names`` order; :meth:`reader` and :meth:`tick_packer` bind a set
     of fields by name once, for the nodes' per-tick reads and writes.
     """
 
@@ -220,74 +220,15 @@ class MessageType:
             return tuple(values)
         return get_decoded
 
-    def packer(self, frame_id: str, names, constants=None):
-        """``pack(sec, nanosec, values)``: the CDR bytes :meth:`pack` gives, of the fields ``names`` with
-        ``values`` in that order, and of ``constants`` ({field: value}: the same in every message, e.g. an
-        aircraft's name), with this frame id. Every field is placed by name once, here, and the layout
-        and its padding bound once per set of string lengths (the fast write of the nodes' outputs)."""
-        constants = dict(constants or {})
-        names = tuple(names)
-        given = names + tuple(constants)
-        unknown = [n for n in given if n not in self.field_names]
-        missing = [n for n in self.field_names if n not in given]
-        if unknown or missing or len(given) != len(self.field_names):
-            raise FflightError(f"{self.name}: " + (f"no field '{unknown[0]}'" if unknown else
-                                                   f"no value for '{missing[0]}'" if missing else
-                                                   "a field named twice"))
-        where = {n: i for i, n in enumerate(names)}
-        variable = [name for ftype, name in self.fields if ftype == "string" and name in where]
-        # the Struct's arguments, picked from (sec, nanosec, *values, *strings, *fixed): strings holds
-        # each variable string as (length + 1, bytes); fixed the encapsulation, the frame, each constant
-        # string as (length + 1, bytes) and the numeric constants
-        first_fixed = 2 + len(names) + 2 * len(variable)
-        fixed: list = []
-
-        def fix(value) -> int:
-            fixed.append(value)
-            return first_fixed + len(fixed) - 1
-        frame = frame_id.encode()
-        args = [fix(_CDR_LE), 0, 1, fix(len(frame) + 1), fix(frame)]
-        lengths: list = [len(frame)]         # the layout's string lengths (None: a variable string's)
-        for ftype, name in self.fields:
-            if ftype == "string" and name in where:
-                at = 2 + len(names) + 2 * variable.index(name)
-                args += [at, at + 1]
-                lengths.append(None)
-            elif ftype == "string":
-                data = str(constants[name]).encode()
-                args += [fix(len(data) + 1), fix(data)]
-                lengths.append(len(data))
-            elif name in where:
-                args.append(2 + where[name])
-            else:
-                args.append(fix(constants[name]))
-        arguments = itemgetter(*args)
-        fixed_tuple = tuple(fixed)
-        if not variable:
-            packed = self._padded(tuple(lengths))
-
-            def pack(sec: int, nanosec: int, values) -> bytes:
-                return packed(*arguments((sec, nanosec, *values, *fixed_tuple)))
-            return pack
-        in_values = [where[name] for name in variable]
-        packed_for = self._padded_by_strings(lengths)
-
-        def pack_strings(sec: int, nanosec: int, values) -> bytes:
-            strings, key = [], []
-            for i in in_values:
-                data = values[i].encode()
-                strings += (len(data) + 1, data)
-                key.append(len(data))
-            return packed_for(tuple(key))(*arguments((sec, nanosec, *values, *strings, *fixed_tuple)))
-        return pack_strings
-
     def tick_packer(self, frame_id: str, names, constants=None):
-        """``pack(sec, nanosec, tick, values)``: the bytes :meth:`packer` gives for the fields
-        ("tick", *names) with (tick, *values) and ``constants``, for a type whose fields besides the
-        constants are the tick and then ``names``, in that order (the in-process recording's write).
+        """``pack(sec, nanosec, tick, values)``: the bytes :meth:`pack` gives for the fields ("tick",
+        *names) with (tick, *values) and ``constants`` ({field: value}: the same in every message,
+        e.g. an aircraft's name), for a type whose fields besides the constants are the tick and then
+        ``names``, in that order (the nodes' and the in-process recording's write). Every field is
+        placed once, here, and the layout and its padding bound once per set of string lengths.
         Where the tick and the constants lead and no string is among ``names``, the values go to the
-        Struct in one call with no tuple between (half the cost of a packer's write); otherwise in
-        runs of consecutive fields, each variable string as its length and bytes."""
+        Struct in one call with no tuple between; otherwise in runs of consecutive fields, each
+        variable string as its length and bytes."""
         constants = dict(constants or {})
         names = tuple(names)
         if tuple(n for n in self.field_names if n not in constants) != ("tick", *names):
