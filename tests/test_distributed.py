@@ -165,9 +165,10 @@ def _replaying(bag, subscriptions, *replay_args):
 
 
 def test_replay_republishes_every_message(distributed):
-    """`fflight replay` into a raw subscriber on every topic: the same bytes in the same order."""
+    """`fflight replay` into a raw subscriber on every data topic and /clock: the same bytes in the same
+    order (the recording's /rosout and /fflight/events are the run's logs, not the graph's data)."""
     _, bag = distributed
-    recorded = messages(bag)
+    recorded = {t: m for t, m in messages(bag).items() if t in RECORDED_TOPICS}
     got = {t: [] for t in RECORDED_TOPICS}
     with _replaying(bag, {t: got[t].append for t in RECORDED_TOPICS}, "--rate", "10",
                     "--wait-subscribers", "1") as (ex, player):
