@@ -6,7 +6,7 @@ import math
 from ..models._jit import jitable, njit
 from ..models.discrete import zoh
 
-__all__ = ["clamp", "rate_limited", "LowPass", "DiscreteFilter"]
+__all__ = ["clamp", "rate_limited", "low_pass_step", "LowPass", "DiscreteFilter"]
 
 
 @jitable
@@ -26,13 +26,19 @@ def rate_limited(value: float, target: float, step_max: float) -> float:
     return value + min(max(target - value, -step_max), step_max)
 
 
+def low_pass_step(tau: float, dt: float) -> float:
+    """The step a of 1 / (tau s + 1) over ``dt`` [s] for an input held over it, exactly:
+    y += a (u - y), a = 1 - exp(-dt / tau) (tau [s] > 0)."""
+    return 1.0 - math.exp(-dt / tau)
+
+
 class LowPass:
     """1 / (tau s + 1), discretised exactly for an input held over the tick; HPF = input - output."""
 
     __slots__ = ("a", "value")
 
     def __init__(self, tau: float, dt: float, initial: float = 0.0):
-        self.a = 1.0 - math.exp(-dt / tau)
+        self.a = low_pass_step(tau, dt)
         self.value = initial
 
     def step(self, u: float) -> float:

@@ -25,7 +25,7 @@ from typing import NamedTuple
 import numpy as np
 
 from ..models._jit import jitable, njit
-from .blocks import clamp
+from .blocks import clamp, low_pass_step
 from .gains import LateralGains
 
 __all__ = ["LatMeasurement", "PARAMS", "sideslip_blend", "roll_model", "roll_observer", "lateral_law",
@@ -136,11 +136,6 @@ def lateral_law(c, x, y, ydot, beta, p, r, phi, aileron, rudder, beta_inertial, 
 _step = njit(lateral_law)
 
 
-def _step_toward(tau: float, dt: float) -> float:
-    """A first-order low-pass's step 1 - exp(-dt / tau) (blocks.LowPass's)."""
-    return 1.0 - math.exp(-dt / tau)
-
-
 class LateralAutopilot:
     """Aileron and rudder commands from a cross-track command (and an optional sideslip command).
 
@@ -167,9 +162,9 @@ class LateralAutopilot:
         values = (*Ka, *Kr, *Ma, *Mr, gains.K_ydot, gains.K_y, gains.K_y_pid_p, gains.K_y_pid_i, gains.K_y_pid_d,
                   math.radians(limits.roll_command_max_deg), trim.beta, trim.phi, trim.delta_a, trim.delta_r,
                   math.radians(aileron.min_deg), math.radians(aileron.max_deg), math.radians(rudder.min_deg),
-                  math.radians(rudder.max_deg), _step_toward(sideslip_tau, dt) if sideslip_tau > 0.0 else 0.0,
-                  *gains.roll_model, gains.T_roll_observer, _step_toward(gains.T_roll_observer, dt),
-                  _step_toward(gains.T_roll_observer_washout, dt), dt,
+                  math.radians(rudder.max_deg), low_pass_step(sideslip_tau, dt) if sideslip_tau > 0.0 else 0.0,
+                  *gains.roll_model, gains.T_roll_observer, low_pass_step(gains.T_roll_observer, dt),
+                  low_pass_step(gains.T_roll_observer_washout, dt), dt,
                   float(pid), float(sideslip_tau > 0.0), float(roll_observer))
         self.params = np.array(values, dtype=np.float64)
         self.x = np.zeros(5)

@@ -22,6 +22,7 @@ from typing import NamedTuple
 from ..config import ConfigError, field_range, load
 from ..models.aircraft import State
 from ..models.separation import state_ned_velocity
+from .blocks import low_pass_step
 
 __all__ = ["ReceiverParams", "RetreatParams", "LinkConfig", "load_link", "LinkDiagnostics", "LeaderReceiver",
            "retreat", "LOST_STATUSES"]
@@ -107,7 +108,7 @@ class LeaderReceiver:
         self.velocity = state_ned_velocity(initial)
         self._limits = [(State._fields.index(n), lo, hi) for n, (lo, hi) in params.limits.items()]
         self._recover_ticks = int(round(params.recovered_after_s / dt))
-        self._velocity_step = 1.0 - math.exp(-dt / params.velocity_time_constant_s)
+        self._velocity_step = low_pass_step(params.velocity_time_constant_s, dt)
         self._good_ticks = 0
         self.status = "ok"
         self.counts = dict(received=0, accepted_total=0, missing=0, rejected_nonfinite=0, rejected_range=0,
@@ -151,7 +152,7 @@ class LeaderReceiver:
         if ticks > 0:
             span, last = ticks * self.dt, self.last
             # the velocity's low-pass over the span (one tick's step kept: nearly every frame is the next tick's)
-            a = self._velocity_step if ticks == 1 else 1.0 - math.exp(-span / self.params.velocity_time_constant_s)
+            a = self._velocity_step if ticks == 1 else low_pass_step(self.params.velocity_time_constant_s, span)
             vn, ve, vd = self.velocity
             self.velocity = (vn + a * ((s.north_m - last.north_m) / span - vn),
                              ve + a * ((s.east_m - last.east_m) / span - ve),
