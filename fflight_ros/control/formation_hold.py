@@ -20,7 +20,7 @@ import numpy as np
 from ..models._jit import jitable, njit
 from ..models.aerodynamics import air_data
 from ..models.aircraft import Commands
-from ..models.separation import Separation, motion, separation, separation_rate
+from ..models.separation import Separation, motion, separation, separation_rate, track_angle
 from .autopilot import AutopilotConfig, initialize_bumpless, measured, thrust_range
 from .blocks import rate_limited
 from .gains import Gains
@@ -51,7 +51,7 @@ def hold_measurement(c, north_m, east_m, down_m, u_m_s, v_m_s, w_m_s, p_rad_s, q
     velocity_l, course_l = motion(leader_u_m_s, leader_v_m_s, leader_w_m_s, leader_phi_rad, leader_theta_rad,
                                   leader_psi_rad)
     velocity_f, course_f = motion(u_m_s, v_m_s, w_m_s, phi_rad, theta_rad, psi_rad)
-    track = leader_psi_rad + leader_beta_rad if c[AIR_TRACK] != 0.0 else course_l    # models.separation.leader_track
+    track = track_angle(c[AIR_TRACK] != 0.0, leader_psi_rad, leader_beta_rad, course_l)
     sep = separation((leader_north_m, leader_east_m, leader_down_m), track, (north_m, east_m, down_m), b)
     rate = separation_rate(velocity_l, track, velocity_f, b)
     heading = course_f if c[COURSE] != 0.0 else psi_rad

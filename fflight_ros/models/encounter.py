@@ -10,7 +10,7 @@ from __future__ import annotations
 from ._jit import njit
 from .aerodynamics import air_data
 from .aircraft import report
-from .separation import course, effective, separation, time_separation
+from .separation import course, effective, separation, time_separation, track_angle
 from .turbulence import delayed_into
 from .wake import geometry_of, wake_loads
 
@@ -42,10 +42,9 @@ def encounter(air_track, samples, newest, count, dt, span, wake_shift_eta, wake_
     (WakeLoads.vector()) and its report ``state`` (24,) (State's fields); returns OK, NEGATIVE_DELAY
     or BEYOND_DELAY_LINE.
     """
-    if air_track:
-        track = leader_psi_rad + leader_beta_rad
-    else:
-        track = course(leader_u_m_s, leader_v_m_s, leader_w_m_s, leader_phi_rad, leader_theta_rad, leader_psi_rad)
+    ground = 0.0 if air_track else course(leader_u_m_s, leader_v_m_s, leader_w_m_s, leader_phi_rad, leader_theta_rad,
+                                          leader_psi_rad)
+    track = track_angle(air_track, leader_psi_rad, leader_beta_rad, ground)
     sep = separation((leader_north_m, leader_east_m, leader_down_m), track, (x[9], x[10], x[11]), span)
     out[0], out[1], out[2] = sep.xi, sep.eta, sep.zeta
     t_star = time_separation(sep.xi, span, air_data(x[0], x[1], x[2])[0])

@@ -18,8 +18,8 @@ from typing import NamedTuple
 
 from ._jit import jitable
 
-__all__ = ["Separation", "ned_velocity", "state_ned_velocity", "course", "state_course", "motion", "leader_track",
-           "separation", "separation_rate", "effective", "time_separation"]
+__all__ = ["Separation", "ned_velocity", "state_ned_velocity", "course", "state_course", "motion", "track_angle",
+           "leader_track", "separation", "separation_rate", "effective", "time_separation"]
 
 
 class Separation(NamedTuple):
@@ -74,15 +74,19 @@ def motion(u: float, v: float, w: float, phi: float, theta: float, psi: float):
     return (cps * along - sps * across, sps * along + cps * across, down), psi + math.atan2(across, along)
 
 
-def leader_track(state, frame: str, course: float | None = None) -> float:
-    """Eq. 3.14's Psi* [rad] of the leader's AircraftState-like ``state``.
+@jitable
+def track_angle(air: bool, psi: float, beta: float, course: float) -> float:
+    """Eq. 3.14's Psi* [rad] of the leader: ``air``, its heading psi plus its air-data sideslip beta
+    (the thesis read literally; in turbulence the frame turns with the leader's lateral gust
+    angle); else its ground ``course``."""
+    return psi + beta if air else course
 
-    frame 'air': heading plus the air-data sideslip (the thesis read literally; in turbulence the
-    frame turns with the leader's lateral gust angle); 'ground': `state_course` (``course``, when
-    the caller has it already).
-    """
+
+def leader_track(state, frame: str, course: float | None = None) -> float:
+    """:func:`track_angle` of the leader's AircraftState-like ``state`` in ``frame`` 'air' or
+    'ground' (``course``: `state_course`, when the caller has it already)."""
     if frame == "air":
-        return state.psi_rad + state.beta_rad
+        return track_angle(True, state.psi_rad, state.beta_rad, 0.0)
     return state_course(state) if course is None else course
 
 
