@@ -5,6 +5,7 @@ import numpy as np
 import pytest
 
 from fflight_ros.control import lateral
+from fflight_ros.control.blocks import low_pass_step
 from fflight_ros.models.aircraft import Aircraft
 
 DT = 0.02
@@ -16,7 +17,7 @@ class SideslipBlend:
     def __init__(self, tau: float, dt: float):
         self.c = np.zeros(len(lateral.PARAMS))
         self.c[lateral.BLEND] = float(tau > 0.0)
-        self.c[lateral.BLEND_STEP] = 1.0 - math.exp(-dt / tau) if tau > 0.0 else 0.0
+        self.c[lateral.BLEND_STEP] = low_pass_step(tau, dt) if tau > 0.0 else 0.0
         self.x = np.zeros(5)
 
     def step(self, beta_air: float, beta_inertial: float) -> float:

@@ -163,11 +163,6 @@ class ConventionalAutopilot:
         self.track = float(x0[8])
         self.source = (float(x0[9]), float(x0[10]))
 
-    def measure(self, s):
-        """Longitudinal and lateral measurements from an AircraftState."""
-        ml, mt = conventional_measurement(self.track, *self.source, *measured(s))
-        return LongMeasurement._make(ml), LatMeasurement._make(mt)
-
     def step(self, s) -> Commands:
         """Commands for AircraftState ``s``."""
         de, da, dr, T = _conventional_step(self.lon.params, self.lon.x, self.lat.params, self.lat.x, self.D_ref,

@@ -24,7 +24,7 @@ from typing import NamedTuple
 
 import numpy as np
 
-from ..models._jit import jitable, njit
+from ..models._jit import jitable
 from .blocks import clamp, low_pass_step
 from .gains import LateralGains
 
@@ -133,9 +133,6 @@ def lateral_law(c, x, y, ydot, beta, p, r, phi, aileron, rudder, beta_inertial, 
     return da, dr, phi_c, sat_phi or sat_a or sat_r
 
 
-_step = njit(lateral_law)
-
-
 class LateralAutopilot:
     """Aileron and rudder commands from a cross-track command (and an optional sideslip command).
 
@@ -147,7 +144,8 @@ class LateralAutopilot:
     roll_observer : the aileron also cancels :func:`roll_observer`'s estimate (gains roll_model,
         T_roll_observer, T_roll_observer_washout)
 
-    The law (:func:`lateral_law`) runs on ``params`` (PARAMS) and the states ``x``.
+    The law (:func:`lateral_law`) runs on ``params`` (PARAMS) and the states ``x``, inside the
+    autopilots' compiled steps (control.autopilot, control.formation_hold).
     """
 
     def __init__(self, gains: LateralGains, limits, trim, aileron, rudder, dt: float, pid: bool = True,
@@ -177,7 +175,3 @@ class LateralAutopilot:
         self.x[X_OBS_P] = p
         self.x[X_OBS_M] = roll_model(self.params, beta, p, r, da, dr)
         self.x[X_OBS_WO] = -self.x[X_OBS_M]
-
-    def step(self, m: LatMeasurement, y_c: float, beta_c: float = 0.0):
-        """One tick: returns (delta_a command, delta_r command [rad], phi command [rad], any limit active)."""
-        return _step(self.params, self.x, *m, y_c, beta_c)

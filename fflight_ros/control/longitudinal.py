@@ -17,7 +17,7 @@ from typing import NamedTuple
 
 import numpy as np
 
-from ..models._jit import jitable, njit
+from ..models._jit import jitable
 from .blocks import clamp
 from .gains import LongitudinalGains
 
@@ -85,9 +85,6 @@ def longitudinal_law(c, x, z, zdot, zddot, airspeed, alpha, q, elevator, z_c, ai
     return de, T, sat_de or sat_zddot or sat_zdot or sat_T
 
 
-_step = njit(longitudinal_law)
-
-
 class LongitudinalAutopilot:
     """Elevator and thrust commands from altitude and airspeed commands.
 
@@ -100,7 +97,8 @@ class LongitudinalAutopilot:
     dt : tick [s]
     pid : use the altitude PID around the P loop
 
-    The law (:func:`longitudinal_law`) runs on ``params`` (PARAMS) and the integrators ``x``.
+    The law (:func:`longitudinal_law`) runs on ``params`` (PARAMS) and the integrators ``x``, inside
+    the autopilots' compiled steps (control.autopilot, control.formation_hold).
     """
 
     def __init__(self, gains: LongitudinalGains, limits, trim, elevator, thrust_range_N, dt: float, pid: bool = True):
@@ -122,7 +120,3 @@ class LongitudinalAutopilot:
                    doc="integral of the airspeed error [m]")
     x_z = property(lambda self: float(self.x[X_Z]), lambda self, v: self.x.__setitem__(X_Z, v),
                    doc="integral of the altitude error [m s]")
-
-    def step(self, m: LongMeasurement, z_c: float, airspeed_c: float):
-        """One tick: returns (delta_e command [rad], T_h command [N], any limit active)."""
-        return _step(self.params, self.x, *m, z_c, airspeed_c)
