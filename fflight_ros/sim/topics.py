@@ -11,6 +11,7 @@ never a node's clock reading: that keeps runs reproducible to the bit.
 from __future__ import annotations
 
 import struct
+from functools import partial
 from operator import attrgetter
 from typing import NamedTuple
 
@@ -109,10 +110,13 @@ def stamp(k: int, dt_ns: int) -> tuple[int, int]:
     return divmod(k * dt_ns, 1_000_000_000)
 
 
+#: the CDR of a rosgraph_msgs/Clock of (sec, nanosec)
+_pack_clock = partial(_CLOCK.pack, b"\x00\x01")
+
+
 def encode_clock(k: int, dt_ns: int) -> bytes:
     """rosgraph_msgs/Clock of tick k, CDR."""
-    sec, nsec = stamp(k, dt_ns)
-    return _CLOCK.pack(b"\x00\x01", sec, nsec)
+    return _pack_clock(*stamp(k, dt_ns))
 
 
 def header_ns(data: bytes) -> int:
@@ -321,7 +325,7 @@ class TickEncoder:
     def __call__(self, out) -> list:
         k, dt_ns = out.tick, self.dt_ns
         sec, nsec = stamp(k, dt_ns)
-        datas = [_CLOCK.pack(b"\x00\x01", sec, nsec)]     # encode_clock's
+        datas = [_pack_clock(sec, nsec)]
         for get, body, packed in self._steps:
             obj = get(out)
             datas.append(packed(sec, nsec, k, obj if body is None else body(obj, dt_ns)))
