@@ -30,3 +30,8 @@ formation:                       # §6.1.1 (L1799-L1818); the thesis' gain was 0
   xi_settling_time_s: 120.0
   xi_max_overshoot_pct: 5.0
   xi_rate_time_s: 25.0           # relative-speed term of the xi loop (0: Eq. 5.15's P law, 166 s; docs K19)
+allocation:                      # the wake's roll trim over aileron, sideslip and differential thrust: the least-thrust
+                                 # trim at the filter's sideslip-limit point (docs/extremum-seeking.md S14)
+  steady_aileron_travel_fraction: 0.3  # the steady aileron takes at most this share of its travel (6 of 20 deg);
+                                       # the rest stays for gusts, the dither and manoeuvres
+  diff_thrust_limit_fraction: 0.10     # |delta_T| <= 10 % of thrust (L2410)

@@ -3,8 +3,9 @@
 # (control/gains.py names each gain). SI units and radians:
 # K_v_p [N/(m/s)]; K_v_i, K_zdot, K_z, K_y, K_xi [1/s]; K_ydot [rad/(m/s)];
 # K_dpdr [rad/rad, rad/(rad/s)]; T_roll_observer, T_roll_observer_washout, T_xi_d [s];
-# roll_model: L_beta, L_p, L_r [1/s^2, 1/s], L_da, L_dr [1/s^2] (the p-dot row of the model).
-# Achieved (linear design model):
+# roll_model: L_beta, L_p, L_r [1/s^2, 1/s], L_da, L_dr [1/s^2] (the p-dot row of the model);
+# steady_aileron [rad]: the aileron's share of the wake's roll trim (the least-thrust trim).
+# Achieved (linear design model; the allocation on the nonlinear trim):
 #   DQ (pole placement)    t_s     nan s  OS   nan %  zeta  0.90  ok   spec: poles -0.899+0.442j, -0.125  poles: -0.899+0.442j, -0.899-0.442j, -0.125+0.000j
 #   climb rate             t_s    14.6 s  OS   4.0 %  zeta  0.82  ok   spec: t_s 15 s, OS < 4 %  poles: -0.758+0.155j, -0.758-0.155j, -0.281+0.000j, -0.032+0.022j
 #   auto-thrust            t_s    94.0 s  OS   1.0 %  zeta  0.82  ok   spec: t_s 90 s, OS < 1 %  poles: -0.758+0.155j, -0.758-0.155j, -0.281+0.000j, -0.032+0.022j
@@ -16,6 +17,7 @@
 #   cross-track P          t_s    30.0 s  OS   0.0 %  zeta  0.97  ok   spec: t_s 30 s, OS < 0.5 %  poles: -4.522+0.000j, -1.610+0.941j, -1.610-0.941j, -0.543+0.000j
 #   cross-track PID        t_s    30.0 s  OS   1.1 %  zeta  0.89  ok   spec: t_s 30 s, OS < 5 %  poles: -4.522+0.000j, -1.619+0.937j, -1.619-0.937j, -0.485+0.000j
 #   xi-hold                t_s   120.0 s  OS   2.4 %  zeta  1.38  ok   spec: t_s 120 s, OS < 5 %; K_xi = 0.376 x the P law's ultimate gain 0.05927 1/s (thesis 0.125), relative-speed term T_xi_d 25 s  poles: -0.758+0.155j, -0.758-0.155j, -0.279+0.000j, -0.018+0.031j
+#   roll-trim allocation   at (1, 0) b: aileron -6.00 deg (bound 6.00), sideslip 1.12 deg, rudder 2.28 deg, delta_T 13.25 kN (10.0 % of thrust): saving 24.64 % against 23.47 % with the aileron at 0 (sideslip 1.43 deg)
 longitudinal:
   K_alpha: 0.04711872466646698
   K_q: -1.0205571257956398
@@ -65,3 +67,5 @@ xi_hold:
   K_xi: 0.022255209652554883
   K_xi_ultimate: 0.05926553721381446
   T_xi_d: 25.0
+allocation:
+  steady_aileron: 0.10471975511965936

@@ -22,10 +22,10 @@ from scipy.optimize import minimize, minimize_scalar
 
 from ..config import FflightError, as_data, field_range, load
 from ..models.linearize import dutch_roll_index, linearize
-from .gains import Gains, LateralGains, LongitudinalGains, XiHoldGains, partial
+from .gains import AllocationGains, Gains, LateralGains, LongitudinalGains, XiHoldGains, partial
 
-__all__ = ["DesignSpecs", "LoopReport", "design", "load_specs", "longitudinal_loop", "lateral_loop",
-           "roll_disturbance_loop", "write_gains"]
+__all__ = ["DesignSpecs", "LoopReport", "AllocationReport", "design", "load_specs", "longitudinal_loop",
+           "lateral_loop", "roll_disturbance_loop", "allocation_bounds", "allocate", "write_gains"]
 
 _T_LONG = np.linspace(0.0, 600.0, 3001)
 _T_MID = np.linspace(0.0, 300.0, 3001)
@@ -85,6 +85,12 @@ class _FormationSpec:
 
 
 @dataclass(frozen=True)
+class _AllocationSpec:
+    steady_aileron_travel_fraction: float = field(metadata=field_range(0.0, 1.0))
+    diff_thrust_limit_fraction: float = field(metadata=field_range(0.0, 1.0))
+
+
+@dataclass(frozen=True)
 class DesignSpecs:
     """``config/design.yaml``."""
 
@@ -95,6 +101,7 @@ class DesignSpecs:
     dpdr: _DPDRSpec
     cross_track: _CrossTrackSpec
     formation: _FormationSpec
+    allocation: _AllocationSpec
 
 
 def load_specs(directory=None) -> DesignSpecs:
@@ -495,6 +502,63 @@ def _design_xi(lin, V, g, span, spec):
                          and os_ <= spec.xi_max_overshoot_pct)
 
 
+def allocation_bounds(models, spec: _AllocationSpec) -> dict:
+    """The least-thrust trim's bounds [rad]: the steady aileron's share of its travel and the
+    complementary filter's sideslip limit (config/autopilot.yaml, L2029)."""
+    ail = models.airframe.actuators.aileron
+    a = spec.steady_aileron_travel_fraction * math.radians(min(ail.max_deg, -ail.min_deg))
+    b = math.radians(models.config.autopilot.complementary_filter.sideslip_limit_deg)
+    return {"delta_a": (-a, a), "beta": (-b, b)}
+
+
+def allocate(models, eta: float, zeta: float, spec: _AllocationSpec | None = None):
+    """The least-thrust trim of the follower at (eta, zeta) [b] under ``spec``'s limits
+    (models/trim.min_thrust_trim): how its wake's rolling moment is best carried."""
+    from ..models.trim import min_thrust_trim
+    spec = spec or models.config.design.allocation
+    return min_thrust_trim(models.plant, models.airspeed, models.wake_at(eta, zeta), allocation_bounds(models, spec),
+                           spec.diff_thrust_limit_fraction, engine=models.engine,
+                           guess=models.follower_trim(eta, zeta, "rudder"), level=models.level)
+
+
+@dataclass
+class AllocationReport:
+    """The roll-trim allocation at the filter's design point, against the aileron-free split."""
+
+    eta_b: float
+    zeta_b: float
+    allocated: object       # TrimResult of least thrust
+    aileron_free: object    # TrimResult with the aileron at 0 and the same differential thrust
+    leader_thrust_N: float
+    aileron_bound_deg: float
+    loop: str = "roll-trim allocation"
+
+    def line(self) -> str:
+        a, f = self.allocated, self.aileron_free
+        d = math.degrees
+        saving = 100.0 * (1.0 - a.T_h / self.leader_thrust_N)
+        free = 100.0 * (1.0 - f.T_h / self.leader_thrust_N)
+        return (f"{self.loop:<22s} at ({self.eta_b:g}, {self.zeta_b:g}) b: "
+                f"aileron {d(a.delta_a):+.2f} deg (bound {self.aileron_bound_deg:.2f}), "
+                f"sideslip {d(a.beta):.2f} deg, rudder {d(a.delta_r):.2f} deg, "
+                f"delta_T {a.delta_T / 1e3:.2f} kN ({100.0 * abs(a.delta_T) / a.T_h:.1f} % of thrust): saving "
+                f"{saving:.2f} % against {free:.2f} % with the aileron at 0 (sideslip {d(f.beta):.2f} deg)")
+
+
+def _design_allocation(models, spec: _AllocationSpec):
+    """The steady aileron share of the complementary filter: the least-thrust trim's aileron at the
+    point where the filter's sideslip limit is set (the thesis' optimum, K11)."""
+    from ..models.trim import parse_fixed, trim
+    cf = models.config.autopilot.complementary_filter
+    eta, zeta = cf.sideslip_limit_eta_b, cf.sideslip_limit_zeta_b
+    best = allocate(models, eta, zeta, spec)
+    free = trim(models.plant, parse_fixed({"delta_a_deg": 0.0, "delta_T_kN": best.delta_T / 1e3}), models.airspeed,
+                wake=models.wake_at(eta, zeta), engine=models.engine, guess=best, level=models.level)
+    bound = math.degrees(allocation_bounds(models, spec)["delta_a"][1])
+    report = AllocationReport(eta, zeta, best, free, models.leader_trim.T_h, bound)
+    return AllocationGains(steady_aileron=abs(best.delta_a)), report
+
+
 def design(models, specs: DesignSpecs | None = None):
     """Design every gain; returns (Gains, list of LoopReport)."""
     specs = specs or models.config.design
@@ -516,7 +580,9 @@ def design(models, specs: DesignSpecs | None = None):
     reports += reps
     xi_hold, rep = _design_xi(lin, V, longitudinal, models.span, specs.formation)
     reports.append(rep)
-    return Gains(longitudinal, LateralGains(**_tuples(gl)), xi_hold), reports
+    allocation, rep = _design_allocation(models, specs.allocation)
+    reports.append(rep)
+    return Gains(longitudinal, LateralGains(**_tuples(gl)), xi_hold, allocation), reports
 
 
 def _tuples(values: dict) -> dict:
@@ -537,8 +603,9 @@ def write_gains(gains: Gains, reports, path) -> None:
              "# (control/gains.py names each gain). SI units and radians:",
              "# K_v_p [N/(m/s)]; K_v_i, K_zdot, K_z, K_y, K_xi [1/s]; K_ydot [rad/(m/s)];",
              "# K_dpdr [rad/rad, rad/(rad/s)]; T_roll_observer, T_roll_observer_washout, T_xi_d [s];",
-             "# roll_model: L_beta, L_p, L_r [1/s^2, 1/s], L_da, L_dr [1/s^2] (the p-dot row of the model).",
-             "# Achieved (linear design model):"]
+             "# roll_model: L_beta, L_p, L_r [1/s^2, 1/s], L_da, L_dr [1/s^2] (the p-dot row of the model);",
+             "# steady_aileron [rad]: the aileron's share of the wake's roll trim (the least-thrust trim).",
+             "# Achieved (linear design model; the allocation on the nonlinear trim):"]
     lines += ["#   " + r.line() for r in reports]
     text = "\n".join(lines) + "\n" + yaml.safe_dump(as_data(gains), sort_keys=False, width=120)
     path = os.fspath(path)

@@ -15,7 +15,7 @@ import numpy as np
 
 from ..config import ConfigError, FflightError, config_dir, field_range, load
 
-__all__ = ["LongitudinalGains", "LateralGains", "XiHoldGains", "Gains", "load_gains", "partial"]
+__all__ = ["LongitudinalGains", "LateralGains", "XiHoldGains", "AllocationGains", "Gains", "load_gains", "partial"]
 
 Matrix = tuple[tuple[float, ...], ...]
 
@@ -76,6 +76,14 @@ class XiHoldGains:
     T_xi_d: float = field(metadata=field_range(0.0))   # the relative-speed term's time [s]
 
 
+@dataclass(frozen=True, slots=True)
+class AllocationGains:
+    """The wake's roll trim over aileron, sideslip and differential thrust: the least-thrust trim at
+    the complementary filter's design point (control/design.py ``allocate``)."""
+
+    steady_aileron: float = field(metadata=field_range(0.0, math.pi / 2))   # aileron share kept [rad]
+
+
 @dataclass(frozen=True)
 class Gains:
     """``config/gains.yaml``: every loop's gains."""
@@ -83,6 +91,7 @@ class Gains:
     longitudinal: LongitudinalGains
     lateral: LateralGains
     xi_hold: XiHoldGains
+    allocation: AllocationGains
 
 
 def load_gains(directory: Path | None = None) -> Gains:

@@ -24,7 +24,7 @@ from .dynamics import NO_GUST, Plant, derivatives
 from .thrust import distribute
 from .wake import NO_WAKE
 
-__all__ = ["TRIM_VARIABLES", "TrimResult", "TrimError", "level_pitch", "trim", "parse_fixed"]
+__all__ = ["TRIM_VARIABLES", "TrimResult", "TrimError", "level_pitch", "trim", "min_thrust_trim", "parse_fixed"]
 
 #: the trim quantities, with the unit the user gives them in and its factor to SI
 TRIM_VARIABLES = {
@@ -185,6 +185,60 @@ def trim(plant: Plant, fixed: dict, airspeed: float, wake=NO_WAKE, engine=None,
         fuel = float(sum(engine.fuel_flow_ss(t) for t in distribute(values["T_h"], values["delta_T"])))
     return TrimResult(airspeed=airspeed, theta=_pitch(values, level), CL=CL, fuel_flow=fuel, residual=res,
                       **{n: float(values[n]) for n in TRIM_VARIABLES})
+
+
+def min_thrust_trim(plant: Plant, airspeed: float, wake, bounds: dict, diff_thrust_fraction: float,
+                    engine=None, guess: "TrimResult | None" = None, level: bool = True) -> TrimResult:
+    """The straight-cruise trim of least thrust: how the wake's rolling moment is best carried.
+
+    Of the eight trim quantities none is fixed: scipy.optimize's SLSQP minimises T_h subject to the
+    six trim equations, ``bounds`` and |delta_T| <= ``diff_thrust_fraction`` T_h. The optimum's
+    aileron and differential thrust are then fixed and the trim solved again by :func:`trim`, so the
+    result is as exact as any other trim.
+
+    Parameters
+    ----------
+    plant : Plant; airspeed : true airspeed [m/s]; wake : WakeLoads on the follower (or NO_WAKE)
+    bounds : dict
+        Variable name (TRIM_VARIABLES) -> (low, high) in SI units and radians, e.g. the steady
+        aileron's share of its travel and the sideslip limit.
+    diff_thrust_fraction : float
+        The differential-thrust limit, a fraction of the thrust [-].
+    engine, guess, level : as for :func:`trim` (``guess``: where SLSQP starts; a trim is best).
+    """
+    from scipy.optimize import minimize  # here, not at the top: nodes that never trim start faster
+    unknown = [n for n in bounds if n not in TRIM_VARIABLES]
+    if unknown:
+        raise TrimError(f"unknown trim variable '{unknown[0]}'")
+    names = list(TRIM_VARIABLES)
+    scale = np.array([1e5 if n in ("T_h", "delta_T") else 0.01 for n in names])
+    values = {n: 0.0 for n in names}
+    values.update(_GUESS)
+    if guess is not None:
+        values.update({n: getattr(guess, n) for n in names})
+    wake_vector = wake.vector()
+    i_T, i_dT = names.index("T_h"), names.index("delta_T")
+
+    def residual(z):
+        return _residual(plant, airspeed, dict(zip(names, (z * scale).tolist())), wake_vector, level)
+
+    box = [(None, None)] * len(names)
+    for n, (lo, hi) in bounds.items():
+        box[names.index(n)] = (lo / scale[names.index(n)], hi / scale[names.index(n)])
+    x0 = np.array([min(max(values[n] / s, lo if lo is not None else -np.inf), hi if hi is not None else np.inf)
+                   for n, s, (lo, hi) in zip(names, scale, box)])
+    # |delta_T| <= f T_h as two linear inequalities (both scaled alike)
+    f = diff_thrust_fraction
+    cons = [{"type": "eq", "fun": residual},
+            {"type": "ineq", "fun": lambda z: f * z[i_T] - z[i_dT]},
+            {"type": "ineq", "fun": lambda z: f * z[i_T] + z[i_dT]}]
+    sol = minimize(lambda z: z[i_T], x0, method="SLSQP", bounds=box, constraints=cons,
+                   options={"ftol": 1e-12, "maxiter": 500})
+    if not sol.success or not np.all(np.isfinite(sol.x)):
+        raise TrimError(f"no least-thrust trim found ({sol.message})")
+    best = dict(zip(names, (sol.x * scale).tolist()))
+    return trim(plant, {"delta_a": best["delta_a"], "delta_T": best["delta_T"]}, airspeed, wake=wake,
+                engine=engine, guess=guess, level=level)
 
 
 def _describe(fixed: dict) -> str:
