@@ -116,6 +116,8 @@ def cmd_trim(args) -> int:
     """`fflight trim`: isolated trim of a Table 4.1 condition, or the follower's in the wake."""
     m = _models(args)
     fixed = _fixed_pairs(args.fix) or None
+    if args.allocate and (args.eta is None or fixed):
+        raise FflightError("--allocate needs --eta (the follower in the wake) and no --fix (it fixes nothing)")
     if args.eta is None:
         if args.zeta is not None:
             raise FflightError("--zeta needs --eta (the follower's lateral separation)")
@@ -124,7 +126,12 @@ def cmd_trim(args) -> int:
     else:
         zeta = 0.0 if args.zeta is None else args.zeta
         _warn_validity(args.eta)
-        result = m.follower_trim(args.eta, zeta, args.mode, fixed)
+        if args.allocate:
+            from .control.design import allocate
+            m.check_separation(args.eta, zeta)
+            result = allocate(m, args.eta, zeta)
+        else:
+            result = m.follower_trim(args.eta, zeta, args.mode, fixed)
         report = result.report()
         leader = m.leader_trim
         report["thrust_saving_pct"] = 100.0 * (1.0 - result.T_h / leader.T_h)
@@ -591,6 +598,9 @@ def build_parser() -> argparse.ArgumentParser:
     t.add_argument("--mode", default="aileron", help="follower: aileron | rudder | thrust carry the wake roll")
     t.add_argument("--fix", action="append", metavar="NAME=VALUE",
                    help="fix a trim quantity instead (e.g. beta_deg=1.5, delta_T_kN=31); repeatable")
+    t.add_argument("--allocate", action="store_true",
+                   help="follower: the least-thrust trim, the wake's roll over aileron, sideslip and differential "
+                        "thrust within config/design.yaml's allocation limits")
     t.add_argument("--json", action="store_true")
     t.set_defaults(func=cmd_trim)
 

@@ -101,13 +101,16 @@ def trim_map(models, points: int = 23, mode: str = "aileron", progress: bool = T
     return fig
 
 
-def es_trim_request(models, filter_mode: str, diff_thrust_kN: float) -> dict:
+def es_trim_request(models, filter_mode: str, diff_thrust_kN: float, aileron_deg: float = 0.0) -> dict:
     """The trim that matches a run's complementary filter [user units]: config/trim.yaml's formation
     entry for the aileron's roll (filter off) or the rudder's (rudder), the rudder's with the
-    differential thrust it flew (rudder_thrust)."""
+    differential thrust it flew (rudder_thrust) and the steady aileron it kept (``aileron_deg``, 0
+    unless the filter kept an allocated share)."""
     fixed = dict(models.trim_config.formation["aileron" if filter_mode == "off" else "rudder"])
     if filter_mode == "rudder_thrust":
         fixed["delta_T_kN"] = diff_thrust_kN
+    if filter_mode != "off" and aileron_deg:
+        fixed["delta_a_deg"] = aileron_deg
     return fixed
 
 

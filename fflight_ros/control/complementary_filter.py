@@ -2,7 +2,9 @@
 
 Stage 1 splits the aileron demand: the high-pass part stays on the aileron, the low-pass
 part (tau_1) is geared by 1/K_ar onto the rudder, where the induced sideslip carries the
-wake's rolling moment through C_l_beta; the rudder share is limited so the sideslip
+wake's rolling moment through C_l_beta, beyond a steady share that may stay on the aileron (the
+least-thrust allocation, control/design.py ``allocate``: the aileron costs no drag in Eq. 3.10,
+the sideslip and rudder do); the rudder share is limited so the sideslip
 stays below its limit, and what is clipped returns to the aileron. Stage 2 (optional)
 splits that rudder share again: the mid band stays on the rudder, the low-pass part
 (tau_2) is geared by K_rt onto differential thrust, limited to a fraction of the thrust
@@ -61,10 +63,12 @@ class ComplementaryFilter:
     rudder_share_max : limit of the rudder share [rad] (`rudder_share_limit`): the steady sideslip
         stays at the sideslip limit there (docs/controller-design.md K11)
     dt : tick [s]
+    steady_aileron : the low-passed aileron demand up to this magnitude stays on the aileron [rad];
+        only the rest goes to the rudder (0: the thesis' filter, all of it)
     """
 
     def __init__(self, settings, mode: str, diff_thrust_limit_fraction: float, K_ar: float, K_rt: float,
-                 rudder_share_max: float, dt: float):
+                 rudder_share_max: float, dt: float, steady_aileron: float = 0.0):
         if mode not in MODES:
             raise ValueError(f"complementary filter mode '{mode}' unknown")
         self.mode = mode
@@ -73,6 +77,7 @@ class ComplementaryFilter:
         self.K_rt = K_rt
         self.k_T = diff_thrust_limit_fraction
         self.r1_max = rudder_share_max
+        self.a_steady = steady_aileron
         self.lp1 = LowPass(settings.aileron_to_rudder_time_constant_s, dt)
         self.lp2 = LowPass(settings.rudder_to_thrust_time_constant_s, dt)
 
@@ -81,8 +86,9 @@ class ComplementaryFilter:
         if self.mode == "off":
             return d
         x1 = self.lp1.step(d.delta_a)
-        a_hp = d.delta_a - x1
-        r1_raw = self.s_ar * x1 / self.K_ar
+        kept, _ = clamp(x1, -self.a_steady, self.a_steady)
+        a_hp = d.delta_a - x1 + kept
+        r1_raw = self.s_ar * (x1 - kept) / self.K_ar
         r1, _ = clamp(r1_raw, -self.r1_max, self.r1_max)
         delta_a = a_hp + self.s_ar * self.K_ar * (r1_raw - r1)
         if self.mode == "rudder":

@@ -402,7 +402,8 @@ def formation_hold(s: RunSetup) -> FormationHold:
 
 
 def complementary_filter(s: RunSetup) -> ComplementaryFilter:
-    """The follower's complementary filter with the scenario's stages and differential-thrust limit."""
+    """The follower's complementary filter with the scenario's stages, differential-thrust limit and
+    steady aileron share."""
     m, cf = s.models, s.scenario.complementary_filter
     settings = s.config("complementary_filter", "autopilot").complementary_filter
     gains = s.config("complementary_filter", "gains")   # the DPDR gains: the design's (not its tunables)
@@ -411,5 +412,6 @@ def complementary_filter(s: RunSetup) -> ComplementaryFilter:
                                fixed={"beta_deg": settings.sideslip_limit_deg, "delta_T_kN": 0.0})
     r1_max = rudder_share_limit(at_limit, s.leader_trim, gains.lateral.K_dpdr, gains.lateral.M_dpdr, K_ar,
                                 settings.rudder_gearing_sign)
+    steady = gains.allocation.steady_aileron if cf.steady_aileron == "allocated" else 0.0
     return ComplementaryFilter(settings, cf.mode, cf.diff_thrust_limit_fraction, K_ar,
-                               thrust_gearing(m.isolated_trim("3"), m.isolated_trim("4")), r1_max, s.dt)
+                               thrust_gearing(m.isolated_trim("3"), m.isolated_trim("4")), r1_max, s.dt, steady)

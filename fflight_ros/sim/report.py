@@ -328,8 +328,9 @@ def es_figures(data, models=None, grid=None):
         from .setup import Models
         models = Models()
     tail = tf >= tf[-1] - 60.0
+    kept = math.degrees(float(F["aileron_rad"][tail].mean())) if meta.get("steady_aileron") == "allocated" else 0.0
     fixed = plots.es_trim_request(models, meta.get("complementary_filter", "off"),
-                                  float(F["diff_thrust_n"][tail].mean() / 1e3))
+                                  float(F["diff_thrust_n"][tail].mean() / 1e3), kept)
     yield "es_path.png", plots.es_path(models, S["eta_b"], S["zeta_b"], stop, fixed, *([grid] if grid else []))
     # the ES's band-pass of the objective, again: settled at the window's first engaged tick, as the ES is
     y = np.full(len(te), np.nan)

@@ -90,6 +90,7 @@ def run_metadata(models, scenario, mode: str, es_period_s: float | None = None) 
     """The "fflight" metadata record of a recording (``es_period_s``: the ES supervisor's dither period)."""
     meta = {"scenario": scenario.name, "seed": scenario.seed, "turbulence": scenario.turbulence,
             "complementary_filter": scenario.complementary_filter.mode,
+            "steady_aileron": scenario.complementary_filter.steady_aileron,
             "span_m": models.span, "exchange_rate_hz": models.integration.exchange_rate_hz, "mode": mode}
     if scenario.es is not None and es_period_s is not None:   # `fflight report --plots` redraws the band-pass
         meta["es_period_s"] = es_period_s

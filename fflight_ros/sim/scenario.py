@@ -40,10 +40,13 @@ class SeparationShift:
 
 @dataclass(frozen=True)
 class FilterChoice:
-    """Which complementary-filter stages run, and the differential-thrust limit (fraction of thrust)."""
+    """Which complementary-filter stages run, the differential-thrust limit (fraction of thrust), and
+    whether a steady aileron share stays on the aileron (``allocated``: the least-thrust allocation of
+    config/gains.yaml; ``none``: the thesis' filter moves all of it)."""
 
     mode: str = field(metadata={"choices": ("off", "rudder", "rudder_thrust")})
     diff_thrust_limit_fraction: float = field(default=0.25, metadata=field_range(0.0, 1.0))
+    steady_aileron: str = field(default="none", metadata={"choices": ("none", "allocated")})
 
 
 @dataclass(frozen=True)
