@@ -57,3 +57,30 @@ def assert_in_e1_box(rep: dict) -> None:
     """The report's final separation (``final_eta_b``, ``final_zeta_b``) lies in E1's box."""
     eta, zeta = rep["final_eta_b"], rep["final_zeta_b"]
     assert E1_BOX_ETA_B[0] <= eta <= E1_BOX_ETA_B[1] and abs(zeta) <= E1_BOX_ZETA_B, (eta, zeta)
+
+
+@cache
+def _models():
+    from fflight_ros.sim.setup import Models
+    return Models()
+
+
+def allocated_trim_saving(eta: float, zeta: float) -> float:
+    """Thrust saving [%] of the least-thrust trim at (eta, zeta) [b] from the wake (control/design.allocate,
+    the split the ES runs' complementary filter realises): a model value, computed where the follower flew."""
+    from fflight_ros.control.design import allocate
+    m = _models()
+    return 100.0 * (1.0 - allocate(m, eta, zeta).T_h / m.leader_trim.T_h)
+
+
+#: the flown saving may exceed the trim's at the final separation by this much [points]: the window's
+#: separations scatter about the final minute's mean (the turbulence, the hold's settling), and the
+#: saving is convex around the optimum only to first order
+TRIM_SAVING_TOLERANCE_PCT = 0.2
+
+
+def assert_saving_at_most_the_trim(rep: dict, wake_zeta_b: float = 0.0) -> None:
+    """The flown saving after convergence does not beat the least-thrust trim at the final separation
+    from the wake (``wake_zeta_b``: how far the wake has moved down [b], es_wake_shift's 0.2)."""
+    bound = allocated_trim_saving(rep["final_eta_b"], rep["final_zeta_b"] - wake_zeta_b) + TRIM_SAVING_TOLERANCE_PCT
+    assert rep["es_thrust_saving_pct"] <= bound, (rep["es_thrust_saving_pct"], bound)

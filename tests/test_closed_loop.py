@@ -10,7 +10,7 @@ import pytest
 from fflight_ros.sim.report import read_topics, summarize
 from fflight_ros.sim.runner import TOPICS
 
-from runs import assert_in_e1_box, record, record_all
+from runs import assert_in_e1_box, assert_saving_at_most_the_trim, record, record_all
 
 
 def _run(tmp_path_factory, name, **changes):
@@ -127,22 +127,24 @@ def test_same_seed_same_run(tmp_path_factory):
 def test_extremum_seeking_nominal(recorded):
     """E1 (L2375-L2421): from the green-zone corner the ES finds (1, 0) and stops, never in the inner wake.
 
-    Tolerances of E1 (L2412): eta in [0.98, 1.15], |zeta| <= 0.15, thrust saving
-    after convergence 25 +/- 3.5 points, mean pitch below 3.9 deg once stopped, no aileron saturation,
-    delta_T within its 10 % (L2410).
+    Tolerances of E1 (L2412): eta in [0.98, 1.15], |zeta| <= 0.15, no aileron saturation, delta_T within
+    its 10 % (L2410); stable (optimum hold) within the thesis' 500 s (L2395); the saving after the stop
+    at least 24.0 % (43 kN of 176 kN is 24.4 %, L2412), at most the least-thrust trim's at the final
+    separation (a model value, computed here); the mean pitch below 3.9 deg once stopped.
     """
     path, stats = recorded("es_nominal")
     rep = summarize(path)
     assert not stats["stopped"] and rep["es_converged"]
+    assert rep["duration_s"] >= 1499.9           # the scenario's whole 1500 s
+    assert rep["es_converged_at_s"] <= 500.0
     assert_in_e1_box(rep)
     assert rep["eta_min_b"] >= 1.0 and rep["aileron_saturated_pct"] == 0.0
     assert rep["diff_thrust_mean_kN"] <= 0.10 * rep["follower_thrust_mean_kN"] + 1e-6
-    assert 21.5 <= rep["es_thrust_saving_pct"] <= 28.5
-    # the hold on the boundary (docs/extremum-seeking.md S9): the flown eta brought to 1 + max(3 sigma,
-    # 0.005 b), measured 1.005; its saving 23.17 %, the trim's at that point (23.2 %), under V8's 24 %:
-    # with delta_T <= 10 % this model's trim saves 23.47 % at eta = 1 itself (docs, Open)
+    # the hold on the boundary (docs/extremum-seeking.md S9): in still air the flown eta is brought to
+    # 1 + 0.005 b, measured 1.005
     assert abs(rep["final_eta_b"] - 1.005) <= 0.001
-    assert 23.0 <= rep["es_thrust_saving_pct"] <= 23.47
+    assert rep["es_thrust_saving_pct"] >= 24.0
+    assert_saving_at_most_the_trim(rep)
     # stopped: once the dither is off the one-period mean pitch is below Table 7.1's 3.9 deg margin
     _, E = read_topics(path, ["/follower/es_status"], rep["duration_s"] - 30.0)["/follower/es_status"]
     assert set(E["mode"]) == {"optimum_hold"} and E["pitch_mean_deg"][-1] < 3.9

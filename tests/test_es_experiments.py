@@ -8,12 +8,16 @@ import pytest
 
 from fflight_ros.sim.report import SUMMARY_TOPICS, read_topics
 
-from runs import assert_in_e1_box, record_all, summary
+from runs import assert_in_e1_box, assert_saving_at_most_the_trim, record_all, summary
 
 E4_SEEDS = (1, 2, 3)
 DIFF_THRUST_LIMIT = 0.10        # delta_T limit of the ES runs (L2410)
-SHIFT_AT_S = 700.0              # es_wake_shift's wake step (L2449)
-SYNC_S = 90.0                   # the phase synchronisation: three 30 s periods (config/extremum_seeking.yaml)
+SHIFT_AT_S = 700.0              # es_wake_shift's wake step (L2449) ...
+SHIFT_ZETA_B = 0.2              # ... 0.2 b down
+SYNC_S = 60.0                   # the phase synchronisation: two 30 s periods (config/extremum_seeking.yaml)
+WIDEN_B = 0.2                   # the estimate's step outward when the wake moves (shift_widen_eta_b)
+CONVERGED_BY_S = 700.0          # E4 and the held-out starts: stable within (the thesis' 500 s in still air, L2395)
+SAVING_MIN_PCT = 23.7           # E4, E5 and the held-out starts: the thesis' 25 % (L2438), less the hold's margin
 #: starts the ES was not tuned on, in light turbulence, on seeds no tuning run used
 HELD_OUT = ("es_heldout_c", "es_heldout_d")
 
@@ -22,47 +26,44 @@ ES_TOPICS = (*SUMMARY_TOPICS, "/follower/es_status")
 
 @pytest.fixture(scope="module")
 def runs(tmp_path_factory):
+    """Every run over its scenario's whole duration: E4 and the held-out starts 1500 s, E5 2400 s, E6 1500 s."""
     jobs = {f"es_light_seed{s}": ("es_light", {"seed": s}) for s in E4_SEEDS}
-    # E5 stops again by about 980 s (seeds 1-3, docs/extremum-seeking.md): 1500 s of its 2400 s show it
     for s in E4_SEEDS:
-        jobs[f"es_wake_shift_seed{s}"] = ("es_wake_shift", {"duration_s": 1500.0, "seed": s})
-    # E6: 600 s show that the ES never engages in moderate turbulence
-    jobs["es_moderate"] = ("es_moderate", {"duration_s": 600.0})
-    # the held-out light-turbulence starts stop by 814 / 907 s
+        jobs[f"es_wake_shift_seed{s}"] = ("es_wake_shift", {"seed": s})
+    jobs["es_moderate"] = ("es_moderate", None)
     for name in HELD_OUT:
-        jobs[name] = (name, {"duration_s": 1200.0})
+        jobs[name] = (name, None)
     recorded = record_all(jobs, tmp_path_factory.mktemp("es_experiments"), topics=ES_TOPICS)
     return {k: path for k, (path, _) in recorded.items()}
 
 
 @pytest.mark.parametrize("seed", E4_SEEDS)
 def test_light_turbulence_converges_on_every_seed(runs, seed):
-    """E4 (V17, L2438): converges in light turbulence, saving 25 +/- 4 points, in E1's box, out of the inner
-    wake, differential thrust within its limit."""
+    """E4 (V17, L2438): converges in light turbulence within 700 s, in E1's box, out of the inner wake on
+    every tick, differential thrust within its limit, saving at least 23.7 %."""
     rep = summary(runs[f"es_light_seed{seed}"])
-    assert rep["controlled"] and rep["es_converged"]
+    assert rep["controlled"] and rep["es_converged"] and rep["es_converged_at_s"] <= CONVERGED_BY_S
     assert_in_e1_box(rep)
-    assert 21.0 <= rep["es_thrust_saving_pct"] <= 29.0
     assert rep["eta_min_b"] >= 1.0 and rep["aileron_saturated_pct"] == 0.0
     assert rep["diff_thrust_mean_kN"] <= DIFF_THRUST_LIMIT * rep["follower_thrust_mean_kN"]
     _assert_held_at_the_boundary(rep)
 
 
 def _assert_held_at_the_boundary(rep):
-    """The hold on the boundary (docs/extremum-seeking.md S9): the flown eta brought to 1 + max(3 sigma,
-    0.005 b), measured 1.0046-1.0049 b in light turbulence (sigma within a period 0.0016-0.0019 b over the hold);
-    the saving 22.9-23.2 %, under V17's 23.5 %: the trim at eta = 1 itself saves 23.47 % with
-    delta_T <= 10 % (docs/extremum-seeking.md, Open)."""
-    assert 1.004 <= rep["final_eta_b"] <= 1.006
-    assert 22.8 <= rep["es_thrust_saving_pct"] <= 23.47
+    """The hold on the boundary (docs/extremum-seeking.md S9): the flown eta brought to 1 + max(4 sigma,
+    0.005 b), measured 1.0046-1.0050 b in light turbulence; the saving at least 23.7 % and at most the
+    least-thrust trim's at the final separation (a model value, computed here)."""
+    assert 1.004 <= rep["final_eta_b"] <= 1.010
+    assert rep["es_thrust_saving_pct"] >= SAVING_MIN_PCT
+    assert_saving_at_most_the_trim(rep)
 
 
 @pytest.mark.parametrize("name", HELD_OUT)
 def test_held_out_starts_reach_the_same_optimum(runs, name):
     """Issue 4: from starts not used for tuning ((1.45, 0.45) seed 4, (1.5, 0.0) seed 5; light
-    turbulence) the ES stops in E1's box with E4's saving, out of the inner wake."""
+    turbulence) the ES stops in E1's box within 700 s with E4's saving, out of the inner wake."""
     rep = summary(runs[name])
-    assert rep["controlled"] and rep["es_converged"]
+    assert rep["controlled"] and rep["es_converged"] and rep["es_converged_at_s"] <= CONVERGED_BY_S
     assert_in_e1_box(rep)
     assert rep["eta_min_b"] >= 1.0 and rep["aileron_saturated_pct"] == 0.0
     _assert_held_at_the_boundary(rep)
@@ -70,10 +71,10 @@ def test_held_out_starts_reach_the_same_optimum(runs, name):
 
 @pytest.mark.parametrize("seed", E4_SEEDS)
 def test_wake_shift_is_followed_to_the_new_optimum(runs, seed):
-    """E5 (V18, L2447-L2454): the wake moves 0.2 b down at 700 s, while the ES seeks (seeds 1, 3) or holds
-    (seed 2); it restarts from 0.1 b out, learns the phases again (S13), relocates and stops at zeta in
-    [0.1, 0.3], the moved optimum's 0.2, and from that stop on saves V18's 23 % (measured 23.05-23.07 %,
-    held at 1.004-1.005 b: docs/extremum-seeking.md S9)."""
+    """E5 (V18, L2447-L2454): the wake moves 0.2 b down at 700 s, while the ES holds the optimum it found;
+    it restarts from 0.2 b out, learns the phases again (S13), relocates and stops at zeta in [0.1, 0.3],
+    the moved optimum's 0.2, and from that stop on saves at least 23.7 % (the thesis' "more than 25 %",
+    L2454, less the hold's margin), at most the least-thrust trim's where it stopped."""
     path = runs[f"es_wake_shift_seed{seed}"]
     rep = summary(path)
     assert rep["controlled"] and rep["es_converged"] and rep["es_final_mode"] == "optimum_hold"
@@ -82,22 +83,24 @@ def test_wake_shift_is_followed_to_the_new_optimum(runs, seed):
     held = E["mode"] == "optimum_hold"
     restopped = float(t[np.flatnonzero(~held)[-1] + 1])
     assert restopped > SHIFT_AT_S + SYNC_S
-    assert 23.0 <= summary(path, restopped)["thrust_saving_pct"] <= 23.47
+    after = summary(path, restopped)
+    assert after["thrust_saving_pct"] >= SAVING_MIN_PCT
+    assert_saving_at_most_the_trim({**rep, "es_thrust_saving_pct": after["thrust_saving_pct"]}, SHIFT_ZETA_B)
 
 
 @pytest.mark.parametrize("seed", E4_SEEDS)
 def test_wake_shift_keeps_the_follower_out_of_the_inner_wake(runs, seed):
     """E5, Table 7.1's hard rule: the 0.2 b step in the wake's rolling moment does not carry the follower
-    into eta < 1 on any tick (the lateral loop's roll disturbance observer, docs/controller-design.md
-    K18). The ES sees the objective jump at the step, steps its estimate 0.1 b outward and learns the
-    phases in the new wake before seeking again (docs/extremum-seeking.md S13)."""
+    into eta < 1 on any tick of the whole 2400 s (the lateral loop's roll disturbance observer,
+    docs/controller-design.md K18). The ES sees the objective jump at the step, steps its estimate 0.2 b
+    outward and learns the phases in the new wake before seeking again (docs/extremum-seeking.md S13)."""
     path = runs[f"es_wake_shift_seed{seed}"]
     assert summary(path)["eta_min_b"] >= 1.0
     t, E = read_topics(path, ["/follower/es_status"], SHIFT_AT_S - 1.0, SHIFT_AT_S + 1.0)["/follower/es_status"]
     before, after = t < SHIFT_AT_S, t >= SHIFT_AT_S + 0.1
     assert len(set(E["mode"][before])) == 1 and E["mode"][before][0] in ("coarse", "fine", "optimum_hold")
     assert set(E["mode"][after]) == {"phase_sync"}
-    assert E["eta_hat_b"][after][0] - E["eta_hat_b"][before][-1] >= 0.1 - 1e-9
+    assert E["eta_hat_b"][after][0] - E["eta_hat_b"][before][-1] >= WIDEN_B - 1e-9
 
 
 def test_moderate_turbulence_is_reported_as_not_converged(runs):
@@ -105,6 +108,7 @@ def test_moderate_turbulence_is_reported_as_not_converged(runs):
     realised, L2375) on its own, the approach never settles, the ES never engages; the run ends
     controlled, reported as not converged. The lateral separation is held tighter than the dither
     (measured 0.0155 b, the sideslip blend's doing: docs/controller-design.md K17)."""
+    assert summary(runs["es_moderate"])["eta_min_b"] >= 1.0
     rep = summary(runs["es_moderate"], 200.0)      # after the approach to (1.45, -0.45)
     assert rep["controlled"] and rep["stopped"] == ""
     assert not rep["es_converged"] and rep["es_final_mode"] == "approach"

@@ -10,9 +10,15 @@ import pytest
 
 from fflight_ros.sim.report import SUMMARY_TOPICS, read_topics
 
-from runs import assert_in_e1_box, record_all, summary
+from runs import assert_in_e1_box, assert_saving_at_most_the_trim, record_all, summary
 
 TUNING = ("es_tuning_a", "es_tuning_b", "es_tuning_c")
+#: still-air starts the ES was not tuned on: (1.2, -0.35) and (1.3, 0.2)
+HELD_OUT = ("es_heldout_a", "es_heldout_b")
+#: converged within (E1b: the thesis' 230 s over half a span plus its 270 s synchronisation, L2384-L2395;
+#: the held-out starts: E4's bound, as their light-turbulence twins in test_es_experiments.py)
+CONVERGED_BY_S = {"es_tuning_a": 500.0, "es_tuning_b": 500.0, "es_tuning_c": 500.0, "es_dither20": 500.0,
+                  "es_below": 500.0, "es_heldout_a": 700.0, "es_heldout_b": 700.0}
 DIFF_THRUST_LIMIT = 0.10        # delta_T limit of the ES runs (L2410)
 
 #: what these tests read: the report's topics and the ES status
@@ -20,12 +26,9 @@ ES_TOPICS = (*SUMMARY_TOPICS, "/follower/es_status")
 
 @pytest.fixture(scope="module")
 def runs(tmp_path_factory):
-    # each run ends at least 200 s after its stop: the tuning starts stop at 498 / 441 / 325 s, E2 and
-    # E3 at 472 / 678 s (docs/extremum-seeking.md)
-    durations = {"es_tuning_a": 700.0, "es_tuning_b": 700.0, "es_tuning_c": 600.0, "es_dither20": 700.0,
-                 "es_below": 900.0}
-    jobs = {name: (name, {"duration_s": d}) for name, d in durations.items()}
-    recorded = record_all(jobs, tmp_path_factory.mktemp("es_still_air"), topics=ES_TOPICS)
+    """Every still-air start over its scenario's whole duration (the tuning starts 1200 s, the others 1500 s)."""
+    names = (*TUNING, "es_dither20", "es_below", *HELD_OUT)
+    recorded = record_all(list(names), tmp_path_factory.mktemp("es_still_air"), topics=ES_TOPICS)
     return {k: path for k, (path, _) in recorded.items()}
 
 
@@ -35,15 +38,26 @@ def _distance_from_optimum(path):
     return np.hypot(S["eta_b"] - 1.0, S["zeta_b"])
 
 
-def _assert_stopped_in_box(path):
-    """E1's end state (V6, V7, V11, V13; L2375-L2412): stopped in eta [0.98, 1.15], |zeta| <= 0.15, never in
-    the inner wake, no aileron saturation, delta_T within its 10 %; the report."""
+def _assert_stopped_in_box(path, name):
+    """E1's end state (V6, V7, V11, V13; L2375-L2412): stopped in eta [0.98, 1.15], |zeta| <= 0.15 within its
+    stated time, never in the inner wake, no aileron saturation, delta_T within its 10 %, the saving at most
+    the least-thrust trim's where it stopped; the report."""
     rep = summary(path)
     assert rep["controlled"] and rep["es_converged"] and rep["es_final_mode"] == "optimum_hold"
+    assert rep["es_converged_at_s"] <= CONVERGED_BY_S[name]
     assert_in_e1_box(rep)
     assert rep["eta_min_b"] >= 1.0 and rep["aileron_saturated_pct"] == 0.0
     assert rep["diff_thrust_mean_kN"] <= DIFF_THRUST_LIMIT * rep["follower_thrust_mean_kN"] + 1e-6
+    assert_saving_at_most_the_trim(rep)
     return rep
+
+
+@pytest.mark.parametrize("name", HELD_OUT)
+def test_held_out_still_air_starts_save_as_e4(runs, name):
+    """Starts not used for tuning, in still air: stopped in E1's box within 700 s, saving at least E4's
+    23.7 % (the thesis' 25 % in light turbulence, L2438, less the hold's margin)."""
+    rep = _assert_stopped_in_box(runs[name], name)
+    assert rep["es_thrust_saving_pct"] >= 23.7
 
 
 def _final_mean_pitch(path):
@@ -56,7 +70,7 @@ def _final_mean_pitch(path):
 def test_tuning_starts_converge_without_divergence(runs, name):
     """E1b (L2299): from 0.3 b off the optimum the ES stops in E1's box, and the follower never strays
     further from (1, 0) than it started plus the dither it flies (about 0.02 b realised, L2375)."""
-    _assert_stopped_in_box(runs[name])
+    _assert_stopped_in_box(runs[name], name)
     d = _distance_from_optimum(runs[name])
     assert d.max() <= d[0] + 0.05, (d[0], d.max())
 
@@ -64,7 +78,7 @@ def test_tuning_starts_converge_without_divergence(runs, name):
 def test_below_mirrors_nominal(runs):
     """E3 (App. B, L2375): approaching from below, the 30 s ES ends as E1 does from above (V6-V8: in the
     box, mean pitch below 3.9 deg, saving 25 +/- 3.5 points after convergence)."""
-    rep = _assert_stopped_in_box(runs["es_below"])
+    rep = _assert_stopped_in_box(runs["es_below"], "es_below")
     assert 21.5 <= rep["es_thrust_saving_pct"] <= 28.5
     assert _final_mean_pitch(runs["es_below"]) < 3.9
 
@@ -79,7 +93,7 @@ def _active(path):
 def test_faster_dither_converges_sooner_with_more_surface_work(runs):
     """E2 against E3 (V16, L2408): from the same side, the 20 s dither converges sooner than the 30 s one
     and works the aileron and elevator harder while it seeks; it too stops in E1's box (V6, V7)."""
-    _assert_stopped_in_box(runs["es_dither20"])
+    _assert_stopped_in_box(runs["es_dither20"], "es_dither20")
     assert _final_mean_pitch(runs["es_dither20"]) < 3.9
     (on2, at2), (on3, at3) = _active(runs["es_dither20"]), _active(runs["es_below"])
     assert at2 - on2 < at3 - on3, (at2 - on2, at3 - on3)

@@ -25,8 +25,15 @@ THETA_TRIM = math.radians(4.43)
 
 
 def _run(optimum, start, seconds=2400.0, statuses=None, **overrides):
-    """(es, last status, final (eta, zeta), lags); ``statuses`` collects each tick's EsStatus."""
-    p = dataclasses.replace(load_es(), **{"objective": "pitch", "pitch_reference": "trim", **overrides})
+    """(es, last status, final (eta, zeta), lags); ``statuses`` collects each tick's EsStatus.
+
+    The plant has no pitch zones (Table 7.1's yellow and red rows are switched off), so the loop runs at
+    the gains it has near the optimum in flight: the yellow zone's, the configured ones times
+    ``fine_scale`` (L2358; docs/extremum-seeking.md S1)."""
+    es_p = load_es()
+    near = {"gain_eta_b_per_deg_s": es_p.gain_eta_b_per_deg_s * es_p.fine_scale,
+            "gain_zeta_b_per_deg_s": es_p.gain_zeta_b_per_deg_s * es_p.fine_scale}
+    p = dataclasses.replace(es_p, **{"objective": "pitch", "pitch_reference": "trim", **near, **overrides})
     p = dataclasses.replace(p, zones=dataclasses.replace(p.zones, optimum_pitch_deg=0.0, gain_pitch_deg=0.0))
     trim = SimpleNamespace(theta=THETA_TRIM, delta_e=0.0, T_h=0.0)
     es = ExtremumSeeker(p, None, trim, DT)
@@ -58,11 +65,16 @@ def test_finds_an_interior_optimum_from_every_side(start, objective):
     assert abs(status.eta_hat_b - 1.2) < 0.02 and abs(status.zeta_hat_b - 0.1) < 0.02
 
 
-def test_learns_each_axis_lag():
-    es, status, _, tau = _run((1.2, 0.1), (1.4, -0.3), seconds=300.0)
+@pytest.mark.parametrize("periods, error_deg", [(3, 5.0), (2, 5.5)])
+def test_learns_each_axis_lag(periods, error_deg):
+    """Each axis' lag from the last synchronisation period, against the first-order lag at the dither:
+    within 5 deg over the third period; over the second (the shipped two, S2) the 12 s lag's onset
+    transient (e^(-30/12) = 8 %) is still in the window, measured 5.3 deg off, asserted at 5.5 so that a
+    change is noticed (the default `separation` demodulation does not use the lags, S3)."""
+    es, status, _, tau = _run((1.2, 0.1), (1.4, -0.3), seconds=300.0, sync_periods=periods)
     w = 2 * math.pi / 30.0
     for got, t in zip((status.phase_eta_rad, status.phase_zeta_rad), tau):
-        assert abs(got - math.atan(w * t)) < math.radians(5.0)   # first-order lag at the dither
+        assert abs(got - math.atan(w * t)) < math.radians(error_deg)   # first-order lag at the dither
 
 
 def test_never_commands_the_inner_wake():

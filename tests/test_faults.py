@@ -19,13 +19,13 @@ RECOVERED_AFTER_S = 3.0
 #: what the link tests read besides the report's topics
 LINK_TOPICS = ("/follower/separation_command", "/follower/es_status", "/follower/link_diagnostics",
                "/link/leader_state")
-FAULT_AT_S = 420.0     # link_blackout (5 s) and link_loss: after the ES stopped at the optimum (373 s)
+FAULT_AT_S = 420.0     # link_blackout (5 s) and link_loss: after the ES stopped at the optimum (269 s)
 
 
 @pytest.fixture(scope="module")
 def runs(tmp_path_factory):
-    # the two light-turbulence runs stop by 588 / 632 s: 1000 s of their 1500 s show it and cost less
-    jobs = {n: (n, {"duration_s": 1000.0} if n in ("link_latency", "link_dropouts") else None) for n in SCENARIOS}
+    # every run over its scenario's whole duration
+    jobs = {n: (n, None) for n in SCENARIOS}
     topics = (*SUMMARY_TOPICS, *LINK_TOPICS)
     return {n: path for n, (path, _) in record_all(jobs, tmp_path_factory.mktemp("faults"), topics=topics).items()}
 
@@ -103,9 +103,18 @@ def test_permanent_loss_holds_a_safe_separation(runs):
     crossed = ts[(ts >= lost_at) & (S["eta_b"] >= SAFE_ETA_B)][0]
     assert crossed <= lost_at + REACH_S and (S["eta_b"][ts >= crossed] >= SAFE_ETA_B).all()
     rep = summary(runs["link_loss"], 540.0, 600.0)      # two minutes after the loss, on dead reckoning alone
-    # outside the strong wake, steady, still closing in on the command (the cross-track loop's tail)
-    assert SAFE_ETA_B < rep["eta_mean_b"] < SAFE_ETA_B + MARGIN_B and rep["eta_std_b"] < 0.01
-    # xi: out of the wake the follower needs 20 kN more thrust; xi-hold (120 s, docs/controller-design.md K19)
-    # lets it fall back under 0.5 b (30 m) while it moves out, and recover
-    assert S["xi_b"][ts >= lost_at].max() < 10.5 and abs(rep["xi_mean_b"] - 10.0) < 0.2
+    # outside the strong wake, closing in on the command (the cross-track loop's tail): from 1.661 b at 540 s
+    # it reaches the command by 600 s (1.7017 b; the wake's roll trim, small out there, stays on the
+    # aileron's steady share, docs/extremum-seeking.md S14), overshooting it by at most 0.005 b (0.3 m; a
+    # 1000 s run peaks at 1.7044 b at 640 s and settles on 1.700 b)
+    command = SAFE_ETA_B + MARGIN_B
+    window = S["eta_b"][(ts >= 540.0) & (ts <= 600.0)]
+    assert SAFE_ETA_B < rep["eta_mean_b"] < command and SAFE_ETA_B < window.min()
+    assert abs(window[-1] - command) < 0.005 and window.max() <= command + 0.005
+    # xi: out of the wake the follower needs 36 kN more thrust (133 -> 169 kN); xi-hold (120 s,
+    # docs/controller-design.md K19) lets it fall back 0.511 b (30.5 m) while it moves out, and recover. As
+    # measured, so that a change is noticed: from the 1.012 b hold with the wake's roll on the aileron's steady
+    # share the follower leaves the wake 2-3 s sooner than with the thesis' filter (0.500 b, from 1.016 b)
+    assert S["xi_b"][ts >= lost_at].max() - 10.0 == pytest.approx(0.511, abs=0.005)
+    assert abs(rep["xi_mean_b"] - 10.0) < 0.2
     assert rep["controlled"] and rep["link_final_status"] == "lost"
