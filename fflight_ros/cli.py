@@ -128,7 +128,6 @@ def cmd_trim(args) -> int:
         _warn_validity(args.eta)
         if args.allocate:
             from .control.design import allocate
-            m.check_separation(args.eta, zeta)
             result = allocate(m, args.eta, zeta)
         else:
             result = m.follower_trim(args.eta, zeta, args.mode, fixed)

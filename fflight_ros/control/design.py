@@ -548,12 +548,10 @@ class AllocationReport:
 def _design_allocation(models, spec: _AllocationSpec):
     """The steady aileron share of the complementary filter: the least-thrust trim's aileron at the
     point where the filter's sideslip limit is set (the thesis' optimum, K11)."""
-    from ..models.trim import parse_fixed, trim
     cf = models.config.autopilot.complementary_filter
     eta, zeta = cf.sideslip_limit_eta_b, cf.sideslip_limit_zeta_b
     best = allocate(models, eta, zeta, spec)
-    free = trim(models.plant, parse_fixed({"delta_a_deg": 0.0, "delta_T_kN": best.delta_T / 1e3}), models.airspeed,
-                wake=models.wake_at(eta, zeta), engine=models.engine, guess=best, level=models.level)
+    free = models.follower_trim(eta, zeta, fixed={"delta_a_deg": 0.0, "delta_T_kN": best.delta_T / 1e3})
     bound = math.degrees(allocation_bounds(models, spec)["delta_a"][1])
     report = AllocationReport(eta, zeta, best, free, models.leader_trim.T_h, bound)
     return AllocationGains(steady_aileron=abs(best.delta_a)), report
