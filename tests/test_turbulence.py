@@ -63,3 +63,36 @@ def test_frozen_field_delay():
     assert f.delayed(5.02)[0] == pytest.approx(299 - 251)
     with pytest.raises(ValueError, match="beyond the delay line"):
         f.delayed(5.04)
+
+
+def _source(models, changes: dict):
+    """A TurbulenceSource of hold_light with scenario ``changes`` (dotted keys)."""
+    from fflight_ros.sim.components import RunSetup, TurbulenceSource
+    return TurbulenceSource(RunSetup(models, models.config.scenario("hold_light", changes)))
+
+
+def test_schedule_scales_one_frozen_field(models):
+    """turbulence_schedule: the level changes at its tick, and the gusts are the one field (the same draws,
+    the same filter states) scaled by the level's intensity: the forming filters are linear in sigma. A
+    schedule that starts at the scenario's own level gives the unscheduled gusts bit for bit."""
+    light, moderate, severe = (models.turbulence.sigma(x) for x in ("light", "moderate", "severe"))
+    plain = _source(models, {"turbulence": "moderate"})
+    same = _source(models, {"turbulence": "moderate", "turbulence_schedule": [{"time_s": 0.0, "level": "moderate"}]})
+    changed = _source(models, {"turbulence": "light", "turbulence_schedule": [
+        {"time_s": 10.0, "level": "severe"}, {"time_s": 20.0, "level": "none"}, {"time_s": 30.0, "level": "light"}]})
+    for k in range(2000):
+        g, g_same, g_changed = plain.step(k), same.step(k), changed.step(k)
+        np.testing.assert_array_equal(g_same, g)
+        scale = light if k < 500 or k >= 1500 else severe if k < 1000 else 0.0
+        np.testing.assert_allclose(g_changed, g * (scale / moderate), rtol=1e-12, atol=1e-300)
+
+
+@pytest.mark.parametrize("schedule, message", [
+    ([{"time_s": 20.0, "level": "severe"}, {"time_s": 10.0, "level": "light"}], "in time order"),
+    ([{"time_s": 20.0, "level": "stormy"}], "turbulence_schedule\\[0\\].*level"),
+    ({"time_s": 20.0}, "must be a list"),
+])
+def test_schedule_is_checked(models, schedule, message):
+    from fflight_ros.config import ConfigError
+    with pytest.raises(ConfigError, match=message):
+        models.config.scenario("hold_light", {"turbulence_schedule": schedule})

@@ -96,10 +96,14 @@ class Turbulence:
     dt : float
         Tick [s]; the noise is held over a tick (variance noise_power / dt).
     rng : numpy.random.Generator
+    always : bool
+        Draw and shape the noise on every tick even while ``sigma`` is zero, so that the level can
+        change (:attr:`sigma`, set between ticks) within one frozen field.
     """
 
     def __init__(self, params: TurbulenceParams, level: str, airspeed: float, span: float,
-                 dt: float, rng: np.random.Generator):
+                 dt: float, rng: np.random.Generator, always: bool = False):
+        #: the intensity [m/s] the unit-intensity field is scaled by: the forming filters are linear in it
         self.sigma = params.sigma(level)
         self.rng = rng
         self.noise_std = math.sqrt(params.noise_power / dt)
@@ -124,7 +128,7 @@ class Turbulence:
             self.D[row, src] = D
             i += k
         self.x = np.zeros(n)
-        self.active = self.sigma > 0.0
+        self.active = always or self.sigma > 0.0
         self._noise = np.empty((0, 4))
         self._next = 0
 

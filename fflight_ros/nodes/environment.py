@@ -16,7 +16,7 @@ class TurbulenceNode(TickNode):
         self.source = TurbulenceSource(setup)
 
     def on_tick(self, k, _clock):
-        return [("/leader/gust", self.source.step())]
+        return [("/leader/gust", self.source.step(k))]
 
 
 class StateLinkNode(TickNode):

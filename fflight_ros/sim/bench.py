@@ -128,7 +128,7 @@ def timed_ticks(formation, ticks: int) -> dict:
     for _ in range(ticks):
         k = f.k
         t0 = clock()
-        g_l = f.turbulence.step()
+        g_l = f.turbulence.step(k)
         t1 = clock()
         s_l, _ = f.leader.report(k, g_l)
         t2 = clock()

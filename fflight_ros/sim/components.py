@@ -166,15 +166,22 @@ class RunSetup:
 
 
 class TurbulenceSource:
-    """Von Karman gusts at the leader, one draw per tick (seeded by the scenario)."""
+    """Von Karman gusts at the leader, one draw per tick (seeded by the scenario); a scenario's
+    turbulence schedule scales the one field to the level in force at each tick."""
 
     def __init__(self, s: RunSetup):
         rng = np.random.default_rng(s.scenario.seed)
-        m = s.models
-        self.turbulence = Turbulence(m.turbulence, s.scenario.turbulence, m.airspeed, m.span, s.dt, rng)
+        m, scen = s.models, s.scenario
+        self.turbulence = Turbulence(m.turbulence, scen.turbulence, m.airspeed, m.span, s.dt, rng,
+                                     always=bool(scen.turbulence_schedule))
+        #: (first tick, intensity [m/s]) of each scheduled change, the last first
+        self._changes = [(int(round(c.time_s / s.dt)), m.turbulence.sigma(c.level))
+                         for c in reversed(scen.turbulence_schedule)]
 
-    def step(self) -> np.ndarray:
-        """Gust of this tick, ndarray (6,): u, v, w [m/s], p, q, r [rad/s]."""
+    def step(self, k: int) -> np.ndarray:
+        """Gust of tick ``k``, ndarray (6,): u, v, w [m/s], p, q, r [rad/s]."""
+        while self._changes and k >= self._changes[-1][0]:
+            self.turbulence.sigma = self._changes.pop()[1]
         return self.turbulence.step()
 
 

@@ -72,7 +72,7 @@ class Formation:
     def tick(self) -> TickOutput:
         """Run tick k: everybody answers state(k), then both aircraft integrate to k+1."""
         k = self.k
-        g_l = self.turbulence.step()
+        g_l = self.turbulence.step(k)
         s_l, cmd_l = self.leader.step(k, g_l)
         link = self.link.step(k, s_l)
         rep = self.follower.report(k, g_l, s_l)
@@ -91,6 +91,7 @@ def run_metadata(models, scenario, mode: str, es_period_s: float | None = None) 
     meta = {"scenario": scenario.name, "seed": scenario.seed, "turbulence": scenario.turbulence,
             "complementary_filter": scenario.complementary_filter.mode,
             "steady_aileron": scenario.complementary_filter.steady_aileron,
+            "turbulence_schedule": [{"time_s": c.time_s, "level": c.level} for c in scenario.turbulence_schedule],
             "span_m": models.span, "exchange_rate_hz": models.integration.exchange_rate_hz, "mode": mode}
     if scenario.es is not None and es_period_s is not None:   # `fflight report --plots` redraws the band-pass
         meta["es_period_s"] = es_period_s

@@ -8,8 +8,8 @@ from pathlib import Path
 from ..config import ConfigError, FflightError, as_data, build, config_dir, field_range, merge, read_yaml
 from ..models.link import LinkFaults
 
-__all__ = ["SeparationPoint", "SeparationShift", "FilterChoice", "Scenario", "scenario_path", "load_scenario",
-           "scenario_names", "OWN_OPTIONS", "SEPARATION_LIMIT_B"]
+__all__ = ["SeparationPoint", "SeparationShift", "TurbulenceChange", "FilterChoice", "Scenario", "scenario_path",
+           "load_scenario", "scenario_names", "OWN_OPTIONS", "SEPARATION_LIMIT_B"]
 
 #: scenario keys with options of their own on the command line (``--seed``/``--seeds``, ``--duration``)
 OWN_OPTIONS = {"seed": "--seed", "duration_s": "--duration"}
@@ -39,6 +39,14 @@ class SeparationShift:
 
 
 @dataclass(frozen=True)
+class TurbulenceChange:
+    """The turbulence level from ``time_s`` [s] on (a change of the air in mid-run)."""
+
+    time_s: float = field(metadata=field_range(0.0))
+    level: str = field(metadata={"choices": ("none", "light", "moderate", "severe")})
+
+
+@dataclass(frozen=True)
 class FilterChoice:
     """Which complementary-filter stages run, the differential-thrust limit (fraction of thrust), and
     whether a steady aileron share stays on the aileron (``allocated``: the least-thrust allocation of
@@ -62,6 +70,8 @@ class Scenario:
     ``cross_track_rate_from``: formation-hold's y-dot for this run ('heading' | 'course'),
     instead of config/autopilot.yaml's (docs/controller-design.md K15, docs/model-choices.md D9);
     ``gust_injection``: config/turbulence.yaml's key for this run ('aerodynamics' | 'states').
+    ``turbulence_schedule``: level changes in mid-run (:class:`TurbulenceChange`, in time order);
+    ``turbulence`` is the level before the first.
     """
 
     description: str
@@ -77,6 +87,7 @@ class Scenario:
     separation_track: str = field(default="ground", metadata={"choices": ("air", "ground")})
     cross_track_rate_from: str | None = field(default=None, metadata={"choices": ("heading", "course")})
     gust_injection: str | None = field(default=None, metadata={"choices": ("aerodynamics", "states")})
+    turbulence_schedule: tuple = ()
     name: str = ""
     es: object = None      # ESParams when the scenario runs the extremum-seeking supervisor
 
@@ -87,6 +98,14 @@ class Scenario:
             if c.time_s <= t + 1e-9:
                 current = c
         return current
+
+    def turbulence_at(self, t: float) -> str:
+        """The turbulence level in force at time t [s] (``turbulence`` before the first change)."""
+        level = self.turbulence
+        for c in self.turbulence_schedule:
+            if c.time_s <= t + 1e-9:
+                level = c.level
+        return level
 
     def wake_offset(self, t: float) -> tuple[float, float]:
         """(eta_b, zeta_b) [b] the leader's wake has moved by at time t [s] (``wake_shift``; 0 before it)."""
@@ -151,6 +170,9 @@ def load_scenario(name_or_path: str, directory: Path | None = None, overrides: d
     commands = data.pop("commands", [])
     if not isinstance(commands, list):
         raise ConfigError(f"{where}: 'commands' must be a list of separations with time_s")
+    changes = data.pop("turbulence_schedule", [])
+    if not isinstance(changes, list):
+        raise ConfigError(f"{where}: 'turbulence_schedule' must be a list of levels with time_s")
     for key in ("name", "es"):
         if key in data:
             raise ConfigError(f"{where}: unknown key '{key}'")
@@ -175,4 +197,7 @@ def load_scenario(name_or_path: str, directory: Path | None = None, overrides: d
     cmds = tuple(build(SeparationPoint, c, f"{where}: commands[{i}]") for i, c in enumerate(commands))
     if [c.time_s for c in cmds] != sorted(c.time_s for c in cmds):
         raise ConfigError(f"{where}: commands must be in time order")
-    return dataclasses.replace(scen, commands=cmds, name=path.stem, es=es)
+    schedule = tuple(build(TurbulenceChange, c, f"{where}: turbulence_schedule[{i}]") for i, c in enumerate(changes))
+    if [c.time_s for c in schedule] != sorted(c.time_s for c in schedule):
+        raise ConfigError(f"{where}: turbulence_schedule must be in time order")
+    return dataclasses.replace(scen, commands=cmds, turbulence_schedule=schedule, name=path.stem, es=es)
