@@ -24,6 +24,8 @@ reengage_margin_deg: 0.05         # after stopping, re-engage once the mean pitc
 shift_rise_deg: 0.1               # the objective this far above its last period's mean: the wake moved (S13) ...
 shift_guard_eta_b: 0.0            # ... or the follower within this of the no-fly boundary:
 shift_widen_eta_b: 0.2            # the estimate steps this far out and the search restarts with the phase sync
+turbulent_accel_m_s2: 0.15        # the follower's vertical acceleration spread (over a period) above which the air
+                                  # is rough: settling, boundary and wake-step tests scaled by the noise (S16)
 zones:                            # Table 7.1 (L2362-L2369)
   no_fly_eta_b: 1.0               # gray: eta < 1
   green_eta_max_b: 1.5            # green: 1 < eta < 1.5, |zeta| < 0.5

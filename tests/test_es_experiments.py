@@ -103,13 +103,20 @@ def test_wake_shift_keeps_the_follower_out_of_the_inner_wake(runs, seed):
     assert E["eta_hat_b"][after][0] - E["eta_hat_b"][before][-1] >= WIDEN_B - 1e-9
 
 
-def test_moderate_turbulence_is_reported_as_not_converged(runs):
-    """E6 (V19, L2456-L2460): the vertical separation moves by more than the dither (about 0.02 b
-    realised, L2375) on its own, the approach never settles, the ES never engages; the run ends
-    controlled, reported as not converged. The lateral separation is held tighter than the dither
-    (measured 0.0155 b, the sideslip blend's doing: docs/controller-design.md K17)."""
-    assert summary(runs["es_moderate"])["eta_min_b"] >= 1.0
-    rep = summary(runs["es_moderate"], 200.0)      # after the approach to (1.45, -0.45)
-    assert rep["controlled"] and rep["stopped"] == ""
-    assert not rep["es_converged"] and rep["es_final_mode"] == "approach"
-    assert rep["zeta_std_b"] > 0.02 and 0.012 < rep["eta_std_b"] < 0.019
+def test_moderate_turbulence_is_searched_safely(runs):
+    """E6 (V19, L2456-L2460): in moderate turbulence the 0.02 b dither is buried in separation noise of more
+    than 0.05 b (L2456). The supervisor recognises the rough air from the follower's vertical acceleration,
+    engages once the approach has settled within its noise, and searches with its boundary margin, its
+    wake-step test and its zones scaled by the measured spread (docs/extremum-seeking.md S16): it moves
+    into the strong wake (from 1.45 b to under 1.25 b) without a tick inside eta < 1, with the aileron on its
+    limit on under 1 % of the ticks after engagement (no steady aileron share in this air, S14). Seed 1 does
+    not stop within the 1500 s (measured: still in the yellow zone at (1.19, 0.00), 17.4 % over the last
+    300 s), so the thesis' failure is now a slow search, not none; seeds 2 and 3 stop (S16)."""
+    path = runs["es_moderate"]
+    rep = summary(path)
+    assert rep["controlled"] and rep["stopped"] == "" and rep["eta_min_b"] >= 1.0
+    t, E = read_topics(path, ["/follower/es_status"])["/follower/es_status"]
+    engaged = float(t[np.flatnonzero(E["mode"] != "approach")[0]])
+    after = summary(path, engaged)
+    assert after["aileron_saturated_pct"] < 1.0
+    assert rep["final_eta_b"] < 1.25 and abs(rep["final_zeta_b"]) < 0.15

@@ -5,5 +5,5 @@ turbulence: moderate
 initial: {xi_b: 10.0, eta_b: 2.0, zeta_b: -0.8}
 commands:
   - {time_s: 0.0, xi_b: 10.0, eta_b: 1.45, zeta_b: -0.45}
-complementary_filter: {mode: rudder_thrust, diff_thrust_limit_fraction: 0.10, steady_aileron: allocated}
+complementary_filter: {mode: rudder_thrust, diff_thrust_limit_fraction: 0.10}
 extremum_seeking: {enabled: true}

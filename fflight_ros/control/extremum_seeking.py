@@ -45,6 +45,10 @@ __all__ = ["Zones", "ESParams", "load_es", "PitchObserver", "EsStatus", "Extremu
 
 #: the approach counts as settled once eta and zeta moved less than this over a dither period [b]
 SETTLED_B = 0.01
+#: the band noise is the least of the last this many periods' RMS (S16)
+NOISE_PERIODS = 3
+#: in turbulence, the zones' outward thresholds move this many standard deviations of the mean pitch (S16)
+HYSTERESIS_SIGMAS = 2.0
 
 @dataclass(frozen=True)
 class Zones:
@@ -82,6 +86,7 @@ class ESParams:
     shift_rise_deg: float = field(metadata=field_range(0.0, 10.0, lo_open=True))
     shift_guard_eta_b: float = field(metadata=field_range(0.0, 0.5))
     shift_widen_eta_b: float = field(metadata=field_range(0.0, 1.0))
+    turbulent_accel_m_s2: float = field(metadata=field_range(0.0, 100.0, lo_open=True))
     zones: Zones
 
 
@@ -194,10 +199,14 @@ class BoundaryHold:
     the first (the dither's decay): the slow settling the hold itself corrects is not spread, and the
     steps of the hold's first periods are forgotten."""
 
-    __slots__ = ("params", "n", "k", "variances", "s1", "s2")
+    __slots__ = ("params", "n", "k", "variances", "means", "s1", "s2", "total", "first_margin_b")
 
     def __init__(self, params: ESParams, n_period: int):
         self.params, self.n = params, n_period
+        #: count the spread between the periods' means too (in turbulence, S16): the slow wander there
+        #: is the follower's, not the hold's settling
+        self.total = False
+        self.first_margin_b = 0.0     # in turbulence: the margin the hold starts at [b]
         self.start()
 
     def start(self) -> float:
@@ -205,15 +214,22 @@ class BoundaryHold:
         self.k = 0
         self.s1 = self.s2 = 0.0
         self.variances = deque(maxlen=self.params.hold_sigma_periods)
+        self.means = deque(maxlen=self.params.hold_sigma_periods)
         return self.params.zones.no_fly_eta_b + self.params.hold_margin_start_eta_b
 
     @property
     def sigma_b(self) -> float:
-        return math.sqrt(sum(self.variances) / len(self.variances)) if self.variances else 0.0
+        if not self.variances:
+            return 0.0
+        between = float(np.var(self.means)) if self.total else 0.0
+        return math.sqrt(sum(self.variances) / len(self.variances) + between)
 
     def margin_b(self) -> float:
         """The margin the flown eta is brought to [b]."""
-        return max(self.params.hold_margin_sigmas * self.sigma_b, self.params.hold_margin_min_eta_b)
+        margin = max(self.params.hold_margin_sigmas * self.sigma_b, self.params.hold_margin_min_eta_b)
+        if self.total and len(self.variances) < self.params.hold_sigma_periods:
+            return max(margin, self.first_margin_b)     # in turbulence: a spread of a few periods says little
+        return margin
 
     def step(self, eta: float, eta_hat: float) -> float:
         """The held estimate [b] after this tick's flown ``eta`` [b]."""
@@ -227,6 +243,7 @@ class BoundaryHold:
             return eta_hat
         mean = self.s1 / self.n
         self.variances.append(max(self.s2 / self.n - mean * mean, 0.0))
+        self.means.append(eta_hat + mean)
         self.s1 = self.s2 = 0.0
         z = self.params.zones
         target = z.no_fly_eta_b + self.margin_b()
@@ -404,6 +421,18 @@ class ExtremumSeeker:
         self._k = 0
         self._pitch = _PeriodMean(n)
         self._objective_mean = _PeriodMean(n)
+        self._objective_square = _PeriodMean(n)
+        #: the band-passed (eta, zeta, J)'s mean squares over the current period, and the RMS of the last
+        #: NOISE_PERIODS whole periods: the noise floor at the dither
+        self._band_power = np.zeros(3)
+        self._band_rms_periods: deque = deque(maxlen=NOISE_PERIODS)
+        #: the flown eta's variance within each of the last NOISE_PERIODS periods [b^2], and the one-period
+        #: mean pitch at each of their ends [deg]
+        self._eta_variances: deque = deque(maxlen=NOISE_PERIODS)
+        self._pitch_means: deque = deque(maxlen=NOISE_PERIODS)
+        #: the follower's vertical acceleration and its square, period means: how rough the air is
+        self._accel = (_PeriodMean(n), _PeriodMean(n))
+        self.turbulent = False           # the air was rough when the search engaged (S16)
         self._track = np.zeros((2, n))   # last period's (eta, zeta), a ring (rows: fast reductions)
         self._n_track = 0
         self._sync: list = []            # the phase synchronisation's (t', y_J, y_eta, y_zeta)
@@ -415,7 +444,8 @@ class ExtremumSeeker:
         self._pitch_hold = 0.0           # the mean pitch the search stopped at [deg]
 
     # ------------------------------------------------------------------ the tick (Fig. 7.5)
-    def step(self, sep, theta: float, command_e: float, command_T: float, schedule, wake_alpha: float = 0.0):
+    def step(self, sep, theta: float, command_e: float, command_T: float, schedule, wake_alpha: float = 0.0,
+             down_accel: float = 0.0):
         """Separation command (xi, eta, zeta) [b] and EsStatus for this tick.
 
         sep : the true separation (xi, eta, zeta) [b]; theta : measured pitch [rad];
@@ -423,25 +453,37 @@ class ExtremumSeeker:
         schedule : the scenario's separation command (used until ES engages, and for xi);
         wake_alpha : the angle of attack the wake's lift saves [rad] (models.lift_balance; the
         objective when ``objective`` is ``wake_lift``).
+        down_accel : the follower's measured vertical acceleration [m/s^2]: its spread says how rough the air is.
         """
         self._k += 1
         J = self._objective(theta, command_e, command_T, wake_alpha)
         mean = math.degrees(self._pitch.step(theta))
         J_mean = self._objective_mean.step(J)
+        J_square = self._objective_square.step(J * J)
         self._track[:, self._n_track % self.n_period] = (sep.eta, sep.zeta)
         self._n_track += 1
-        if self.mode is Mode.APPROACH and self._settled_in_green(sep):
-            self._engage(sep, J)
+        a_mean = self._accel[0].step(down_accel)
+        rough = self._accel[1].step(down_accel * down_accel) - a_mean * a_mean > self.params.turbulent_accel_m_s2 ** 2
+        if self.mode is Mode.APPROACH:
+            band = self._band_rms()
+            if self._settled_in_green(sep, band, rough):
+                self._engage(sep, J, band, rough)
         tp = (self._k - self.k_act) * self.dt
         y_J = self.bpf_J.step(J)
         y_eta, y_zeta = self.bpf_eta.step(sep.eta), self.bpf_zeta.step(sep.zeta)
+        self._band_power += (y_eta * y_eta, y_zeta * y_zeta, y_J * y_J)
+        if self._k % self.n_period == 0:
+            self._band_rms_periods.append(np.sqrt(self._band_power / self.n_period))
+            self._band_power[:] = 0.0
+            self._eta_variances.append(float(self._track[0].var()))
+            self._pitch_means.append(mean)
         if self.mode is Mode.PHASE_SYNC:
             self._synchronise(tp, y_J, y_eta, y_zeta)
         elif self.mode in SEEKING:
             self._zone_transitions(mean)
         # after this tick's transitions: a moved wake or the follower inside the boundary widens
         # and re-learns (S13); else a stopped search may re-engage
-        if self.mode in WATCHED and self._wake_moved(J, J_mean, sep.eta):
+        if self.mode in WATCHED and self._wake_moved(J, J_mean, J_square, sep.eta):
             self._widen(sep.eta)
         elif self.mode is Mode.OPTIMUM_HOLD:
             self._hold_step(sep.eta, mean)
@@ -475,7 +517,23 @@ class ExtremumSeeker:
                         self.estimate.eta, self.estimate.zeta, J, mean, self.dither_scale, self.gain_scale)
 
     def _eta_floor(self) -> float:
-        return eta_floor(self.params, self.dither_scale)
+        return eta_floor(self.params, self.dither_scale) + self._noise_margin_b()
+
+    def _noise_margin_b(self) -> float:
+        """In turbulence the dithered path and the hold's start keep ``hold_margin_sigmas`` of the flown
+        eta's spread further out: its standard deviation within a period (the dither's motion included),
+        pooled over the last NOISE_PERIODS (S16); in calmer air nothing."""
+        if not self.turbulent or not self._eta_variances:
+            return 0.0
+        return self.params.hold_margin_sigmas * math.sqrt(sum(self._eta_variances) / len(self._eta_variances))
+
+    def _band_rms(self):
+        """The band noise (eta, zeta [b], objective [deg]): the least RMS of the band-passed signals over
+        each of the last NOISE_PERIODS periods, so that a one-off transient (the approach's) is not
+        counted as noise; None until that many periods have passed."""
+        if len(self._band_rms_periods) < NOISE_PERIODS:
+            return None
+        return tuple(float(v) for v in np.min(self._band_rms_periods, axis=0))
 
     # ------------------------------------------------------------------ the logic controller (Table 7.1)
     def _enter(self, mode: Mode) -> None:
@@ -483,7 +541,8 @@ class ExtremumSeeker:
         # spread sets, not one dither amplitude out (S9)
         self._boundary_hold = mode is Mode.OPTIMUM_HOLD and self.estimate.eta <= self._eta_floor() + 1e-9
         if self._boundary_hold:
-            self.estimate.eta = self.hold.start()
+            self.hold.first_margin_b = max(self.params.hold_margin_start_eta_b, self._noise_margin_b())
+            self.estimate.eta = max(self.hold.start(), self.params.zones.no_fly_eta_b + self.hold.first_margin_b)
         self.mode = mode
         self._held_ticks = 0
         self._pinned = 0        # a new mode's boundary stop needs a full pinned period of its own
@@ -499,15 +558,28 @@ class ExtremumSeeker:
         self._held_ticks = self._held_ticks + 1 if condition else 0
         return self._held_ticks >= self.n_period
 
-    def _settled_in_green(self, sep) -> bool:
-        """In the green zone and the approach settled (moved < 0.01 b over a period), so the phase
-        synchronisation sees the dither and not the approach transient."""
+    def _settled_in_green(self, sep, band, rough: bool) -> bool:
+        """In the green zone and the approach settled, so the phase synchronisation sees the dither and
+        not the approach transient: moved < 0.01 b over a period, or in ``rough`` air (the vertical
+        acceleration's spread above ``turbulent_accel_m_s2``) the two half-periods' means within 0.01 b
+        plus twice the band noise ``band`` (S16)."""
         z = self.params.zones
         green = z.no_fly_eta_b < sep.eta < z.green_eta_max_b and abs(sep.zeta) < z.green_zeta_max_b
-        return green and self._n_track >= self.n_period and bool(np.all(np.ptp(self._track, axis=1) < SETTLED_B))
+        if not green or self._n_track < self.n_period:
+            return False
+        if np.all(np.ptp(self._track, axis=1) < SETTLED_B):
+            return True
+        if not rough or band is None:
+            return False
+        ring = np.roll(self._track, -(self._n_track % self.n_period), axis=1)   # oldest first
+        half = self.n_period // 2
+        drift = np.abs(ring[:, half:].mean(axis=1) - ring[:, :half].mean(axis=1))
+        return bool(np.all(drift < SETTLED_B + 2.0 * np.array(band[:2])))
 
-    def _engage(self, sep, J: float) -> None:
-        """Approach -> phase synchronisation: the estimate starts where the follower flies."""
+    def _engage(self, sep, J: float, band, rough: bool) -> None:
+        """Approach -> phase synchronisation: the estimate starts where the follower flies; in ``rough`` air
+        (with a band noise ``band`` measured) the search runs as in turbulence (S16)."""
+        self.turbulent = self.hold.total = rough and band is not None
         self.estimate.start(sep.eta, sep.zeta)
         self.k_act = self._k
         for f, u in ((self.bpf_J, J), (self.bpf_eta, sep.eta), (self.bpf_zeta, sep.zeta)):
@@ -530,10 +602,10 @@ class ExtremumSeeker:
         elif self.mode is Mode.COARSE and self._held(mean < z.gain_pitch_deg):
             self._enter(Mode.FINE)
         elif self.mode is Mode.FINE:
-            if mean > z.gain_pitch_deg:
+            if mean > z.gain_pitch_deg + self._pitch_hysteresis_deg():
                 if self._held(True):
                     self._enter(Mode.COARSE)
-            elif self._held(mean < z.optimum_pitch_deg):
+            elif self._held(mean < z.optimum_pitch_deg - self._pitch_hysteresis_deg()):
                 self._stop(mean)
 
     def _pinned_on_boundary(self) -> bool:
@@ -549,11 +621,14 @@ class ExtremumSeeker:
             self._pinned = 0        # zeta still on its way: a new window
         return self._pinned >= self.n_period
 
-    def _wake_moved(self, J: float, J_mean: float, eta: float) -> bool:
+    def _wake_moved(self, J: float, J_mean: float, J_square: float, eta: float) -> bool:
         """The objective jumped above its period mean (the wake has moved), or the follower is inside
-        the no-fly boundary's guard (S13)."""
+        the no-fly boundary's guard (S13). In turbulence the jump must also clear ``hold_margin_sigmas``
+        of the objective's spread over the period (mean square ``J_square``; S16)."""
         p = self.params
-        return J > J_mean + p.shift_rise_deg or eta < p.zones.no_fly_eta_b + p.shift_guard_eta_b
+        spread = math.sqrt(max(J_square - J_mean * J_mean, 0.0)) if self.turbulent else 0.0
+        rise = p.shift_rise_deg + p.hold_margin_sigmas * spread
+        return J > J_mean + rise or eta < p.zones.no_fly_eta_b + p.shift_guard_eta_b
 
     def _widen(self, eta: float) -> None:
         """Step the estimate outward of the larger of itself and the flown ``eta`` [b], then learn the
@@ -570,10 +645,21 @@ class ExtremumSeeker:
         z = self.params.zones
         if self._boundary_hold:
             self.estimate.eta = self.hold.step(eta, self.estimate.eta)
-        if self._held(mean > max(z.optimum_pitch_deg, self._pitch_hold + self.params.reengage_margin_deg)):
+        rise = max(z.optimum_pitch_deg, self._pitch_hold + self.params.reengage_margin_deg)
+        rise += self._pitch_hysteresis_deg()
+        if self._held(mean > rise):
             self._enter(Mode.FINE if mean < z.gain_pitch_deg else Mode.COARSE)
             # the window's products are from before the stop (and before whatever moved the wake) (S12)
             self._restart_window()
+
+    def _pitch_hysteresis_deg(self) -> float:
+        """In turbulence the mean pitch's wanderings must not flip the zones: a return to the green zone
+        or a re-engagement needs HYSTERESIS_SIGMAS standard deviations of the one-period mean pitch over
+        the last NOISE_PERIODS periods more, the stop on the 3.9 deg margin as many less (S16); in calmer
+        air nothing."""
+        if not self.turbulent or len(self._pitch_means) < 2:
+            return 0.0
+        return HYSTERESIS_SIGMAS * float(np.std(self._pitch_means))
 
     def _restart_window(self) -> None:
         """Start the demodulation afresh; a stop on the boundary waits until its window is full (S12)."""

@@ -368,7 +368,7 @@ class SeparationCommander:
         if self._resume_at is not None:
             schedule = SeparationPoint(schedule.xi_b, self._resume_at.eta_b, self._resume_at.zeta_b)
         wake_alpha = wake_lift_alpha(state, *self._lift_constants) if self.es.params.objective == "wake_lift" else 0.0
-        c, status = self.es.step(sep, state.theta_rad, *self.last_cmd, schedule, wake_alpha)
+        c, status = self.es.step(sep, state.theta_rad, *self.last_cmd, schedule, wake_alpha, state.down_accel_m_s2)
         self._last = (SeparationPoint(*c), status)
         return self._last
 
