@@ -422,15 +422,15 @@ class ExtremumSeeker:
         self._pitch = _PeriodMean(n)
         self._objective_mean = _PeriodMean(n)
         self._objective_square = _PeriodMean(n)
-        #: the band-passed (eta, zeta, J)'s mean squares over the current period, and the RMS of the last
-        #: NOISE_PERIODS whole periods: the noise floor at the dither
-        self._band_power = np.zeros(3)
+        #: the band-passed (eta, zeta)'s sums of squares over the current period, and their RMS over each of
+        #: the last NOISE_PERIODS whole periods: the noise floor at the dither
+        self._band_power = [0.0, 0.0]
         self._band_rms_periods: deque = deque(maxlen=NOISE_PERIODS)
         #: the flown eta's variance within each of the last NOISE_PERIODS periods [b^2], and the one-period
         #: mean pitch at each of their ends [deg]
         self._eta_variances: deque = deque(maxlen=NOISE_PERIODS)
         self._pitch_means: deque = deque(maxlen=NOISE_PERIODS)
-        #: the follower's vertical acceleration and its square, period means: how rough the air is
+        #: the follower's vertical acceleration and its square, period means over the approach: how rough the air is
         self._accel = (_PeriodMean(n), _PeriodMean(n))
         self.turbulent = False           # the air was rough when the search engaged (S16)
         self._track = np.zeros((2, n))   # last period's (eta, zeta), a ring (rows: fast reductions)
@@ -459,24 +459,22 @@ class ExtremumSeeker:
         J = self._objective(theta, command_e, command_T, wake_alpha)
         mean = math.degrees(self._pitch.step(theta))
         J_mean = self._objective_mean.step(J)
-        J_square = self._objective_square.step(J * J)
+        J_square = self._objective_square.step(J * J) if self.turbulent else 0.0
         self._track[:, self._n_track % self.n_period] = (sep.eta, sep.zeta)
         self._n_track += 1
-        a_mean = self._accel[0].step(down_accel)
-        rough = self._accel[1].step(down_accel * down_accel) - a_mean * a_mean > self.params.turbulent_accel_m_s2 ** 2
         if self.mode is Mode.APPROACH:
+            rough = self._rough(down_accel)
             band = self._band_rms()
             if self._settled_in_green(sep, band, rough):
                 self._engage(sep, J, band, rough)
         tp = (self._k - self.k_act) * self.dt
         y_J = self.bpf_J.step(J)
         y_eta, y_zeta = self.bpf_eta.step(sep.eta), self.bpf_zeta.step(sep.zeta)
-        self._band_power += (y_eta * y_eta, y_zeta * y_zeta, y_J * y_J)
+        power = self._band_power
+        power[0] += y_eta * y_eta
+        power[1] += y_zeta * y_zeta
         if self._k % self.n_period == 0:
-            self._band_rms_periods.append(np.sqrt(self._band_power / self.n_period))
-            self._band_power[:] = 0.0
-            self._eta_variances.append(float(self._track[0].var()))
-            self._pitch_means.append(mean)
+            self._end_period(mean)
         if self.mode is Mode.PHASE_SYNC:
             self._synchronise(tp, y_J, y_eta, y_zeta)
         elif self.mode in SEEKING:
@@ -527,13 +525,27 @@ class ExtremumSeeker:
             return 0.0
         return self.params.hold_margin_sigmas * math.sqrt(sum(self._eta_variances) / len(self._eta_variances))
 
+    def _rough(self, down_accel: float) -> bool:
+        """The vertical acceleration's [m/s^2] standard deviation over the last period above
+        ``turbulent_accel_m_s2``: the air is rough (S16)."""
+        a_mean = self._accel[0].step(down_accel)
+        variance = self._accel[1].step(down_accel * down_accel) - a_mean * a_mean
+        return variance > self.params.turbulent_accel_m_s2 ** 2
+
+    def _end_period(self, mean: float) -> None:
+        """Once a dither period: the period's band RMS, the flown eta's variance, the mean pitch [deg]."""
+        self._band_rms_periods.append(tuple(math.sqrt(x / self.n_period) for x in self._band_power))
+        self._band_power[:] = (0.0, 0.0)
+        self._eta_variances.append(float(self._track[0].var()))
+        self._pitch_means.append(mean)
+
     def _band_rms(self):
-        """The band noise (eta, zeta [b], objective [deg]): the least RMS of the band-passed signals over
-        each of the last NOISE_PERIODS periods, so that a one-off transient (the approach's) is not
-        counted as noise; None until that many periods have passed."""
+        """The band noise (eta, zeta) [b]: the least RMS of the band-passed separations over each of the
+        last NOISE_PERIODS periods, so that a one-off transient (the approach's) is not counted as noise;
+        None until that many periods have passed."""
         if len(self._band_rms_periods) < NOISE_PERIODS:
             return None
-        return tuple(float(v) for v in np.min(self._band_rms_periods, axis=0))
+        return tuple(min(v) for v in zip(*self._band_rms_periods))
 
     # ------------------------------------------------------------------ the logic controller (Table 7.1)
     def _enter(self, mode: Mode) -> None:
@@ -574,11 +586,11 @@ class ExtremumSeeker:
         ring = np.roll(self._track, -(self._n_track % self.n_period), axis=1)   # oldest first
         half = self.n_period // 2
         drift = np.abs(ring[:, half:].mean(axis=1) - ring[:, :half].mean(axis=1))
-        return bool(np.all(drift < SETTLED_B + 2.0 * np.array(band[:2])))
+        return bool(np.all(drift < SETTLED_B + 2.0 * np.array(band)))
 
     def _engage(self, sep, J: float, band, rough: bool) -> None:
         """Approach -> phase synchronisation: the estimate starts where the follower flies; in ``rough`` air
-        (with a band noise ``band`` measured) the search runs as in turbulence (S16)."""
+        (with a band noise ``band`` (eta, zeta) [b] measured) the search runs as in turbulence (S16)."""
         self.turbulent = self.hold.total = rough and band is not None
         self.estimate.start(sep.eta, sep.zeta)
         self.k_act = self._k
