@@ -21,7 +21,9 @@ The loop of Fig. 7.5, one piece each:
   pinned on the no-fly boundary (held there by :class:`BoundaryHold`) and re-engages if the mean
   pitch rises again; it never commands the inner wake (eta < 1). A sudden rise of the objective (the
   wake has moved) or the follower drifting to the boundary steps the estimate outward and restarts
-  the search with the phase synchronisation (docs/extremum-seeking.md S13).
+  the search with the phase synchronisation (docs/extremum-seeking.md S13). In rough air (the
+  follower's vertical acceleration) the settling, the boundary margin, the wake-step test and the
+  zones are scaled by the measured spread (S16).
 
 Separations in wingspans, the objective in degrees, time in seconds.
 """
