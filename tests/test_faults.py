@@ -20,6 +20,7 @@ RECOVERED_AFTER_S = 3.0
 LINK_TOPICS = ("/follower/separation_command", "/follower/es_status", "/follower/link_diagnostics",
                "/link/leader_state")
 FAULT_AT_S = 420.0     # link_blackout (5 s) and link_loss: after the ES stopped at the optimum (269 s)
+CONVERGED_BY_S = 700.0  # the light-turbulence runs converge within E4's bound (tests/test_es_experiments.py)
 
 
 @pytest.fixture(scope="module")
@@ -43,11 +44,12 @@ def test_follower_stays_controlled_and_out_of_the_inner_wake(runs, name):
 
 
 def test_latency_is_dead_reckoned_and_seeking_converges(runs):
-    """200-260 ms old leader states, light turbulence: the ES still finds the optimum (E1's box, V-targets)."""
+    """200-260 ms old leader states, light turbulence: the ES still finds the optimum (E1's box, V-targets),
+    within E4's 700 s."""
     rep = summary(runs["link_latency"])
     assert rep["link_max_data_age_s"] == pytest.approx(0.26) and rep["link_lost_s"] == 0.0
     assert rep["link_rejected_stale"] > 0                     # jitter reorders; late ones refused
-    assert rep["es_converged"]
+    assert rep["es_converged"] and rep["es_converged_at_s"] <= CONVERGED_BY_S
     assert_in_e1_box(rep)
 
 
@@ -65,7 +67,7 @@ def test_dropouts_and_corruption_are_rejected_never_used(runs):
     assert rep["link_rejected_range"] >= int((L["fault"] == "corrupt_range").sum()) > 0
     assert not D["accepted"][corrupt].any()                               # no corrupt frame fed a controller
     assert rep["link_lost_s"] == 0.0                                      # 0.4 s bursts are dead-reckoned
-    assert rep["es_converged"]
+    assert rep["es_converged"] and rep["es_converged_at_s"] <= CONVERGED_BY_S
 
 
 def test_blackout_at_the_optimum_stops_seeking_retreats_and_resumes(runs):
