@@ -22,8 +22,8 @@ The loop of Fig. 7.5, one piece each:
   pitch rises again; it never commands the inner wake (eta < 1). A sudden rise of the objective (the
   wake has moved) or the follower drifting to the boundary steps the estimate outward and restarts
   the search with the phase synchronisation (docs/extremum-seeking.md S13). In rough air (the
-  follower's vertical acceleration) the settling, the boundary margin, the wake-step test and the
-  zones are scaled by the measured spread (S16).
+  follower's vertical acceleration) the gradient is formed over three periods and the settling, the
+  boundary margin, the wake-step test and the zones are scaled by the measured spread (S16).
 
 Separations in wingspans, the objective in degrees, time in seconds.
 """
@@ -594,6 +594,9 @@ class ExtremumSeeker:
         """Approach -> phase synchronisation: the estimate starts where the follower flies; in ``rough`` air
         (with a band noise ``band`` (eta, zeta) [b] measured) the search runs as in turbulence (S16)."""
         self.turbulent = self.hold.total = rough and band is not None
+        if self.turbulent and isinstance(self.demodulator, SeparationDemodulator):
+            # a gradient over NOISE_PERIODS periods: the noise averages down (S16)
+            self.demodulator = SeparationDemodulator(NOISE_PERIODS * self.n_period, self.demodulator.amplitudes_b)
         self.estimate.start(sep.eta, sep.zeta)
         self.k_act = self._k
         for f, u in ((self.bpf_J, J), (self.bpf_eta, sep.eta), (self.bpf_zeta, sep.zeta)):
