@@ -99,14 +99,6 @@ class Scenario:
                 current = c
         return current
 
-    def turbulence_at(self, t: float) -> str:
-        """The turbulence level in force at time t [s] (``turbulence`` before the first change)."""
-        level = self.turbulence
-        for c in self.turbulence_schedule:
-            if c.time_s <= t + 1e-9:
-                level = c.level
-        return level
-
     def wake_offset(self, t: float) -> tuple[float, float]:
         """(eta_b, zeta_b) [b] the leader's wake has moved by at time t [s] (``wake_shift``; 0 before it)."""
         shift = self.wake_shift
