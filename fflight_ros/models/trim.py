@@ -155,10 +155,7 @@ def trim(plant: Plant, fixed: dict, airspeed: float, wake=NO_WAKE, engine=None,
         raise TrimError(f"a trim needs at least 2 fixed quantities, found {len(fixed)}")
     if len(free) < 3:
         raise TrimError(f"too many fixed quantities ({len(fixed)}): at most 5")
-    values = {n: 0.0 for n in TRIM_VARIABLES}
-    values.update(_GUESS)
-    if guess is not None:
-        values.update({n: getattr(guess, n) for n in TRIM_VARIABLES})
+    values = _start(guess)
     values.update(fixed)
     wake = wake.vector()
     scale = np.array([1e5 if n in ("T_h", "delta_T") else 0.01 for n in free])
@@ -212,21 +209,17 @@ def min_thrust_trim(plant: Plant, airspeed: float, wake, bounds: dict, diff_thru
         raise TrimError(f"unknown trim variable '{unknown[0]}'")
     names = list(TRIM_VARIABLES)
     scale = np.array([1e5 if n in ("T_h", "delta_T") else 0.01 for n in names])
-    values = {n: 0.0 for n in names}
-    values.update(_GUESS)
-    if guess is not None:
-        values.update({n: getattr(guess, n) for n in names})
+    values = _start(guess)
     wake_vector = wake.vector()
     i_T, i_dT = names.index("T_h"), names.index("delta_T")
 
     def residual(z):
         return _residual(plant, airspeed, dict(zip(names, (z * scale).tolist())), wake_vector, level)
 
-    box = [(None, None)] * len(names)
-    for n, (lo, hi) in bounds.items():
-        box[names.index(n)] = (lo / scale[names.index(n)], hi / scale[names.index(n)])
-    x0 = np.array([min(max(values[n] / s, lo if lo is not None else -np.inf), hi if hi is not None else np.inf)
-                   for n, s, (lo, hi) in zip(names, scale, box)])
+    lo = np.array([bounds.get(n, (-np.inf, np.inf))[0] for n in names]) / scale
+    hi = np.array([bounds.get(n, (-np.inf, np.inf))[1] for n in names]) / scale
+    x0 = np.clip(np.array([values[n] for n in names]) / scale, lo, hi)
+    box = list(zip(lo.tolist(), hi.tolist()))
     # |delta_T| <= f T_h as two linear inequalities (both scaled alike)
     f = diff_thrust_fraction
     cons = [{"type": "eq", "fun": residual},
@@ -239,6 +232,15 @@ def min_thrust_trim(plant: Plant, airspeed: float, wake, bounds: dict, diff_thru
     best = dict(zip(names, (sol.x * scale).tolist()))
     return trim(plant, {"delta_a": best["delta_a"], "delta_T": best["delta_T"]}, airspeed, wake=wake,
                 engine=engine, guess=guess, level=level)
+
+
+def _start(guess: "TrimResult | None") -> dict:
+    """Where a trim solver starts: zero, the cruise guess, or ``guess``'s values (by variable name)."""
+    values = {n: 0.0 for n in TRIM_VARIABLES}
+    values.update(_GUESS)
+    if guess is not None:
+        values.update({n: getattr(guess, n) for n in TRIM_VARIABLES})
+    return values
 
 
 def _describe(fixed: dict) -> str:
