@@ -158,6 +158,7 @@ def test_autopilot_kernels_take_the_state_fields_by_name():
     def params(fn):
         return list(inspect.signature(_source(fn)).parameters)
     assert params(formation_hold.hold_measurement)[1:] == own + lead
-    assert params(formation_hold._hold_step)[9:] == own + lead
+    assert params(formation_hold._hold_step)[6:10] == ["xi_b", "eta_b", "zeta_b", "retreat"]
+    assert params(formation_hold._hold_step)[10:] == own + lead
     assert params(autopilot.conventional_measurement)[3:] == own
     assert params(autopilot._conventional_step)[9:] == own

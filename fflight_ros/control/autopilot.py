@@ -42,6 +42,7 @@ class FormationSettings:
     xi_command_rate_m_s: float = field(metadata=field_range(0.0, None, lo_open=True))
     eta_command_rate_m_s: float = field(metadata=field_range(0.0, None, lo_open=True))
     zeta_command_rate_m_s: float = field(metadata=field_range(0.0, None, lo_open=True))
+    eta_retreat_rate_m_s: float = field(metadata=field_range(0.0, None, lo_open=True))
     cross_track_rate_from: str = field(metadata={"choices": ("heading", "course")})
     roll_observer: bool  # the follower's roll-axis disturbance observer (K18)
 

@@ -1,10 +1,10 @@
 """Formation-hold: the conventional loops remapped to the separations (thesis §6.1).
 
 xi through auto-thrust (a P loop on xi makes the airspeed command, L1799, with a relative-speed
-term: docs/controller-design.md K19), zeta through
-the altitude loops (z -> zeta b, L1844), eta through the cross-track loops and their
-PID (y -> eta b, L1887). The separation commands pass rate limiters outside the loops
-(1 m/s, L1864, L1933). The follower uses its own states and only what the air-to-air
+term: docs/controller-design.md K19), zeta through the altitude loops (z -> zeta b, L1844), eta
+through the cross-track loops and their PID (y -> eta b, L1887). The separation commands pass
+rate limiters outside the loops (1 m/s, L1864, L1933; eta faster in a retreat from severe air,
+docs/extremum-seeking.md S17). The follower uses its own states and only what the air-to-air
 link carries of the leader: N, E, D, heading and sideslip (Eq. 3.14's Psi*; or, for a
 'ground' track, the velocity states and attitude its course is computed from) and vertical
 rate (so that the vertical loop's derivative is the relative one, matching z = zeta b).
@@ -33,10 +33,12 @@ __all__ = ["LEADER_MEASURED", "PARAMS", "hold_measurement", "FormationHold"]
 LEADER_MEASURED = ("north_m", "east_m", "down_m", "u_m_s", "v_m_s", "w_m_s", "phi_rad", "theta_rad", "psi_rad",
                    "beta_rad", "down_rate_m_s")
 #: formation-hold's constants in :attr:`FormationHold.params`, in order: the span [m], the xi loop's
-#: K_xi [1/s] and T_xi_d [s], the trim airspeed [m/s], the command rate limiters' steps [m], and the
-#: switches (1.0 on): y-dot from the ground course, Psi* from the leader's air data
-PARAMS = ("span", "K_xi", "T_xi_d", "airspeed_trim", "xi_step", "eta_step", "zeta_step", "course", "air_track")
-SPAN, K_XI, T_XI_D, V_TRIM, XI_STEP, ETA_STEP, ZETA_STEP, COURSE, AIR_TRACK = range(len(PARAMS))
+#: K_xi [1/s] and T_xi_d [s], the trim airspeed [m/s], the command rate limiters' steps [m] (eta's twice:
+#: its own and a retreat's), and the switches (1.0 on): y-dot from the ground course, Psi* from the
+#: leader's air data
+PARAMS = ("span", "K_xi", "T_xi_d", "airspeed_trim", "xi_step", "eta_step", "zeta_step", "eta_retreat_step", "course",
+          "air_track")
+SPAN, K_XI, T_XI_D, V_TRIM, XI_STEP, ETA_STEP, ZETA_STEP, ETA_RETREAT_STEP, COURSE, AIR_TRACK = range(len(PARAMS))
 
 
 @jitable
@@ -63,8 +65,8 @@ def hold_measurement(c, north_m, east_m, down_m, u_m_s, v_m_s, w_m_s, p_rad_s, q
 
 
 @njit
-def _hold_step(c, commanded, lon_c, lon_x, lat_c, lat_x, xi_b, eta_b, zeta_b, north_m, east_m, down_m, u_m_s, v_m_s,
-               w_m_s, p_rad_s, q_rad_s, r_rad_s, phi_rad, theta_rad, psi_rad, down_rate_m_s, down_accel_m_s2,
+def _hold_step(c, commanded, lon_c, lon_x, lat_c, lat_x, xi_b, eta_b, zeta_b, retreat, north_m, east_m, down_m, u_m_s,
+               v_m_s, w_m_s, p_rad_s, q_rad_s, r_rad_s, phi_rad, theta_rad, psi_rad, down_rate_m_s, down_accel_m_s2,
                airspeed_m_s, alpha_rad, beta_rad, elevator_rad, aileron_rad, rudder_rad, leader_north_m,
                leader_east_m, leader_down_m, leader_u_m_s, leader_v_m_s, leader_w_m_s, leader_phi_rad,
                leader_theta_rad, leader_psi_rad, leader_beta_rad, leader_down_rate_m_s):
@@ -77,7 +79,7 @@ def _hold_step(c, commanded, lon_c, lon_x, lat_c, lat_x, xi_b, eta_b, zeta_b, no
         leader_theta_rad, leader_psi_rad, leader_beta_rad, leader_down_rate_m_s)
     b = c[SPAN]
     commanded[0] = xi_c = rate_limited(commanded[0], xi_b * b, c[XI_STEP])
-    commanded[1] = eta_c = rate_limited(commanded[1], eta_b * b, c[ETA_STEP])
+    commanded[1] = eta_c = rate_limited(commanded[1], eta_b * b, c[ETA_RETREAT_STEP] if retreat else c[ETA_STEP])
     commanded[2] = zeta_c = rate_limited(commanded[2], zeta_b * b, c[ZETA_STEP])
     # follower too far behind (xi > xi_c) or falling back (xi' > 0) -> fly faster
     airspeed_c = c[V_TRIM] + c[K_XI] * (sep.xi * b - xi_c + c[T_XI_D] * rate.xi * b)
@@ -109,6 +111,7 @@ class FormationHold:
         f = config.formation
         self.params = np.array([span, gains.xi_hold.K_xi, gains.xi_hold.T_xi_d, trim.airspeed,
                                 f.xi_command_rate_m_s * dt, f.eta_command_rate_m_s * dt, f.zeta_command_rate_m_s * dt,
+                                f.eta_retreat_rate_m_s * dt,
                                 float(f.cross_track_rate_from == "course"), float(track == "air")])
         #: the rate-limited separation command (xi, eta, zeta) [m]
         self.commanded = np.array([initial.xi_b * span, initial.eta_b * span, initial.zeta_b * span])
@@ -125,10 +128,10 @@ class FormationHold:
         initialize_bumpless(self.lon, self.lat, ml, mt, trim)
 
     def step(self, own, leader, command) -> Commands:
-        """Demand for this tick; ``command`` has xi_b, eta_b, zeta_b."""
+        """Demand for this tick; ``command`` has xi_b, eta_b, zeta_b [b] and retreat."""
         de, da, dr, T = _hold_step(self.params, self.commanded, self.lon.params, self.lon.x, self.lat.params,
-                                   self.lat.x, command.xi_b, command.eta_b, command.zeta_b, *measured(own),
-                                   *_leader_measured(leader))
+                                   self.lat.x, command.xi_b, command.eta_b, command.zeta_b, command.retreat,
+                                   *measured(own), *_leader_measured(leader))
         return Commands(de, da, dr, T, 0.0)
 
 

@@ -21,12 +21,15 @@ SEPARATION_LIMIT_B = 20.0
 
 @dataclass(frozen=True)
 class SeparationPoint:
-    """A separation [b] (xi behind +, eta starboard +, zeta below +), from ``time_s`` on for a command."""
+    """A separation [b] (xi behind +, eta starboard +, zeta below +), from ``time_s`` on for a command;
+    a command with ``retreat`` is flown at formation-hold's retreat rate in eta."""
 
     xi_b: float = field(metadata=field_range(1.0, 100.0))
     eta_b: float = field(metadata=field_range(-SEPARATION_LIMIT_B, SEPARATION_LIMIT_B))
     zeta_b: float = field(metadata=field_range(-SEPARATION_LIMIT_B, SEPARATION_LIMIT_B))
     time_s: float = field(default=0.0, metadata=field_range(0.0))
+    #: leaving the strong wake: formation-hold moves its eta command at its retreat rate
+    retreat: bool = False
 
 
 @dataclass(frozen=True)

@@ -169,7 +169,7 @@ _COMMAND = tuple(_COMMAND_FIELDS[n] for n in Commands._fields)
 _LEADER_STATE = tuple(_LEADER + n for n in State._fields)
 _SEPARATION = tuple(f"{n}_b" for n in Separation._fields)
 _SEPARATION_EFF = tuple(f"{n}_eff_b" for n in Separation._fields)
-_SEPARATION_COMMAND = ("xi_b", "eta_b", "zeta_b")
+_SEPARATION_COMMAND = ("xi_b", "eta_b", "zeta_b", "retreat")
 _WAKE = tuple(_WAKE_FIELDS[n] for n in Increments._fields)
 
 def _link_body(link: LinkFrame, dt_ns: int) -> tuple:
@@ -187,7 +187,8 @@ _BODIES = {
     "Separation": ((*_SEPARATION, *_SEPARATION_EFF, "time_separation_s"),
                    lambda sep, dt_ns: (*sep[0], *sep[1], sep[2])),
     "WakeLoads": (_WAKE, lambda wake, dt_ns: increments(*wake)),
-    "SeparationCommand": (_SEPARATION_COMMAND, lambda point, dt_ns: (point.xi_b, point.eta_b, point.zeta_b)),
+    "SeparationCommand": (_SEPARATION_COMMAND, lambda point, dt_ns: (point.xi_b, point.eta_b, point.zeta_b,
+                                                                     point.retreat)),
     "LinkFrame": (("received", "fault", *_STAMP, f"{_LEADER}tick", *_LEADER_STATE), _link_body),
     "EsStatus": (EsStatus._fields, None),
     "LinkDiagnostics": (LinkDiagnostics._fields, None),
@@ -260,8 +261,9 @@ _READ = {
     "ActuatorCommand": ((_COMMAND,), lambda k, cmd: (k, Commands._make(cmd))),
     "Separation": ((_SEPARATION, _SEPARATION_EFF, ("time_separation_s",)),
                    lambda k, exact, eff, t_star: (k, (Separation._make(exact), Separation._make(eff), t_star))),
-    "SeparationCommand": ((("xi_b",), ("eta_b",), ("zeta_b",)),
-                          lambda k, xi, eta, zeta: (k, SeparationPoint(xi_b=xi, eta_b=eta, zeta_b=zeta))),
+    "SeparationCommand": ((("xi_b",), ("eta_b",), ("zeta_b",), ("retreat",)),
+                          lambda k, xi, eta, zeta, retreat: (k, SeparationPoint(xi_b=xi, eta_b=eta, zeta_b=zeta,
+                                                                                retreat=retreat))),
     "EsStatus": ((EsStatus._fields,), lambda k, status: (k, EsStatus._make(status))),
     "LinkFrame": ((("received",), ("fault",), (f"{_LEADER}tick",), _LEADER_STATE), _link_frame),
     "LinkDiagnostics": ((LinkDiagnostics._fields,), lambda k, diag: (k, LinkDiagnostics._make(diag))),

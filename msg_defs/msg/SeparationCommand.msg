@@ -4,3 +4,4 @@ uint64 tick
 float64 xi_b
 float64 eta_b
 float64 zeta_b
+bool retreat                # leaving the strong wake (severe air): eta flown at formation-hold's retreat rate
