@@ -158,3 +158,29 @@ def test_separation_demodulation_sees_through_the_axes_coupling():
     half = 0.5 * p.amplitude_eta_b, 0.5 * p.amplitude_zeta_b
     assert got["separation"] == pytest.approx((g[0] * half[0], g[1] * half[1]), rel=1e-6)
     assert got["decoupled"][1] > 0.0
+
+
+def test_severe_air_is_recognised_fast_and_left_only_after_a_calm_minute():
+    """control/rough_air.py (docs/extremum-seeking.md S17): white vertical acceleration of 0.6 m/s^2 (moderate
+    air's largest 5 s spread is 0.89) is never severe; 2 m/s^2 from 100 s is recognised within the 5 s window;
+    0.3 m/s^2 from 200 s is called calm on the first tick the last 60 s's standard deviation (computed here
+    from the samples) is below 1.0 m/s^2, and stays so."""
+    import numpy as np
+
+    from fflight_ros.control.extremum_seeking import load_es
+    from fflight_ros.control.rough_air import SevereAirWatch
+    dt = 0.02
+    watch = SevereAirWatch(load_es().severe_air, dt)
+    rng = np.random.default_rng(7)
+    t = np.arange(0.0, 400.0, dt)
+    sigma = np.where(t < 100.0, 0.6, np.where(t < 200.0, 2.0, 0.3))
+    severe = np.array([watch.step(a) for a in rng.standard_normal(t.size) * sigma])
+    assert not severe[t < 100.0].any()
+    on = t[np.flatnonzero(severe)[0]]
+    off = t[np.flatnonzero(severe)[-1] + 1]
+    assert 100.0 < on <= 105.0 and severe[(t >= on) & (t < 200.0)].all()
+    a = np.random.default_rng(7).standard_normal(t.size) * sigma
+    n = int(round(60.0 / dt))
+    spread = np.array([a[i - n + 1:i + 1].std() for i in range(n - 1, t.size)])
+    calm = t[n - 1:][(t[n - 1:] >= 200.0) & (spread < 1.0)][0]
+    assert off == calm and 230.0 < off < 260.0 and not severe[t >= off].any()

@@ -40,6 +40,7 @@ import numpy as np
 from ..config import field_range, load
 from ..models._jit import njit
 from .blocks import DiscreteFilter, LowPass
+from .rough_air import SevereAirParams
 
 __all__ = ["Zones", "ESParams", "load_es", "PitchObserver", "EsStatus", "ExtremumSeeker", "band_pass", "eta_floor",
            "Mode", "MODES", "SeparationDemodulator", "PerAxisDemodulator", "DecoupledDemodulator",
@@ -90,6 +91,7 @@ class ESParams:
     shift_widen_eta_b: float = field(metadata=field_range(0.0, 1.0))
     turbulent_accel_m_s2: float = field(metadata=field_range(0.0, 100.0, lo_open=True))
     zones: Zones
+    severe_air: SevereAirParams
 
 
 def load_es(directory=None, overrides=None) -> ESParams:
@@ -265,6 +267,7 @@ class Mode(Enum):
     FINE = "fine"                   # yellow zone (mean pitch below 4.1 deg): gains scaled (L2358)
     OPTIMUM_HOLD = "optimum_hold"   # red zone (below 3.9 deg) or stopped on the boundary: dither off
     LINK_LOST = "link_lost"         # stopped by the supervisor above while the air-to-air link is lost
+    SEVERE_AIR = "severe_air"       # stopped by the supervisor above in severe turbulence (control/rough_air.py)
 
 
 #: the modes' message strings, in the order plots stack them

@@ -11,7 +11,8 @@ reports state(k) and its autopilot's command, then integrates to k+1;
 :class:`FollowerInWake` reports its state(k), separation and wake loads (it applies the
 frozen-field delay itself, since t* depends on its own position and airspeed) and
 integrates with command(k) when that arrives; :class:`SeparationCommander` answers with the
-separation command (retreating while the receiver of tick k-1 said the link is lost);
+separation command (retreating while the receiver of tick k-1 said the link is lost, or in
+severe air);
 :class:`LinkedFormationHold` validates and dead-reckons what the link delivered and answers with
 formation-hold's demand and the link diagnostics; the complementary filter turns the
 demand into command(k).
@@ -29,10 +30,11 @@ import numpy as np
 from ..config import FflightError
 from ..control.autopilot import ConventionalAutopilot
 from ..control.complementary_filter import ComplementaryFilter, rudder_gearing, rudder_share_limit, thrust_gearing
-from ..control.extremum_seeking import EsStatus, ExtremumSeeker, eta_floor
+from ..control.extremum_seeking import EsStatus, ExtremumSeeker, Mode, eta_floor
 from ..control.formation_hold import FormationHold
 from ..control.gains import Gains
 from ..control.link_receiver import LOST_STATUSES, LeaderReceiver, LinkDiagnostics, retreat
+from ..control.rough_air import SevereAirWatch
 from ..models.aircraft import Aircraft, Commands, State
 from ..models.encounter import ENCOUNTER_FIELDS, LEADER_FIELDS, NEGATIVE_DELAY, OK, encounter
 from ..models.lift_balance import wake_lift_alpha
@@ -312,7 +314,9 @@ class SeparationCommander:
     actuator command of the tick to the pitch observer for the next one. ``link_status`` is the
     link receiver's status of tick k-1 (None at tick 0): while it says lost or recovering the
     supervisor stops seeking and holds the last command moved out to the safe lateral separation;
-    when the link is back, a fresh ES approaches the optimum it had estimated and seeks again.
+    when the link is back, a fresh ES approaches the optimum it had estimated and seeks again. Severe
+    air (control/rough_air.py, from the follower's vertical acceleration) does the same, further out,
+    until the air has calmed.
     """
 
     def __init__(self, s: RunSetup):
@@ -330,8 +334,9 @@ class SeparationCommander:
         self._lift_constants = (plant.m, plant.g, s.models.atmosphere.rho, af.geometry.wing_area_m2,
                                 af.aerodynamics.CL_alpha)
         self.es = self._new_es()
+        self.severe_air = SevereAirWatch(self.params.severe_air, s.dt) if self.params is not None else None
         self._resume_at: SeparationPoint | None = None     # where a resumed ES approaches
-        self._retreat: tuple | None = None                 # (command, status) while the link is lost
+        self._retreat: tuple | None = None                 # (command, status) while retreating
         self._last = (s.scenario.initial, IDLE_STATUS)
 
     def _resume_point(self, xi_b: float, status) -> SeparationPoint:
@@ -351,12 +356,17 @@ class SeparationCommander:
 
     def step(self, k: int, sep: Separation, state, link_status: str | None = None):
         """(SeparationPoint, EsStatus) of tick k from the follower's separation and State."""
-        if link_status in LOST_STATUSES:
-            if self._retreat is None:
+        severe = self.severe_air is not None and self.severe_air.step(state.down_accel_m_s2)
+        if severe or link_status in LOST_STATUSES:
+            # severe air's wider retreat wins over a lost link's (docs/extremum-seeking.md S17)
+            mode = Mode.SEVERE_AIR.value if severe else Mode.LINK_LOST.value
+            if self._retreat is None or self._retreat[1].mode != mode:
                 cmd, status = self._last
-                if self.es is not None and status.mode != "approach":
+                if self.es is not None and status.mode != "approach" and self._retreat is None:
                     self._resume_at = self._resume_point(cmd.xi_b, status)
-                self._retreat = (SeparationPoint(*retreat(cmd, self.retreat)), status._replace(mode="link_lost"))
+                where = self.retreat if not severe else dataclasses.replace(
+                    self.retreat, margin_b=self.params.severe_air.retreat_margin_b)
+                self._retreat = (SeparationPoint(*retreat(cmd, where), retreat=severe), status._replace(mode=mode))
             return self._retreat
         if self._retreat is not None:
             self._retreat = None

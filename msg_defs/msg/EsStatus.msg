@@ -3,7 +3,8 @@
 std_msgs/Header header
 uint64 tick
 string mode                 # disengaged | approach | phase_sync | coarse | fine | optimum_hold |
-                            # link_lost (stopped and retreating while the air-to-air link is lost)
+                            # link_lost (stopped and retreating while the air-to-air link is lost) |
+                            # severe_air (stopped and retreating in severe turbulence)
 float64 phase_eta_rad       # learned plant lag of each axis at the dither frequency
 float64 phase_zeta_rad
 float64 gradient_eta        # demodulated objective gradient times half the dither amplitude in force:
