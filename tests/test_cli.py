@@ -114,7 +114,7 @@ def test_run_records_only_the_topics_named(tmp_path, capsys):
         for key, values in a[topic][1].items():
             assert (values == b[topic][1][key]).all(), (topic, key)
     info = yaml.safe_load(recording_metadata(some)["rosbag2"]["serialized_metadata"])
-    listed = [t["topic_metadata"]["name"] for t in info["rosbag2_bagfile_information"]["topics_with_message_count"]]
+    listed = [t["topic_metadata"]["name"] for t in info["topics_with_message_count"]]
     assert listed == ["/clock", *SUMMARY_TOPICS]
 
 

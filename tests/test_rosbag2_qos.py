@@ -1,7 +1,10 @@
 """The recordings' QoS as rosbag2 reads it, and as the graph's publishers offer it.
 
-rosbag2 (Kilted) reads a recording's QoS in two places, by these rules:
-* the ``rosbag2`` metadata record (rosbag2_storage/include/rosbag2_storage/yaml.hpp,
+A recording's ``rosbag2`` metadata record holds ``ROS_DISTRO``, the one key rosbag2's MCAP plugin
+reads from it (rosbag2_storage_mcap/src/mcap_storage.cpp, ``get_metadata``), and ``serialized_metadata``,
+the BagMetadata map with ``version`` at its top, as rosbags writes it (rosbags/rosbag2/storage_mcap.py).
+rosbag2 (Kilted) reads a recording's QoS by these rules:
+* the BagMetadata map (rosbag2_storage/include/rosbag2_storage/yaml.hpp,
   ``convert<TopicMetadata>::decode``): from version 9 on, each topic's ``offered_qos_profiles``
   is a YAML sequence of profiles (before 9, a string holding one);
 * each MCAP channel's ``offered_qos_profiles`` metadata: the same sequence as YAML text
@@ -62,8 +65,10 @@ def _profile(node: dict) -> tuple:
 
 def recorded_qos(path) -> dict:
     """{topic: sorted decoded profiles} from the metadata record, asserting the channels say the same."""
-    info = yaml.safe_load(recording_metadata(path)["rosbag2"]["serialized_metadata"])["rosbag2_bagfile_information"]
-    assert info["version"] == 9
+    record = recording_metadata(path)["rosbag2"]
+    assert record["ROS_DISTRO"] == "kilted"           # what mcap_storage.cpp's get_metadata reads of it
+    info = yaml.safe_load(record["serialized_metadata"])
+    assert info["version"] == 9 and info["ros_distro"] == "kilted"
     meta = {}
     for entry in info["topics_with_message_count"]:
         topic = entry["topic_metadata"]

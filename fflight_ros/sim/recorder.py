@@ -3,7 +3,10 @@
 The in-process runner and the distributed recorder write the same files: one schema
 per message type (the .msg text with its nested types), one channel per topic with
 its offered QoS in the channel metadata, messages stamped with sim time, and at the
-end the ``rosbag2`` metadata record with the per-topic counts.
+end the ``rosbag2`` metadata record: ``ROS_DISTRO``, the one key rosbag2's MCAP plugin reads
+from it and writes into it (rosbag2_storage_mcap/src/mcap_storage.cpp, ``get_metadata`` and
+``update_metadata``; the rest it takes from the summary's Statistics, channels and schemas), and
+``serialized_metadata``, the BagMetadata map with the per-topic counts as rosbags writes it.
 """
 from __future__ import annotations
 
@@ -20,6 +23,8 @@ from .qos import offered_qos
 
 __all__ = ["McapRecorder", "CHUNK_SIZE_BYTES"]
 
+#: the rosbag2 distribution the recordings' metadata follows (QoS version 9)
+ROS_DISTRO = "kilted"
 #: uncompressed size of a recording's chunks: what a killed recorder or a full disk can lose
 CHUNK_SIZE_BYTES = 1 << 20
 
@@ -128,7 +133,8 @@ class McapRecorder:
         try:
             if self._writer.failed is None:
                 self._writer.flush()
-            self._writer.add_metadata("rosbag2", {"serialized_metadata": self._rosbag2_metadata()})
+            self._writer.add_metadata("rosbag2", {"ROS_DISTRO": ROS_DISTRO,
+                                                  "serialized_metadata": self._rosbag2_metadata()})
             self._writer.finish()
         except OSError:
             pass                    # the disk full: the file ends at its last whole record (RecordingFailed said so)
@@ -136,12 +142,15 @@ class McapRecorder:
             self._file.close()
 
     def _rosbag2_metadata(self) -> str:
-        """The rosbag2 metadata record's YAML (rosbag2 Kilted, version 9) of the messages written."""
+        """The BagMetadata map (rosbag2 Kilted, version 9) of the messages written, as YAML: ``version`` at
+        its top, as rosbags writes it into the ``rosbag2`` record (rosbags/rosbag2/storage_mcap.py,
+        ``close``); only metadata.yaml wraps it in ``rosbag2_bagfile_information``
+        (rosbag2_storage/src/rosbag2_storage/metadata_io.cpp)."""
         stats = self._writer.statistics
         first = stats.message_start_time
         duration = stats.message_end_time - first
         counts = {t: stats.channel_message_counts.get(c, 0) for t, c in self._channels.items()}
-        info = {"rosbag2_bagfile_information": {
+        info = {
             "version": 9, "storage_identifier": "mcap",
             "duration": {"nanoseconds": duration},
             "starting_time": {"nanoseconds_since_epoch": first},
@@ -156,7 +165,7 @@ class McapRecorder:
             "files": [{"path": self.path.name, "starting_time": {"nanoseconds_since_epoch": first},
                        "duration": {"nanoseconds": duration},
                        "message_count": stats.message_count}],
-            "custom_data": {}, "ros_distro": "kilted"}}
+            "custom_data": {}, "ros_distro": ROS_DISTRO}
         return yaml.safe_dump(info, sort_keys=False)
 
     def __enter__(self):
