@@ -239,6 +239,10 @@ def cmd_design(args) -> int:
     return 0
 
 
+BAG_HELP = ("MCAP file to write, or without the .mcap suffix a rosbag2 bag folder (NAME/NAME_0.mcap and "
+            "metadata.yaml; default: bags/<scenario>-<time>.mcap)")
+
+
 def _bag_path(args, scenario_name: str) -> Path:
     if args.bag is not None:
         return Path(args.bag)
@@ -275,6 +279,7 @@ def _scenario(args, m):
 def _finish_run(path, stats, args, aileron) -> int:
     """Print where the run went and its report (``aileron``: the airframe's aileron ActuatorLimits);
     exit status 1 if it stopped."""
+    from .sim.bag import mcap_file
     from .sim.report import SUMMARY_TOPICS, summarize
     where = f" on ROS domain {stats['domain']}" if "domain" in stats else ""
     print(f"recorded {path} ({stats['ticks']} ticks, real-time factor {stats['real_time_factor']:.1f}x){where}",
@@ -287,7 +292,7 @@ def _finish_run(path, stats, args, aileron) -> int:
     missing = [t for t in SUMMARY_TOPICS if t not in (getattr(args, "topics", None) or SUMMARY_TOPICS)]
     if missing:
         print(f"no report: it needs {', '.join(missing)} recorded", file=sys.stderr)
-    elif stats["ticks"] and path.is_file():
+    elif stats["ticks"] and mcap_file(path).is_file():
         _print(summarize(path, aileron=aileron), args.json, width=28)
     return 1 if stats["stopped"] else 0
 
@@ -639,7 +644,7 @@ def build_parser() -> argparse.ArgumentParser:
     r.add_argument("--in-process", action="store_true", help="all components in this process")
     r.add_argument("--duration", type=_positive, help="simulated seconds (default: the scenario's)")
     r.add_argument("--seed", type=int, help="turbulence seed (default: the scenario's)")
-    r.add_argument("--bag", type=Path, help="MCAP file to write (default: bags/<scenario>-<time>.mcap)")
+    r.add_argument("--bag", type=Path, help=BAG_HELP)
     r.add_argument("--topics", nargs="+", metavar="TOPIC",
                    help="record only these topics and /clock (default: every topic; the report needs "
                         "/leader/state /follower/state /follower/separation /follower/command)")
@@ -674,7 +679,7 @@ def build_parser() -> argparse.ArgumentParser:
     la.add_argument("--mode", choices=("lockstep", "realtime"), default="lockstep")
     la.add_argument("--duration", type=_positive, help="simulated seconds (default: the scenario's)")
     la.add_argument("--seed", type=int, help="turbulence seed (default: the scenario's)")
-    la.add_argument("--bag", type=Path, help="MCAP file to write (default: bags/<scenario>-<time>.mcap)")
+    la.add_argument("--bag", type=Path, help=BAG_HELP)
     la.add_argument("--composed", action="store_true", help="all nodes in one process (one executor)")
     la.add_argument("--nodes", help="start only these nodes here (comma-separated); the others run on another "
                     "host on the same ROS_DOMAIN_ID (docs/distributed.md, Across machines)")
@@ -687,7 +692,7 @@ def build_parser() -> argparse.ArgumentParser:
     la.set_defaults(func=cmd_launch)
 
     rl = sub.add_parser("replay", help="republish a recording on its topics and /clock")
-    rl.add_argument("bag", type=Path)
+    rl.add_argument("bag", type=Path, help="a recording: an MCAP file or a rosbag2 bag folder")
     pace = rl.add_mutually_exclusive_group()
     pace.add_argument("--rate", type=_positive, help="sim seconds per wall second (default 1)")
     pace.add_argument("--fast", action="store_true", help="as fast as the subscribers take it")
@@ -715,7 +720,7 @@ def build_parser() -> argparse.ArgumentParser:
     pa.set_defaults(func=cmd_param)
 
     rp = sub.add_parser("report", help="summarise a recorded run")
-    rp.add_argument("run", type=Path)
+    rp.add_argument("run", type=Path, help="a recording: an MCAP file or a rosbag2 bag folder")
     rp.add_argument("--from", dest="from_", type=_finite, default=0.0, help="window start [s]")
     rp.add_argument("--to", type=_finite, default=None, help="window end [s]")
     rp.add_argument("--json", action="store_true")

@@ -17,6 +17,7 @@ import yaml
 from rosbags.rosbag2.metadata import dump_qos_v9
 
 from ..config import FflightError, RecordingFailed
+from .bag import bag_file, is_folder, write_metadata
 from .mcap_writer import ChunkWriter
 from .messages import schema
 from .qos import offered_qos
@@ -53,10 +54,17 @@ class McapRecorder:
     """
 
     def __init__(self, path: str | os.PathLike, chunk_size: int = CHUNK_SIZE_BYTES):
-        self.path = Path(path)
-        if not self.path.parent.is_dir():
-            raise FflightError(f"{self.path.parent}: no such folder for the recording")
+        path = Path(path)
+        if not path.parent.is_dir():
+            raise FflightError(f"{path.parent}: no such folder for the recording")
+        #: a bag folder (sim/bag.py) when ``path`` does not end in .mcap, else None
+        self.folder = path if is_folder(path) else None
+        self.path = bag_file(path) if self.folder else path
         try:
+            if self.folder:     # as `ros2 bag record`, never into a folder that holds something
+                self.folder.mkdir(exist_ok=True)
+                if any(self.folder.iterdir()):
+                    raise FflightError(f"{self.folder}: the bag folder exists and is not empty")
             self._file = open(self.path, "wb", buffering=0)     # whole chunks reach the file at once
         except OSError as exc:
             raise FflightError(f"{self.path}: cannot write ({exc.strerror})") from None
@@ -66,6 +74,8 @@ class McapRecorder:
         except BaseException:       # interrupted before the file is an MCAP: leave none
             self._file.close()
             self.path.unlink(missing_ok=True)
+            if self.folder:
+                self.folder.rmdir()
             raise
         self._schemas: dict[str, int] = {}
         self._channels: dict[str, int] = {}
@@ -133,19 +143,21 @@ class McapRecorder:
         try:
             if self._writer.failed is None:
                 self._writer.flush()
+            info = self._bag_metadata()
             self._writer.add_metadata("rosbag2", {"ROS_DISTRO": ROS_DISTRO,
-                                                  "serialized_metadata": self._rosbag2_metadata()})
+                                                  "serialized_metadata": yaml.safe_dump(info, sort_keys=False)})
             self._writer.finish()
+            if self.folder:
+                write_metadata(self.folder, info)
         except OSError:
             pass                    # the disk full: the file ends at its last whole record (RecordingFailed said so)
         finally:
             self._file.close()
 
-    def _rosbag2_metadata(self) -> str:
-        """The BagMetadata map (rosbag2 Kilted, version 9) of the messages written, as YAML: ``version`` at
-        its top, as rosbags writes it into the ``rosbag2`` record (rosbags/rosbag2/storage_mcap.py,
-        ``close``); only metadata.yaml wraps it in ``rosbag2_bagfile_information``
-        (rosbag2_storage/src/rosbag2_storage/metadata_io.cpp)."""
+    def _bag_metadata(self) -> dict:
+        """The BagMetadata map (rosbag2 Kilted, version 9) of the messages written: ``version`` at its top,
+        as rosbags writes it into the ``rosbag2`` record (rosbags/rosbag2/storage_mcap.py, ``close``); a bag
+        folder's metadata.yaml wraps it in ``rosbag2_bagfile_information`` (sim/bag.py)."""
         stats = self._writer.statistics
         first = stats.message_start_time
         duration = stats.message_end_time - first
@@ -166,7 +178,7 @@ class McapRecorder:
                        "duration": {"nanoseconds": duration},
                        "message_count": stats.message_count}],
             "custom_data": {}, "ros_distro": ROS_DISTRO}
-        return yaml.safe_dump(info, sort_keys=False)
+        return info
 
     def __enter__(self):
         return self

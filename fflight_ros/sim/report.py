@@ -9,6 +9,7 @@ import numpy as np
 
 from ..config import FflightError
 from ..control.link_receiver import LOST_STATUSES
+from .bag import mcap_file
 from .messages import PACKAGE, message_type
 
 __all__ = ["SUMMARY_TOPICS", "REPORT_TOPICS", "open_recording", "read_topics", "summarize", "plot_run", "es_figures"]
@@ -41,7 +42,7 @@ def open_recording(path):
     in log-time order. Unreadable or truncated files give an FflightError naming the file."""
     from mcap.reader import make_reader
 
-    path = Path(path)
+    path = mcap_file(path)
     with _reading(path), open(path, "rb") as fh:
         summary = make_reader(fh).get_summary()
     if summary is None:
@@ -55,10 +56,25 @@ def open_recording(path):
     return channels, messages
 
 
+def recorded_offers(path) -> dict:
+    """{topic: [offered QoS profile]} of a recording's channels: the ``offered_qos_profiles`` YAML list
+    rosbag2 keeps in each MCAP channel's metadata (one profile per publisher the recorder saw; each a
+    dict of policy names, depth and durations, as tests/test_rosbag2_qos.py reads them)."""
+    import yaml
+    from mcap.reader import make_reader
+    path = mcap_file(path)
+    with _reading(path), open(path, "rb") as fh:
+        summary = make_reader(fh).get_summary()
+    if summary is None:
+        raise FflightError(f"{path}: not a finished MCAP recording (no summary)")
+    return {c.topic: yaml.safe_load(c.metadata.get("offered_qos_profiles", "[]")) or []
+            for c in summary.channels.values()}
+
+
 def recording_metadata(path) -> dict:
     """{name: {key: value}} of an MCAP file's metadata records (through mcap's summary index)."""
     from mcap.reader import make_reader
-    path = Path(path)
+    path = mcap_file(path)
     with _reading(path), open(path, "rb") as fh:
         return {m.name: dict(m.metadata) for m in make_reader(fh).iter_metadata()}
 
@@ -76,7 +92,7 @@ def read_topics(path, topics=None, t_from: float = 0.0, t_to: float = math.inf) 
     # and a recording may have any name (`fflight run --bag`)
     from rosbags.rosbag2.storage_mcap import McapReader
 
-    path = Path(path)
+    path = mcap_file(path)
     out: dict = {}
     rows: dict = {}
     # a coarse window for the reader [ns, stop exclusive]; the exact one is applied below
