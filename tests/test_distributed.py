@@ -185,6 +185,59 @@ def test_replay_republishes_every_message(distributed):
         assert got[t] == [data for _, data in recorded[t]], t
 
 
+def test_replay_offers_the_recorded_qos(distributed):
+    """`fflight replay` offers each topic's recorded QoS (nodes/player.replay_qos, rosbag2's
+    adapt_offer_to_recorded_offers): the player's publishers, as the graph reports them, have the
+    reliability and durability the recorded publishers offered; /rosout and /fflight/events, transient
+    local in the recording, reach a transient-local subscriber that joins after they were published."""
+    import rclpy
+    from rclpy.experimental import EventsExecutor
+    from rclpy.node import Node
+    from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
+
+    from fflight_ros.nodes.base import msg_class
+    from fflight_ros.sim.report import open_recording, recorded_offers
+    from fflight_ros.sim.topics import EVENTS_TOPIC, ROSOUT_TOPIC
+    _, bag = distributed
+    offers = recorded_offers(bag)
+    types, _ = open_recording(bag)
+    latched = (ROSOUT_TOPIC, EVENTS_TOPIC)
+    assert all(o["durability"] == "transient_local" for t in latched for o in offers[t])
+    context = rclpy.Context()
+    rclpy.init(context=context)
+    node = Node("qos_probe", context=context)
+    ex = EventsExecutor(context=context)
+    ex.add_node(node)
+    # at a tenth of real time the 20 s recording plays for 200 s: the checks below finish well within it
+    player = subprocess.Popen([FFLIGHT, "replay", str(bag), "--rate", "0.1"], stderr=subprocess.PIPE, text=True)
+    try:
+        deadline = time.monotonic() + 120.0
+        def player_offers(topic):      # every node offers /rosout: the probe's own is not the player's
+            return [i for i in node.get_publishers_info_by_topic(topic) if i.node_name == "player"]
+        while time.monotonic() < deadline and not all(player_offers(t) for t in types):
+            ex.spin_once(timeout_sec=0.2)
+        for topic in types:     # on /rosout the player's own log publisher is there too, offering the same
+            for info in player_offers(topic):
+                assert info.qos_profile.reliability.name.lower() == offers[topic][0]["reliability"], topic
+                assert info.qos_profile.durability.name.lower() == offers[topic][0]["durability"], topic
+        ex.spin_once(timeout_sec=3.0)      # the player publishes its first /rosout and event messages
+        got = {t: [] for t in latched}
+        late = QoSProfile(history=HistoryPolicy.KEEP_ALL, reliability=ReliabilityPolicy.RELIABLE,
+                          durability=DurabilityPolicy.TRANSIENT_LOCAL)
+        for t in latched:
+            node.create_subscription(msg_class(types[t]), t, got[t].append, late, raw=True)
+        deadline = time.monotonic() + 60.0
+        while time.monotonic() < deadline and not all(got.values()):
+            ex.spin_once(timeout_sec=0.2)
+        assert all(got.values()), {t: len(v) for t, v in got.items()}
+    finally:
+        player.kill()
+        player.wait()
+        ex.shutdown()
+        node.destroy_node()
+        rclpy.try_shutdown(context=context)
+
+
 def test_replay_loops_and_stops_on_ctrl_c(distributed):
     """`fflight replay --fast --loop` plays the recording again from its start, pass after pass (the
     replayed /clock returns to 0), until SIGINT, which it takes at once: the timer gives the executor

@@ -1,24 +1,53 @@
 """The player node: republishes a recording on its topics (and its /clock), paced or as fast as possible.
 
-Messages go out raw, in log-time order, with the QoS they were recorded with (reliable;
-keep-all here, so a fast replay pushes back instead of dropping). Run events
-(/fflight/*) are not replayed: they describe the recorded run, not this one.
+Messages go out raw, in log-time order, every topic with the QoS its recorded publishers offered,
+as rosbag2's player adapts to recorded offers (:func:`replay_qos`): /rosout and the run events
+(/fflight/events) transient local, so a late subscriber still gets them; keep-all here, so a fast
+replay pushes back instead of dropping.
 """
 from __future__ import annotations
 
 import itertools
 import time
 
-from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
+from rclpy.duration import Duration
+from rclpy.qos import DurabilityPolicy, HistoryPolicy, LivelinessPolicy, QoSProfile, ReliabilityPolicy
 
 from ..config import FflightError
-from ..sim.report import open_recording
+from ..sim.report import open_recording, recorded_offers
 from .base import FlightNode, entry_point, msg_class
 
-__all__ = ["PlayerNode", "player_main", "REPLAY_QOS"]
+__all__ = ["PlayerNode", "player_main", "REPLAY_QOS", "replay_qos"]
 
 REPLAY_QOS = QoSProfile(history=HistoryPolicy.KEEP_ALL, reliability=ReliabilityPolicy.RELIABLE,
                         durability=DurabilityPolicy.VOLATILE)
+
+
+def replay_qos(offers: list | None) -> QoSProfile:
+    """The player's publisher QoS for a topic whose recorded publishers offered ``offers`` (profiles as
+    sim.report.recorded_offers reads them), by rosbag2's rule for the player
+    (rosbag2_transport/src/rosbag2_transport/qos.cpp, ``adapt_offer_to_recorded_offers``): if every offer
+    agrees in the policies that decide compatibility (reliability, durability, deadline, liveliness and
+    its lease), the first offer's policies, lifespan included; otherwise, or with none recorded,
+    REPLAY_QOS. History is keep-all either way (rosbag2 takes its default; here a fast replay pushes
+    back instead of dropping)."""
+    keys = ("reliability", "durability", "deadline", "liveliness", "liveliness_lease_duration")
+    if not offers or any(tuple(map(o.get, keys)) != tuple(map(offers[0].get, keys)) for o in offers):
+        return REPLAY_QOS
+    first = offers[0]
+
+    def duration(name):
+        return Duration(nanoseconds=first[name]["sec"] * 1_000_000_000 + first[name]["nsec"])
+    try:
+        return QoSProfile(history=HistoryPolicy.KEEP_ALL,
+                          reliability=ReliabilityPolicy[first["reliability"].upper()],
+                          durability=DurabilityPolicy[first["durability"].upper()],
+                          deadline=duration("deadline"), lifespan=duration("lifespan"),
+                          liveliness=LivelinessPolicy[first["liveliness"].upper()],
+                          liveliness_lease_duration=duration("liveliness_lease_duration"))
+    except (KeyError, TypeError, AttributeError):     # a policy rmw does not name ("unknown"): the default
+        return REPLAY_QOS
+
 
 #: wait at most this long [s] for the first subscriber before playing
 WAIT_FOR_SUBSCRIBERS_S = 10.0
@@ -29,7 +58,7 @@ FAST_BATCH = 500
 
 
 class PlayerNode(FlightNode):
-    """Parameters: ``bag`` (MCAP file), ``rate`` (sim seconds per wall second), ``fast`` (no pacing),
+    """Parameters: ``bag`` (MCAP file or bag folder), ``rate`` (sim seconds per wall second), ``fast`` (no pacing),
     ``loop`` (start again at the end), ``wait_subscribers`` (subscriptions to wait for on every topic
     before starting; 0: none). A timer plays: each turn publishes the messages due by then (``fast``:
     the next batch), so the executor keeps serving the node between turns."""
@@ -46,10 +75,9 @@ class PlayerNode(FlightNode):
         if not self.fast and not self.rate > 0:
             raise FflightError(f"rate must be > 0, found {self.rate:g}")
         self.channels, self.messages = open_recording(self.bag)
-        self.pubs = {}
-        for topic, type_name in self.channels.items():
-            if not topic.startswith("/fflight/"):
-                self.pubs[topic] = self.create_publisher(msg_class(type_name), topic, REPLAY_QOS)
+        offers = recorded_offers(self.bag)
+        self.pubs = {topic: self.create_publisher(msg_class(type_name), topic, replay_qos(offers.get(topic)))
+                     for topic, type_name in self.channels.items()}
         self.sent = 0
         self._wait_until = time.monotonic() + WAIT_FOR_SUBSCRIBERS_S
         self._pass = None           # this pass's messages, (topic, log time, data), and where it stands
