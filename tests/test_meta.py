@@ -64,3 +64,35 @@ def test_messages_are_read_by_field_name():
                           for n in ast.walk(node) if isinstance(n, ast.Starred)
                           and isinstance(n.value, ast.Subscript) and isinstance(n.value.slice, ast.Slice)]
     assert not found, found
+
+
+#: each third-party import of fflight_ros -> its rosdep key in package.xml (a ROS package is its own key;
+#: PyPI-only packages take rosdep's "-pip" keys)
+ROSDEP_KEYS = {"numpy": "python3-numpy", "scipy": "python3-scipy", "control": "python3-control",
+               "numba": "python3-numba", "yaml": "python3-yaml", "matplotlib": "python3-matplotlib",
+               "tqdm": "python3-tqdm", "dask": "python3-dask", "zstandard": "python3-zstandard",
+               "mcap": "python3-mcap-pip", "rosbags": "python3-rosbags-pip"}
+
+
+def test_package_xml_lists_every_dependency():
+    """rosdep can install the package: every module fflight_ros imports from outside the standard library,
+    and every message package its topics use (nodes/base.msg_class imports them by name), is an
+    exec_depend of package.xml."""
+    import xml.etree.ElementTree as ET
+
+    from fflight_ros.nodes.graph import RECORDED_TOPICS
+    from fflight_ros.sim.messages import PACKAGE
+    from fflight_ros.sim.topics import CLOCK_TOPIC, EVENTS_TOPIC, ROSOUT_TOPIC, topic_type
+    imported = set()
+    for path in PKG.rglob("*.py"):
+        for node in ast.walk(ast.parse(path.read_text())):
+            if isinstance(node, ast.Import):
+                imported |= {a.name.split(".")[0] for a in node.names}
+            elif isinstance(node, ast.ImportFrom) and node.level == 0:
+                imported.add(node.module.split(".")[0])
+    third_party = imported - set(sys.stdlib_module_names) - {"fflight_ros"}
+    messages = {t.split("/")[0] if "/" in t else PACKAGE
+                for t in map(topic_type, (*RECORDED_TOPICS, CLOCK_TOPIC, EVENTS_TOPIC, ROSOUT_TOPIC))}
+    depends = {e.text for e in ET.parse(ROOT / "package.xml").getroot() if e.tag == "exec_depend"}
+    wanted = {ROSDEP_KEYS.get(m, m) for m in third_party | messages | {"builtin_interfaces"}}
+    assert wanted <= depends, sorted(wanted - depends)
