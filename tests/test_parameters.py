@@ -107,13 +107,49 @@ def test_a_node_parameter_changes_its_component_only(models):
     ("es_supervisor:\n  ros__parameters:\n    gains.xi_hold.K_xi: 0.03\n",
      "node 'es_supervisor' has no parameter 'gains.xi_hold.K_xi'"),
     ("/**:\n  ros__parameters:\n    nothing_s: 1.0\n", "has no parameter 'nothing_s'"),
-    ("/**:\n  ros__parameters:\n    seed: 3\n", "'seed' is the run's"),
+    ("- es_supervisor\n", "not a ROS params file"),
+    ("es_supervisor:\n  ros__parameters: 3\n", "ros__parameters is not a mapping"),
 ])
 def test_a_bad_params_file_is_one_line(setup, tmp_path, text, problem):
     path = tmp_path / "p.yaml"
     path.write_text(text)
     with pytest.raises(FflightError, match=problem.replace("(", r"\(").replace(")", r"\)")):
         params_file_values(path, RunSetup(setup.models, setup.scenario))
+
+
+#: one value for the ES period, by rclpy's matching of section names (nodes/params.py): later sections win
+WILDCARDS = """/**:
+  ros__parameters:
+    extremum_seeking.period_s: 21.0
+    seed: 7
+    bag: elsewhere.mcap
+/*/es_supervisor:
+  ros__parameters:
+    extremum_seeking.period_s: 22.0
+/**/es_supervisor:
+  ros__parameters:
+    extremum_seeking.amplitude_eta_b: 0.03
+f2:
+  es_supervisor:
+    ros__parameters:
+      extremum_seeking.amplitude_zeta_b: 0.05
+"""
+
+
+@pytest.mark.parametrize("namespace, expected", [
+    ("", {"extremum_seeking.period_s": 21.0, "extremum_seeking.amplitude_eta_b": 0.03}),
+    ("f2", {"extremum_seeking.period_s": 22.0, "extremum_seeking.amplitude_eta_b": 0.03,
+            "extremum_seeking.amplitude_zeta_b": 0.05}),
+    ("f3", {"extremum_seeking.period_s": 22.0, "extremum_seeking.amplitude_eta_b": 0.03}),
+])
+def test_params_file_sections_match_as_rclpy_matches_them(setup, tmp_path, namespace, expected):
+    """``/**`` reaches every node, ``/*/es_supervisor`` one namespaced one level deep (not /es_supervisor),
+    ``/**/es_supervisor`` both, nested namespace keys their own; a later section wins over an earlier; the
+    run's own parameters (seed, bag: fflight's options set them) are left out."""
+    path = tmp_path / "p.yaml"
+    path.write_text(WILDCARDS)
+    values = params_file_values(path, RunSetup(setup.models, setup.scenario), namespace)
+    assert values == {"es_supervisor": expected}
 
 
 def test_launch_refuses_an_out_of_range_value_before_starting(tmp_path):
@@ -273,4 +309,43 @@ def test_param_dump_of_a_running_node_lists_the_yaml_gains(tmp_path):
         assert p.stdout.strip() == "extremum_seeking.period_s: 30.0" and f"pid {launch.pid}" in p.stderr
         p = _param(env, "get", "es_supervisor", "nothing_s", timeout=0)
         assert p.returncode == 2 and "has no parameter 'nothing_s'" in p.stderr
+        # the dump is a params file fflight takes back (its run parameters left out, nodes/params.py)
+        dump = tmp_path / "dump.yaml"
+        dump.write_text(_param(env, "dump", "formation_hold").stdout)
+        run = subprocess.run([FFLIGHT, "run", "hold_light", "--in-process", "--duration", "1", "--quiet",
+                              "--bag", str(tmp_path / "again.mcap"), "--params-file", str(dump)],
+                             capture_output=True, text=True, timeout=300)
+        assert run.returncode == 0, run.stderr
+        _assert_run_parameters_refuse_a_set(int(domain))
     assert launch.returncode is not None
+
+
+def _assert_run_parameters_refuse_a_set(domain: int):
+    """A run parameter of a running node (the recorder's bag, the clock's mode, a node's seed) is
+    read-only with a description: set_parameters is refused and the value stays."""
+    import rclpy
+    from rclpy.executors import SingleThreadedExecutor
+    from rclpy.parameter import Parameter
+    from rclpy.parameter_client import AsyncParameterClient
+    context = rclpy.Context()
+    rclpy.init(context=context, domain_id=domain)
+    node = rclpy.create_node("set_probe", context=context)
+    ex = SingleThreadedExecutor(context=context)
+    ex.add_node(node)
+    try:
+        for target, name, value in (("/recorder", "bag", "x.mcap"), ("/clock", "mode", "lockstep"),
+                                    ("/leader", "seed", 5)):
+            client = AsyncParameterClient(node, target)
+            assert client.wait_for_services(timeout_sec=30.0), target
+            future = client.describe_parameters([name])
+            ex.spin_until_future_complete(future, timeout_sec=30.0)
+            (descriptor,) = future.result().descriptors
+            assert descriptor.read_only and descriptor.description, (target, name)
+            future = client.set_parameters([Parameter(name, value=value)])
+            ex.spin_until_future_complete(future, timeout_sec=30.0)
+            (result,) = future.result().results
+            assert not result.successful and "read-only" in result.reason, (target, name, result.reason)
+    finally:
+        ex.shutdown()
+        node.destroy_node()
+        rclpy.try_shutdown(context=context)

@@ -70,6 +70,12 @@ def ros_name(topic: str) -> str:
     return topic.lstrip("/")
 
 
+def run_parameter(node, name: str, default, description: str):
+    """Declare one of the run's own parameters (the scenario, the recording, the pace, ...) on ``node``:
+    read-only with its description, since fflight's options choose it at the start; its value."""
+    return node.declare_parameter(name, default, ParameterDescriptor(description=description, read_only=True)).value
+
+
 def _descriptor(t) -> ParameterDescriptor:
     """A tunable's ROS descriptor: description, read-only, and its range where it has one."""
     d = ParameterDescriptor(description=t.description, read_only=True)
@@ -159,11 +165,13 @@ class FlightNode(Node):
         self.role = name
         #: this node's tunables with the values its component uses, as one line of JSON
         self.parameter_json = ""
-        self.scenario_ref = self.declare_parameter("scenario", "es_nominal").value
-        self.config_dir = self.declare_parameter("config_dir", "").value or None
-        self.seed = self.declare_parameter("seed", -1).value
-        self.duration = self.declare_parameter("duration_s", -1.0).value
-        self.graph_nodes = tuple(self.declare_parameter("graph_nodes", list(GRAPH)).value)
+        self.scenario_ref = run_parameter(self, "scenario", "es_nominal", "the scenario: a name in config/scenarios "
+                                          "or a YAML path")
+        self.config_dir = run_parameter(self, "config_dir", "", "the configuration folder ('': the shipped one)") \
+            or None
+        self.seed = run_parameter(self, "seed", -1, "the turbulence seed (-1: the scenario's)")
+        self.duration = run_parameter(self, "duration_s", -1.0, "simulated seconds (-1: the scenario's)")
+        self.graph_nodes = tuple(run_parameter(self, "graph_nodes", list(GRAPH), "the nodes of the run's graph"))
         self.finished = Future()
         self._pubs: dict = {}
         self._subs: list = []

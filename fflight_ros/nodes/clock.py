@@ -11,7 +11,7 @@ import time
 
 from ..sim.messages import message_type
 from ..sim.topics import CLOCK_TOPIC, EVENTS_TOPIC, RECORDED_PROGRESS_TOPIC, decode_event, encode_clock
-from .base import EVENT_QOS, RECORDER_WINDOW_TICKS, FlightNode, entry_point
+from .base import EVENT_QOS, RECORDER_WINDOW_TICKS, FlightNode, entry_point, run_parameter
 
 __all__ = ["ClockNode", "clock_main", "MODES"]
 
@@ -32,7 +32,7 @@ class ClockNode(FlightNode):
 
     def __init__(self, **kw):
         super().__init__("clock", sim_time=False, **kw)
-        self.mode = self.declare_parameter("mode", "lockstep").value
+        self.mode = run_parameter(self, "mode", "lockstep", "lockstep (as fast as the graph goes) or realtime")
         if self.mode not in MODES:
             from ..config import FflightError
             raise FflightError(f"mode '{self.mode}' unknown (choose from {', '.join(MODES)})")

@@ -29,7 +29,7 @@ from ..sim.topics import (
     message_ns,
     topic_type,
 )
-from .base import EVENT_QOS, ROSOUT_QOS, FlightNode, entry_point, msg_class, offer, ros_name
+from .base import EVENT_QOS, ROSOUT_QOS, FlightNode, entry_point, msg_class, offer, ros_name, run_parameter
 from .graph import RECORDED_TOPICS, TICK_TOPICS
 
 __all__ = ["RecorderNode", "recorder_main"]
@@ -49,11 +49,11 @@ class RecorderNode(FlightNode):
         self.models, self.scenario, self.setup = self.load_setup()
         self.dt_ns = self.setup.dt_ns
         self.total_ticks = self.setup.warmup_ticks + self.setup.run_ticks
-        bag = self.declare_parameter("bag", "").value
+        bag = run_parameter(self, "bag", "", "the recording: an MCAP file, or a bag folder without the .mcap suffix")
         if not bag:
             from ..config import FflightError
             raise FflightError("parameter 'bag' (the MCAP file to write) is not set")
-        mode = self.declare_parameter("mode", "lockstep").value
+        mode = run_parameter(self, "mode", "lockstep", "the clock's pace, written to the recording's metadata")
         self.path = Path(bag)
         self.rec = McapRecorder(self.path)
         try:
