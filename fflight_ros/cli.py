@@ -343,7 +343,7 @@ def cmd_launch(args) -> int:
     m = _models(args)
     scen = _scenario(args, m)
     s = RunSetup(m, scen)              # bad separations, missing gains: refused before anything starts
-    _parameters(args, s, namespace)  # ... and a bad params file
+    parameters = _parameters(args, s, namespace)  # ... and a bad params file
     check_definitions()
     from .nodes.base import check_messages
     check_messages()                # ... and message packages that are not built
@@ -354,7 +354,7 @@ def cmd_launch(args) -> int:
     launch = Launch(ref, path, mode=args.mode, seed=args.seed, duration_s=args.duration, composed=args.composed,
                     config_dir=m.dir.resolve(), progress=not args.quiet, total_ticks=s.warmup_ticks + s.run_ticks,
                     dt=s.dt, warmup_ticks=s.warmup_ticks, label=scen.name, nodes=nodes,
-                    params_file=args.params_file and args.params_file.resolve(), namespace=namespace)
+                    parameters=parameters, namespace=namespace, foxglove=args.foxglove)
     from .nodes.base import end_process
     try:
         stats = launch.run()
@@ -379,12 +379,13 @@ def cmd_replay(args) -> int:
     os.environ.setdefault("ROS_AUTOMATIC_DISCOVERY_RANGE", "LOCALHOST")
     from .nodes.base import main_for
     from .nodes.player import PlayerNode
+    view = f"; Foxglove: ws://127.0.0.1:{args.foxglove}" if args.foxglove is not None else ""
     print(f"replaying {args.bag} ({len(channels)} topics) on ROS domain {os.environ.get('ROS_DOMAIN_ID', '0')}"
-          f"{', as fast as possible' if args.fast else f', rate {rate:g}x'}{', looping' if args.loop else ''}",
+          f"{', as fast as possible' if args.fast else f', rate {rate:g}x'}{', looping' if args.loop else ''}{view}",
           file=sys.stderr)
     ros = ["fflight", "--ros-args", "-p", f"bag:={Path(args.bag).resolve()}", "-p", f"rate:={float(rate)!r}",
            "-p", f"fast:={'true' if args.fast else 'false'}", "-p", f"loop:={'true' if args.loop else 'false'}",
-           "-p", f"wait_subscribers:={args.wait_subscribers}"]
+           "-p", f"wait_subscribers:={args.wait_subscribers}", "-p", f"foxglove:={args.foxglove or 0}"]
     return main_for(PlayerNode, args=ros)
 
 
@@ -556,6 +557,20 @@ def cmd_bench(args) -> int:
     return 0
 
 
+#: the Foxglove app's default WebSocket port (`--foxglove` without one)
+DEFAULT_FOXGLOVE_PORT = 8765
+
+
+def _port(text):
+    try:
+        v = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"'{text}' is not a port number") from None
+    if not 1 <= v <= 65535:
+        raise argparse.ArgumentTypeError(f"a port is 1-65535, found {text}")
+    return v
+
+
 def _positive(text):
     try:
         v = float(text)
@@ -681,6 +696,8 @@ def build_parser() -> argparse.ArgumentParser:
     la.add_argument("--seed", type=int, help="turbulence seed (default: the scenario's)")
     la.add_argument("--bag", type=Path, help=BAG_HELP)
     la.add_argument("--composed", action="store_true", help="all nodes in one process (one executor)")
+    la.add_argument("--foxglove", type=_port, nargs="?", const=DEFAULT_FOXGLOVE_PORT, metavar="PORT",
+                    help=f"serve every topic live to Foxglove on ws://127.0.0.1:PORT (default {DEFAULT_FOXGLOVE_PORT})")
     la.add_argument("--nodes", help="start only these nodes here (comma-separated); the others run on another "
                     "host on the same ROS_DOMAIN_ID (docs/distributed.md, Across machines)")
     la.add_argument("--namespace", default="", metavar="NAME",
@@ -699,6 +716,9 @@ def build_parser() -> argparse.ArgumentParser:
     rl.add_argument("--loop", action="store_true", help="start again at the end (until Ctrl-C)")
     rl.add_argument("--wait-subscribers", type=int, default=0, metavar="N",
                     help="wait (up to 10 s) until every topic has N subscribers")
+    rl.add_argument("--foxglove", type=_port, nargs="?", const=DEFAULT_FOXGLOVE_PORT, metavar="PORT",
+                    help=f"serve the replayed topics to Foxglove on ws://127.0.0.1:PORT "
+                         f"(default {DEFAULT_FOXGLOVE_PORT})")
     rl.set_defaults(func=cmd_replay)
 
     tp = sub.add_parser("topic", help="inspect a live graph: list, echo TOPIC, hz TOPIC")

@@ -71,7 +71,7 @@ def test_messages_are_read_by_field_name():
 ROSDEP_KEYS = {"numpy": "python3-numpy", "scipy": "python3-scipy", "control": "python3-control",
                "numba": "python3-numba", "yaml": "python3-yaml", "matplotlib": "python3-matplotlib",
                "tqdm": "python3-tqdm", "dask": "python3-dask", "zstandard": "python3-zstandard",
-               "mcap": "python3-mcap-pip", "rosbags": "python3-rosbags-pip"}
+               "mcap": "python3-mcap-pip", "rosbags": "python3-rosbags-pip", "foxglove": "python3-foxglove-sdk-pip"}
 
 
 def test_package_xml_lists_every_dependency():

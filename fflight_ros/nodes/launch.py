@@ -23,6 +23,7 @@ from pathlib import Path
 from ..config import FflightError
 from .clock import STALL_S, START_TIMEOUT_S
 from .graph import NODES
+from .params import write_params_file
 from .shm import remove_dead_files
 
 __all__ = ["node_main", "check_nodes", "check_namespace", "choose_domain", "Launch", "running_launches"]
@@ -129,13 +130,18 @@ class Launch:
     def __init__(self, scenario_ref: str, bag: Path, *, mode: str = "lockstep", seed: int | None = None,
                  duration_s: float | None = None, composed: bool = False, config_dir: Path | None = None,
                  progress: bool = True, total_ticks: int = 0, dt: float = 0.02, warmup_ticks: int = 0,
-                 label: str = "run", nodes=None, params_file: Path | None = None, namespace: str = ""):
+                 label: str = "run", nodes=None, parameters: dict | None = None, namespace: str = "",
+                 foxglove: int | None = None):
         self.params = {"scenario": str(scenario_ref), "bag": str(bag), "mode": mode,
                        "seed": -1 if seed is None else int(seed),
                        "duration_s": -1.0 if duration_s is None else float(duration_s),
                        "config_dir": str(config_dir or "")}
         self.composed = composed
-        self.params_file = params_file
+        #: the port of a live Foxglove view of every topic (nodes/live_view.py), or None
+        self.foxglove = foxglove
+        #: node -> {parameter: value} of a checked params file (nodes/params.py), handed to the nodes as a file
+        self.parameters = parameters or {}
+        self.params_file: Path | None = None
         #: the run's ROS namespace ("" or "/NAME"): every node and topic under it
         self.namespace = namespace
         #: the nodes started here (default all); the rest run elsewhere on the same ROS domain (another host)
@@ -187,8 +193,9 @@ class Launch:
         os.environ.update({k: env[k] for k in ("ROS_DOMAIN_ID", "ROS_AUTOMATIC_DISCOVERY_RANGE")})
         interrupted = False
         ns = f" in namespace {self.namespace}" if self.namespace else ""
+        view = f"; Foxglove: ws://127.0.0.1:{self.foxglove}" if self.foxglove is not None else ""
         print(f"fflight launch: {self.label}{ns} (pid {os.getpid()}) on ROS domain {domain} "
-              f"(fflight topic and fflight param find it; other ROS tools: export ROS_DOMAIN_ID={domain})",
+              f"(fflight topic and fflight param find it; other ROS tools: export ROS_DOMAIN_ID={domain}){view}",
               file=sys.stderr, flush=True)
         note = _leave_note(domain, self.label, self.namespace)
         remove_dead_files()     # the ports this run's participants take may be dead ones' of an earlier run
@@ -201,10 +208,15 @@ class Launch:
             listener = _listener(context, self)
             executor = EventsExecutor(context=context)
             executor.add_node(listener)
+            live = _live_view(context, self) if self.foxglove is not None else None
+            if live is not None:
+                executor.add_node(live[1])
             bar = _ProgressBar(self) if self.progress else None
             t0 = time.monotonic()
             previous = signal.signal(signal.SIGINT, _raise_interrupt)
             try:
+                if self.parameters:
+                    self.params_file = write_params_file(self.parameters, Path(tmp) / "params.yaml", self.namespace)
                 self._spawn(names, env, Path(tmp))
                 t_spawned = time.monotonic()
                 while True:
@@ -235,6 +247,8 @@ class Launch:
                 signal.signal(signal.SIGINT, previous)
                 self.wall = time.monotonic() - t0
                 signalled = self._stop_all()
+                if live is not None:
+                    live[0].stop()
                 if bar is not None:
                     bar.close()
                 if not signalled:
@@ -315,6 +329,20 @@ def _tail(path: Path) -> str:
     except OSError:
         return ""
     return lines[-1].strip() if lines else ""
+
+
+def _live_view(context, launch: Launch):
+    """(LiveView, its node): every recorded topic, /rosout and the run events served to Foxglove."""
+    from rclpy.node import Node
+
+    from ..sim.topics import EVENTS_TOPIC, ROSOUT_TOPIC
+    from .base import EVENT_QOS, ROSOUT_QOS, _qos
+    from .graph import RECORDED_TOPICS
+    from .live_view import LiveView, run_schemas, serve_topics
+    view = LiveView(run_schemas((*RECORDED_TOPICS, EVENTS_TOPIC, ROSOUT_TOPIC)), launch.foxglove)
+    node = Node("live_view", context=context, namespace=launch.namespace or None)
+    serve_topics(node, view, lambda t: {EVENTS_TOPIC: EVENT_QOS, ROSOUT_TOPIC: ROSOUT_QOS}.get(t) or _qos(t))
+    return view, node
 
 
 def _listener(context, launch: Launch):

@@ -14,8 +14,8 @@ from rclpy.duration import Duration
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, LivelinessPolicy, QoSProfile, ReliabilityPolicy
 
 from ..config import FflightError
-from ..sim.report import open_recording, recorded_offers
-from .base import FlightNode, entry_point, msg_class
+from ..sim.report import open_recording, recorded_offers, recorded_schemas
+from .base import FlightNode, entry_point, msg_class, run_parameter
 
 __all__ = ["PlayerNode", "player_main", "REPLAY_QOS", "replay_qos"]
 
@@ -65,11 +65,12 @@ class PlayerNode(FlightNode):
 
     def __init__(self, **kw):
         super().__init__("player", sim_time=False, **kw)
-        self.bag = self.declare_parameter("bag", "").value
-        self.rate = float(self.declare_parameter("rate", 1.0).value)
-        self.fast = bool(self.declare_parameter("fast", False).value)
-        self.loop = bool(self.declare_parameter("loop", False).value)
-        self.wait = int(self.declare_parameter("wait_subscribers", 0).value)
+        self.bag = run_parameter(self, "bag", "", "the recording: an MCAP file or a bag folder")
+        self.rate = float(run_parameter(self, "rate", 1.0, "sim seconds per wall second"))
+        self.fast = bool(run_parameter(self, "fast", False, "as fast as possible (no pacing)"))
+        self.loop = bool(run_parameter(self, "loop", False, "start again at the end"))
+        self.wait = int(run_parameter(self, "wait_subscribers", 0, "subscriptions to wait for on every topic"))
+        port = int(run_parameter(self, "foxglove", 0, "serve every replayed topic to Foxglove on this port (0: no)"))
         if not self.bag:
             raise FflightError("parameter 'bag' (the MCAP file to replay) is not set")
         if not self.fast and not self.rate > 0:
@@ -78,6 +79,11 @@ class PlayerNode(FlightNode):
         offers = recorded_offers(self.bag)
         self.pubs = {topic: self.create_publisher(msg_class(type_name), topic, replay_qos(offers.get(topic)))
                      for topic, type_name in self.channels.items()}
+        #: the live view (nodes/live_view.py) every published message also goes to, if asked for
+        self.view = None
+        if port:
+            from .live_view import LiveView
+            self.view = LiveView(recorded_schemas(self.bag), port)
         self.sent = 0
         self._wait_until = time.monotonic() + WAIT_FOR_SUBSCRIBERS_S
         self._pass = None           # this pass's messages, (topic, log time, data), and where it stands
@@ -106,6 +112,8 @@ class PlayerNode(FlightNode):
                         self._start_pass()
                         return
                     self._timer.cancel()
+                    if self.view is not None:
+                        self.view.stop()    # the clients see the server close, not a dropped connection
                     self.finished.set_result(self.sent)
                     return
             topic, log_ns, data = self._next
@@ -116,6 +124,8 @@ class PlayerNode(FlightNode):
                 if not self.fast and self._t_wall0 + (log_ns - self._t_log0) / 1e9 / self.rate > time.monotonic():
                     return
                 pub.publish(data)
+                if self.view is not None:
+                    self.view.log(topic, data, log_ns)
                 self.sent += 1
             self._next = None
 

@@ -37,16 +37,23 @@ def _reading(path: Path):
         raise FflightError(f"{path}: not a readable MCAP recording ({exc.__class__.__name__}: {exc})") from None
 
 
+def _summary(path: Path):
+    """The MCAP summary of a recording (file or bag folder), or an FflightError naming the file."""
+    from mcap.reader import make_reader
+    with _reading(path), open(path, "rb") as fh:
+        summary = make_reader(fh).get_summary()
+    if summary is None:
+        raise FflightError(f"{path}: not a finished MCAP recording (no summary)")
+    return summary
+
+
 def open_recording(path):
     """({topic: schema name}, messages) of an MCAP file; ``messages()`` yields (topic, log_time_ns, data)
     in log-time order. Unreadable or truncated files give an FflightError naming the file."""
     from mcap.reader import make_reader
 
     path = mcap_file(path)
-    with _reading(path), open(path, "rb") as fh:
-        summary = make_reader(fh).get_summary()
-    if summary is None:
-        raise FflightError(f"{path}: not a finished MCAP recording (no summary)")
+    summary = _summary(path)
     channels = {c.topic: summary.schemas[c.schema_id].name for c in summary.channels.values()}
 
     def messages():
@@ -61,13 +68,15 @@ def recorded_offers(path) -> dict:
     rosbag2 keeps in each MCAP channel's metadata (one profile per publisher the recorder saw; each a
     dict of policy names, depth and durations, as tests/test_rosbag2_qos.py reads them)."""
     import yaml
-    from mcap.reader import make_reader
-    path = mcap_file(path)
-    with _reading(path), open(path, "rb") as fh:
-        summary = make_reader(fh).get_summary()
-    if summary is None:
-        raise FflightError(f"{path}: not a finished MCAP recording (no summary)")
+    summary = _summary(mcap_file(path))
     return {c.topic: yaml.safe_load(c.metadata.get("offered_qos_profiles", "[]")) or []
+            for c in summary.channels.values()}
+
+
+def recorded_schemas(path) -> dict:
+    """{topic: (schema name, ros2msg text)} of a recording's channels, as its MCAP holds them."""
+    summary = _summary(mcap_file(path))
+    return {c.topic: (summary.schemas[c.schema_id].name, summary.schemas[c.schema_id].data.decode())
             for c in summary.channels.values()}
 
 
