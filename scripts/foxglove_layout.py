@@ -1,5 +1,5 @@
 """Write docs/foxglove-layout.json: the Foxglove layout for a run (live, `fflight launch --foxglove`, or its
-recording): a 3D panel of the formation and the wake markers in the run's world frame, the separations and
+recording): a 3D panel of the formation and the wake markers in the run's world frame (map), the separations and
 the ES estimate, and both aircraft's thrust. Built with foxglove-sdk's layouts module.
 
     .venv/bin/python scripts/foxglove_layout.py [OUT.json]

@@ -6,7 +6,9 @@ root="$(cd "$(dirname "$0")/.." && pwd)"
 venv="$root/.venv"
 stamp="$venv/.fflight-stamp"
 want="$(cat "$root/requirements.txt" "$root/requirements-ros.txt" "$root/setup.py" "$0" \
-        "$root"/msg_defs/CMakeLists.txt "$root"/msg_defs/package.xml "$root"/msg_defs/msg/*.msg | sha256sum | cut -d' ' -f1)"
+        "$root"/msg_defs/CMakeLists.txt "$root"/msg_defs/package.xml "$root"/msg_defs/msg/*.msg \
+        "$root"/msg_defs/tf2_msgs/CMakeLists.txt "$root"/msg_defs/tf2_msgs/package.xml "$root"/msg_defs/tf2_msgs/msg/*.msg \
+        | sha256sum | cut -d' ' -f1)"
 if [ -f "$stamp" ] && [ "$(cat "$stamp")" = "$want" ] && [ -x "$venv/bin/fflight" ]; then
   exit 0
 fi
@@ -27,21 +29,25 @@ for exe in "$venv"/lib/fflight_ros/*; do
   [ -x "$exe" ] && ln -sf "$exe" "$venv/bin/$(basename "$exe")"
 done
 test -x "$venv/bin/fflight"
-# the message package fflight_msgs: a rosidl build of msg_defs/ against the pip-installed ROS,
-# installed into the venv prefix (its libraries land in .venv/lib, which the ROS wheels'
-# bootstrapper puts on LD_LIBRARY_PATH; its Python package in the venv's site-packages)
-echo "building fflight_msgs (about a minute) ..." >&2
-build="$venv/build/fflight_msgs"
-rm -rf "$build"
-log="$venv/build/fflight_msgs.log"
-mkdir -p "$build"
-if ! (export AMENT_PREFIX_PATH="$venv" CMAKE_PREFIX_PATH="$venv" PATH="$venv/bin:$PATH"
-      cmake -S "$root/msg_defs" -B "$build" -DCMAKE_INSTALL_PREFIX="$venv" -DBUILD_TESTING=OFF \
-            -DPython3_EXECUTABLE="$venv/bin/python" \
-      && cmake --build "$build" -j "$(nproc)" && cmake --install "$build") > "$log" 2>&1; then
-  tail -n 30 "$log" >&2
-  echo "setup: building msg_defs failed (full log: $log)" >&2
-  exit 1
-fi
-"$venv/bin/python" -c "import numpy, scipy, control, yaml, matplotlib, tqdm, mcap, rosbags, rclpy, fflight_msgs.msg, fflight_ros" 
+# the message packages: fflight_msgs (msg_defs/) and, as the pip wheels ship none, tf2_msgs
+# (msg_defs/tf2_msgs/, its TFMessage alone): rosidl builds against the pip-installed ROS, installed
+# into the venv prefix (their libraries land in .venv/lib, which the ROS wheels' bootstrapper puts
+# on LD_LIBRARY_PATH; their Python packages in the venv's site-packages)
+build_messages() {
+  local name="$1" src="$2" build="$venv/build/$1" log="$venv/build/$1.log"
+  rm -rf "$build"
+  mkdir -p "$build"
+  if ! (export AMENT_PREFIX_PATH="$venv" CMAKE_PREFIX_PATH="$venv" PATH="$venv/bin:$PATH"
+        cmake -S "$src" -B "$build" -DCMAKE_INSTALL_PREFIX="$venv" -DBUILD_TESTING=OFF \
+              -DPython3_EXECUTABLE="$venv/bin/python" \
+        && cmake --build "$build" -j "$(nproc)" && cmake --install "$build") > "$log" 2>&1; then
+    tail -n 30 "$log" >&2
+    echo "setup: building $name ($src) failed (full log: $log)" >&2
+    exit 1
+  fi
+}
+echo "building fflight_msgs and tf2_msgs (about two minutes) ..." >&2
+build_messages fflight_msgs "$root/msg_defs"
+build_messages tf2_msgs "$root/msg_defs/tf2_msgs"
+"$venv/bin/python" -c "import numpy, scipy, control, yaml, matplotlib, tqdm, mcap, rosbags, rclpy, fflight_msgs.msg, tf2_msgs.msg, foxglove, fflight_ros" 
 echo "$want" > "$stamp"

@@ -5,16 +5,21 @@ from pathlib import Path
 
 
 def count(topic: str, ticks: int) -> int:
-    """Messages a recording of ``ticks`` ticks from tick 0 holds on ``topic`` (the markers: every tenth tick)."""
+    """Messages a recording of ``ticks`` ticks from tick 0 holds on ``topic`` (the viewers' topics: every
+    tenth tick; the static transforms: once)."""
     from fflight_ros.nodes.graph import TICK_TOPICS
-    from fflight_ros.sim.standard import VIEWER_EVERY_TICKS
+    from fflight_ros.sim.standard import TF_STATIC_TOPIC, VIEWER_EVERY_TICKS
+    if topic == TF_STATIC_TOPIC:
+        return 1
     return ticks if topic in TICK_TOPICS else -(-ticks // VIEWER_EVERY_TICKS)
 
 
-def record(name: str, path: str, changes: dict | None = None, models=None, config=None, topics=None):
+def record(name: str, path: str, changes: dict | None = None, models=None, config=None, topics=None,
+           namespace: str = ""):
     """Run scenario ``name`` (a name or a YAML path; with dataclass ``changes``) in-process into ``path``
     with ``models`` (default: those of the ``config`` folder, or of the shipped config), recording
-    ``topics`` (default: every one); (path, run stats)."""
+    ``topics`` (default: every one), frame ids as a launch in ROS ``namespace`` writes them; (path, run
+    stats)."""
     import dataclasses
 
     from fflight_ros.sim.recorder import McapRecorder
@@ -23,7 +28,7 @@ def record(name: str, path: str, changes: dict | None = None, models=None, confi
     from fflight_ros.sim.setup import Models
     scen = dataclasses.replace(load_scenario(name), **(changes or {}))
     with McapRecorder(path) as rec:
-        stats = run(models or Models(config), scen, rec, progress=False, topics=topics)
+        stats = run(models or Models(config), scen, rec, progress=False, topics=topics, namespace=namespace)
     return Path(path), stats
 
 

@@ -317,15 +317,17 @@ def test_two_runs_at_once_do_not_see_each_other(tmp_path):
         assert len(a[topic]) == count(topic, 200) and a[topic] == b[topic], topic   # nobody heard the other run
 
 
-def test_two_formations_share_one_domain_under_namespaces(in_process, models, tmp_path, faulty):
+def test_two_formations_share_one_domain_under_namespaces(models, tmp_path, faulty):
     """Two launches at once on this session's domain, /f1 (nine processes) and /f2 (composed, another
-    seed): each recording holds its own run, byte for byte the in-process one, under its namespace,
-    and only its own nodes' log."""
+    seed): each recording holds its own run, byte for byte the in-process one with the namespace's frame
+    ids (f1/map, f1/leader/base_link, ...), under its namespace, and only its own nodes' log; the two
+    transform trees share no frame."""
     from rclpy.serialization import deserialize_message
 
     from fflight_ros.nodes.base import msg_class
-    other = messages(record(str(faulty), str(tmp_path / "seed2.mcap"), {"duration_s": DURATION_S, "seed": 2},
-                             models)[0])
+    reference = {ns: messages(record(str(faulty), str(tmp_path / f"in_process_{ns}.mcap"),
+                                     {"duration_s": DURATION_S, **changes}, models, namespace=ns)[0])
+                 for ns, changes in (("f1", {}), ("f2", {"seed": 2}))}
     cmds = [[FFLIGHT, "launch", str(faulty), "--duration", str(DURATION_S), "--bag", str(tmp_path / f"{ns}.mcap"),
              "--quiet", "--namespace", ns, *extra] for ns, extra in (("f1", []), ("f2", ["--seed", "2", "--composed"]))]
     procs = [subprocess.Popen(c, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True) for c in cmds]
@@ -333,12 +335,18 @@ def test_two_formations_share_one_domain_under_namespaces(in_process, models, tm
     # whole: the clock's start-up timeout names the nodes it still waits for
     assert [p.returncode for p in procs] == [0, 0], "\n".join(
         f"--- /{ns}: exit {p.returncode}, stderr:\n{err}" for ns, p, (_, err) in zip(("f1", "f2"), procs, outs))
-    for ns, reference in (("f1", in_process), ("f2", other)):
+    frames = {}
+    for ns in ("f1", "f2"):
         got = messages(tmp_path / f"{ns}.mcap")
         for topic in RECORDED_TOPICS:
-            assert got[f"/{ns}{topic}"] == reference[topic], (ns, topic)
+            assert got[f"/{ns}{topic}"] == reference[ns][topic], (ns, topic)
         loggers = {deserialize_message(d, msg_class("rcl_interfaces/msg/Log")).name for _, d in got["/rosout"]}
         assert loggers == {f"{ns}.{n}" for n in GRAPH}, ns
+        tree = [deserialize_message(d, msg_class("tf2_msgs/msg/TFMessage")).transforms
+                for topic in ("/tf", "/tf_static") for _, d in got[f"/{ns}{topic}"]]
+        frames[ns] = {f for ts in tree for t in ts for f in (t.header.frame_id, t.child_frame_id)}
+        assert frames[ns] and all(f.startswith(f"{ns}/") for f in frames[ns]), ns
+    assert not frames["f1"] & frames["f2"]
 
 
 def test_topic_tools_on_a_live_graph(distributed):

@@ -41,7 +41,7 @@ async def _watch(port: int, launch: subprocess.Popen) -> tuple[dict, dict]:
         while launch.poll() is None:
             try:
                 frame = await asyncio.wait_for(ws.recv(), timeout=0.5)
-            except (asyncio.TimeoutError, websockets.ConnectionClosed):
+            except (TimeoutError, websockets.ConnectionClosed):
                 continue
             if isinstance(frame, str):
                 op = json.loads(frame)

@@ -91,8 +91,8 @@ def test_odometry_is_the_ned_state_in_enu_and_flu(recording):
             i = int(round(t_ns / 20_000_000))          # the tick (the recording starts at tick 0)
             assert i % VIEWER_EVERY_TICKS == 0 and t_ns == round(times[i] * 1e9)
             s = State(*(states[f][i] for f in State._fields))
-            assert (a.header.frame_id, a.child_frame_id) == ("world", f"{aircraft}/base_link")
-            assert (b.header.frame_id, b.child_frame_id) == ("world", f"{aircraft}/base_link")
+            assert (a.header.frame_id, a.child_frame_id) == ("map", f"{aircraft}/base_link")
+            assert (b.header.frame_id, b.child_frame_id) == ("map", f"{aircraft}/base_link")
             p, q = a.pose.pose.position, a.pose.pose.orientation
             assert np.allclose([p.x, p.y, p.z], [s.east_m, s.north_m, -s.down_m], rtol=0, atol=1e-9)
             frd_in_ned = Rotation.from_euler("ZYX", [s.psi_rad, s.theta_rad, s.phi_rad]).as_matrix()
@@ -102,6 +102,56 @@ def test_odometry_is_the_ned_state_in_enu_and_flu(recording):
             assert np.allclose([v.x, v.y, v.z, w.x, w.y, w.z],
                                [s.u_m_s, -s.v_m_s, -s.w_m_s, s.p_rad_s, -s.q_rad_s, -s.r_rad_s], rtol=0, atol=1e-12)
             assert b.pose.pose.position.x == p.x and b.pose.pose.orientation.w == q.w
+
+
+def _transform(t):
+    """(translation (3,), rotation matrix (3, 3)) of a geometry_msgs/TransformStamped."""
+    p, q = t.transform.translation, t.transform.rotation
+    return np.array([p.x, p.y, p.z]), Rotation.from_quat([q.x, q.y, q.z, q.w]).as_matrix()
+
+
+def test_tf_carries_each_odometry_pose_at_its_stamp(recording):
+    """For every Odometry message a /tf transform at the same stamp, with the same parent and child frames
+    and the same pose (1e-9), and nothing else on /tf."""
+    tf = {t_ns: b for t_ns, _, b in _decoded(recording, "/tf")}
+    seen = 0
+    for aircraft in ("leader", "follower"):
+        for t_ns, _, odom in _decoded(recording, f"/{aircraft}/odom"):
+            (match,) = [t for t in tf[t_ns].transforms if t.child_frame_id == odom.child_frame_id]
+            assert match.header.frame_id == odom.header.frame_id
+            assert (match.header.stamp.sec, match.header.stamp.nanosec) == (odom.header.stamp.sec,
+                                                                            odom.header.stamp.nanosec)
+            p, q = odom.pose.pose.position, odom.pose.pose.orientation
+            position, rotation = _transform(match)
+            assert np.allclose(position, [p.x, p.y, p.z], rtol=0, atol=1e-9)
+            assert np.allclose(rotation, Rotation.from_quat([q.x, q.y, q.z, q.w]).as_matrix(), rtol=0, atol=1e-9)
+            seen += 1
+    assert seen == sum(len(m.transforms) for m in tf.values())
+
+
+def test_tf_static_resolves_the_thesis_frames(recording):
+    """/tf_static, recorded once at the first tick: map -> ned and each base_link -> base_link_frd, so that
+    the tree turns each aircraft's NED position and FRD attitude (the thesis' /*/state, frame ``ned`` and
+    ``*/base_link_frd``) into its pose in map: map<-ned x (the state) equals map<-base_link x base_link<-frd."""
+    (static,) = _decoded(recording, "/tf_static")
+    assert static[0] == 0
+    links = {(t.header.frame_id, t.child_frame_id): _transform(t) for t in static[2].transforms}
+    assert set(links) == {("map", "ned"), ("leader/base_link", "leader/base_link_frd"),
+                          ("follower/base_link", "follower/base_link_frd")}
+    ned_p, ned_r = links[("map", "ned")]
+    tf = {t_ns: b for t_ns, _, b in _decoded(recording, "/tf")}
+    for aircraft in ("leader", "follower"):
+        times, states = read_topics(recording, [f"/{aircraft}/state"])[f"/{aircraft}/state"]
+        frd_p, frd_r = links[(f"{aircraft}/base_link", f"{aircraft}/base_link_frd")]
+        assert np.allclose(frd_p, 0.0)
+        for t_ns, msg in tf.items():
+            i = int(round(t_ns / 20_000_000))
+            s = State(*(states[f][i] for f in State._fields))
+            (body,) = [t for t in msg.transforms if t.child_frame_id == f"{aircraft}/base_link"]
+            body_p, body_r = _transform(body)
+            assert np.allclose(ned_p + ned_r @ [s.north_m, s.east_m, s.down_m], body_p, rtol=0, atol=1e-9)
+            frd_in_ned = Rotation.from_euler("ZYX", [s.psi_rad, s.theta_rad, s.phi_rad]).as_matrix()
+            assert np.allclose(ned_r @ frd_in_ned, body_r @ frd_r, rtol=0, atol=1e-9)
 
 
 def test_markers_draw_the_wake_model_at_their_tick(recording, models):
@@ -121,7 +171,7 @@ def test_markers_draw_the_wake_model_at_their_tick(recording, models):
         assert set(by_ns) == {"leader", "follower", "wake", "command", "estimate"}
         assert [m.ns for m in b.markers] == [m.ns for m in a.markers]
         wake = by_ns["wake"]
-        assert wake.header.frame_id == "world" and wake.scale.x == pytest.approx(2 * mu * span, rel=1e-12)
+        assert wake.header.frame_id == "map" and wake.scale.x == pytest.approx(2 * mu * span, rel=1e-12)
         ned = [_NED_ENU @ [p.x, p.y, p.z] for p in wake.points]
         track = leader_track(s, "ground")
         got = np.array([list(separation((s.north_m, s.east_m, s.down_m), track, p, span)) for p in ned])

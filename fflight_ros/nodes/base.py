@@ -39,6 +39,7 @@ from ..sim.topics import (
     decode_event,
     encode,
     encode_event,
+    frame_prefix,
     header_ns,
     topic_type,
 )
@@ -163,6 +164,8 @@ class FlightNode(Node):
             self._time_source.detach_node()
             self.sim_clock = self.get_clock()
         self.role = name
+        #: before each frame id of what the node publishes: its namespace's (sim/topics.frame_prefix)
+        self.frame_prefix = frame_prefix(self.get_namespace())
         #: this node's tunables with the values its component uses, as one line of JSON
         self.parameter_json = ""
         self.scenario_ref = run_parameter(self, "scenario", "es_nominal", "the scenario: a name in config/scenarios "
@@ -223,8 +226,9 @@ class FlightNode(Node):
         self.parameter_json = to_json(setup.parameter_values(self.role)) if tunables else ""
 
     # -- topics --------------------------------------------------------------------------
-    def publisher(self, topic: str, qos=DATA_QOS):
-        pub = self.create_publisher(msg_class(topic_type(topic)), ros_name(topic), qos)
+    def publisher(self, topic: str, qos=None):
+        """The node's publisher of ``topic``, with the topic's QoS (sim/qos.py) unless ``qos`` says otherwise."""
+        pub = self.create_publisher(msg_class(topic_type(topic)), ros_name(topic), qos or _qos(topic))
         self._pubs[topic] = pub
         return pub
 
@@ -352,7 +356,7 @@ class TickNode(FlightNode):
             if self._stopped:
                 return
             for topic, obj in outputs:
-                self._pubs[topic].publish(encode(topic, k, self.dt_ns, obj))
+                self._pubs[topic].publish(encode(topic, k, self.dt_ns, obj, self.frame_prefix))
             self._next = k + 1
             self._guarded(k, self.after_tick, k)
 

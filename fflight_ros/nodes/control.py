@@ -2,7 +2,7 @@
 from __future__ import annotations
 
 from ..sim.components import LinkedFormationHold, SeparationCommander, complementary_filter
-from ..sim.standard import MARKERS_TOPIC, MarkerView
+from ..sim.standard import MARKERS_TOPIC, MarkerView, TransformView
 from .base import TickNode, entry_point
 
 __all__ = ["FormationHoldNode", "ComplementaryFilterNode", "EsSupervisorNode", "formation_hold_main",
@@ -42,13 +42,15 @@ class ComplementaryFilterNode(TickNode):
 class EsSupervisorNode(TickNode):
     """/follower/separation, /follower/state (k), /follower/command, /follower/link_diagnostics (k-1),
     /leader/state (k) -> separation command, ES status (k), and every tenth tick the formation's
-    markers (both aircraft, the wake, its command and estimate; sim/standard.py)."""
+    markers (both aircraft, the wake, its command and estimate) and the aircraft's transforms (/tf;
+    /tf_static at the start and at the first recorded tick; sim/standard.py)."""
 
     NAME = "es_supervisor"
 
     def build(self, setup):
         self.es = SeparationCommander(setup)
-        self.markers = MarkerView(setup)
+        self.markers = MarkerView(setup, self.frame_prefix)
+        self.transforms = TransformView(setup.dt_ns, setup.warmup_ticks, self.frame_prefix)
         self.mode = None
 
     def on_tick(self, k, separation, own, previous_command, previous_link, leader):
@@ -61,7 +63,9 @@ class EsSupervisorNode(TickNode):
             self.mode = status.mode
         out = [("/follower/separation_command", command), ("/follower/es_status", status)]
         markers = self.markers.step(k, leader, own, command, status)
-        return out if markers is None else [*out, (MARKERS_TOPIC, markers)]
+        if markers is not None:
+            out.append((MARKERS_TOPIC, markers))
+        return out + self.transforms.step(k, leader, own)
 
 
 formation_hold_main = entry_point(FormationHoldNode)

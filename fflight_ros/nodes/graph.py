@@ -5,7 +5,7 @@ the clock starts) and the docs all read this one table.
 """
 from __future__ import annotations
 
-from ..sim.standard import STANDARD_TOPICS
+from ..sim.standard import STANDARD_TOPICS, TF_STATIC_TOPIC, TF_TOPIC
 from ..sim.topics import CLOCK_TOPIC, RECORDED_PROGRESS_TOPIC, TOPICS
 
 __all__ = ["GRAPH", "PREVIOUS_TICK", "NODES", "RECORDED_TOPICS", "TICK_TOPICS", "expected_subscribers"]
@@ -21,11 +21,12 @@ GRAPH = {
                   "/follower/odom")),
     "es_supervisor": (("/follower/separation", "/follower/state", "/follower/command",
                        "/follower/link_diagnostics", "/leader/state"),
-                      ("/follower/separation_command", "/follower/es_status", "/formation/markers")),
+                      ("/follower/separation_command", "/follower/es_status", "/formation/markers", TF_TOPIC,
+                       TF_STATIC_TOPIC)),
     "formation_hold": (("/follower/state", "/link/leader_state", "/follower/separation_command"),
                        ("/follower/demand", "/follower/link_diagnostics")),
     "complementary_filter": (("/follower/demand",), ("/follower/command",)),
-    "recorder": ((CLOCK_TOPIC, *TOPICS, *STANDARD_TOPICS), (RECORDED_PROGRESS_TOPIC,)),
+    "recorder": ((CLOCK_TOPIC, *TOPICS, *STANDARD_TOPICS, TF_STATIC_TOPIC), (RECORDED_PROGRESS_TOPIC,)),
 }
 
 #: inputs a node takes from the previous tick (the follower's command of k-1 feeds tick k; the ES
@@ -38,10 +39,11 @@ PREVIOUS_TICK = {"follower": ("/follower/command",),
 #: node names in start order (the clock last: it waits for everybody's "ready")
 NODES = tuple(n for n in GRAPH if n != "clock") + ("clock",)
 
-RECORDED_TOPICS = (CLOCK_TOPIC, *TOPICS, *STANDARD_TOPICS)
+RECORDED_TOPICS = (CLOCK_TOPIC, *TOPICS, *STANDARD_TOPICS, TF_STATIC_TOPIC)
 
-#: the recorded topics with one message every tick (the viewers' standard topics come every tenth)
-TICK_TOPICS = tuple(t for t in RECORDED_TOPICS if t not in STANDARD_TOPICS)
+#: the recorded topics with one message every tick (the viewers' standard topics come every tenth, the
+#: static transforms once)
+TICK_TOPICS = tuple(t for t in RECORDED_TOPICS if t not in STANDARD_TOPICS and t != TF_STATIC_TOPIC)
 
 
 def expected_subscribers(topic: str, nodes=tuple(GRAPH)) -> int:

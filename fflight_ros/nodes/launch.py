@@ -192,7 +192,7 @@ class Launch:
         env.setdefault("ROS_AUTOMATIC_DISCOVERY_RANGE", "LOCALHOST")
         os.environ.update({k: env[k] for k in ("ROS_DOMAIN_ID", "ROS_AUTOMATIC_DISCOVERY_RANGE")})
         interrupted = False
-        ns = f" in namespace {self.namespace}" if self.namespace else ""
+        ns = (f" in namespace {self.namespace} (its clock: {self.namespace}/clock)" if self.namespace else "")
         view = f"; Foxglove: ws://127.0.0.1:{self.foxglove}" if self.foxglove is not None else ""
         print(f"fflight launch: {self.label}{ns} (pid {os.getpid()}) on ROS domain {domain} "
               f"(fflight topic and fflight param find it; other ROS tools: export ROS_DOMAIN_ID={domain}){view}",

@@ -14,7 +14,6 @@ from ..config import RecordingFailed
 from ..sim.qos import offered_qos
 from ..sim.recorder import McapRecorder
 from ..sim.runner import run_metadata
-from ..sim.standard import MARKERS_TOPIC
 from ..sim.topics import (
     CLOCK_TOPIC,
     EVENT_TYPE,
@@ -22,6 +21,7 @@ from ..sim.topics import (
     RECORDED_PROGRESS_TOPIC,
     ROSOUT_TOPIC,
     ROSOUT_TYPE,
+    SEQUENCE_TOPICS,
     TOPICS,
     decode_event,
     encode_event,
@@ -94,7 +94,7 @@ class RecorderNode(FlightNode):
     def _writer(self, topic: str):
         write, counts, warmup_ns, total = self.rec.write, self.counts, self.warmup_ns, self.total_ticks
         clock, name = topic == CLOCK_TOPIC, self.names[topic]
-        stamp = header_ns if topic != MARKERS_TOPIC else (lambda data: message_ns(topic, data))
+        stamp = header_ns if topic not in SEQUENCE_TOPICS else (lambda data: message_ns(topic, data))
 
         def on_message(data):
             t = stamp(data)

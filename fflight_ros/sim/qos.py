@@ -1,7 +1,7 @@
 """The QoS of each topic: what its publishers are created with, and what a recording says they offer.
 
 Data topics and the clock are reliable, volatile, keep last ``DATA_DEPTH``; /fflight/events is
-reliable and transient-local (a late joiner still sees who is ready). A recording lists each
+reliable and transient-local (a late joiner still sees who is ready), and so is /tf_static. A recording lists each
 publisher's offer as rosbag2 records it from the graph (`get_publishers_info_by_topic`): DDS
 discovery carries reliability, durability, deadline, lifespan and liveliness, not history or depth,
 so those read ``unknown`` and 0, and the durations the RMW's infinity.
@@ -10,6 +10,7 @@ from __future__ import annotations
 
 from rosbags.interfaces import Qos, QosDurability, QosHistory, QosLiveliness, QosReliability, QosTime
 
+from .standard import TF_STATIC_TOPIC
 from .topics import EVENTS_TOPIC
 
 __all__ = ["DATA_DEPTH", "RELIABILITY", "durability", "offered_qos"]
@@ -23,8 +24,9 @@ _INFINITE = QosTime(9223372036, 854775807)
 
 
 def durability(topic: str) -> str:
-    """The durability policy's rmw name for ``topic``: 'transient_local' for the events, else 'volatile'."""
-    return "transient_local" if topic == EVENTS_TOPIC else "volatile"
+    """The durability policy's rmw name for ``topic``: 'transient_local' for the events and the static
+    transforms (a late joiner still gets them, as tf2's static broadcaster offers them), else 'volatile'."""
+    return "transient_local" if topic in (EVENTS_TOPIC, TF_STATIC_TOPIC) else "volatile"
 
 
 def offered_qos(topic: str, publishers: int = 1) -> list[Qos]:

@@ -29,8 +29,16 @@ from .components import (
     stop_reason,
 )
 from .parameters import OWNED, to_json
-from .standard import MARKERS_TOPIC, STANDARD_TOPICS, VIEWER_EVERY_TICKS, MarkerView
-from .topics import CLOCK_TOPIC, TOPICS, TickEncoder, check_topics, tick_messages, topic_type
+from .standard import (
+    MARKERS_TOPIC,
+    STANDARD_TOPICS,
+    TF_STATIC_TOPIC,
+    TF_TOPIC,
+    VIEWER_EVERY_TICKS,
+    MarkerView,
+    TransformView,
+)
+from .topics import CLOCK_TOPIC, TOPICS, TickEncoder, check_topics, frame_prefix, tick_messages, topic_type
 
 __all__ = ["Formation", "run", "run_metadata", "parameters_metadata"]
 
@@ -104,28 +112,32 @@ def parameters_metadata(setup) -> dict:
 
 
 def run(models, scenario, recorder=None, duration_s: float | None = None, progress: bool = True,
-        topics=None, parameters: dict | None = None) -> dict:
+        topics=None, parameters: dict | None = None, namespace: str = "") -> dict:
     """Run ``scenario`` in-process; returns {'ticks', 'sim_s', 'wall_s', 'real_time_factor'}.
 
     ``recorder`` gets /clock and the data ``topics`` (default: every one, `topics.TOPICS` and the
-    viewers' `standard.STANDARD_TOPICS`); ``parameters`` as :class:`Formation`'s.
+    viewers' `standard.STANDARD_TOPICS`); ``parameters`` as :class:`Formation`'s; the frame ids as a
+    launch in ROS ``namespace`` writes them (topics.frame_prefix; the topic names stay the run's own).
     """
     from tqdm import tqdm
 
     f = Formation(models, scenario, parameters=parameters)
     n = f.setup.run_ticks if duration_s is None else int(round(duration_s / f.dt))
     warmup = f.setup.warmup_ticks
-    recorded = (*TOPICS, *STANDARD_TOPICS) if topics is None else check_topics(topics)
-    per_tick = tuple(t for t in recorded if t not in STANDARD_TOPICS)
-    odometry = tuple(t for t in recorded if t in STANDARD_TOPICS and t != MARKERS_TOPIC)
-    markers = MarkerView(f.setup) if MARKERS_TOPIC in recorded else None
+    recorded = (*TOPICS, *STANDARD_TOPICS, TF_STATIC_TOPIC) if topics is None else check_topics(topics)
+    per_tick = tuple(t for t in recorded if t in TOPICS)
+    odometry = tuple(t for t in recorded if t in STANDARD_TOPICS and t not in (MARKERS_TOPIC, TF_TOPIC))
+    prefix = frame_prefix(namespace)
+    markers = MarkerView(f.setup, prefix) if MARKERS_TOPIC in recorded else None
+    #: the transform tree, as the ES supervisor node publishes it (only what is recorded is written)
+    transforms = TransformView(f.dt_ns, warmup, prefix) if {TF_TOPIC, TF_STATIC_TOPIC} & set(recorded) else None
     if recorder is not None:
         for topic in (CLOCK_TOPIC, *recorded):
             recorder.add_topic(topic, topic_type(topic))
         es = f.setup.es_params
         recorder.add_metadata("fflight", run_metadata(models, scenario, "in-process", es and es.period_s))
         recorder.add_metadata("fflight_parameters", parameters_metadata(f.setup))
-    encode = TickEncoder(per_tick, f.dt_ns) if recorder is not None else None
+    encode = TickEncoder(per_tick, f.dt_ns, prefix) if recorder is not None else None
     t0 = time.perf_counter()
     bar = tqdm(total=n + warmup, unit="tick", disable=not progress, mininterval=0.5, desc=scenario.name or "run")
     every = max(1, int(round(1.0 / f.dt)))
@@ -140,11 +152,15 @@ def run(models, scenario, recorder=None, duration_s: float | None = None, progre
             if recorder is not None and i >= warmup:
                 recorder.write_many(encode.topics, out.tick * f.dt_ns, encode(out))
                 if out.tick % VIEWER_EVERY_TICKS == 0:
-                    for topic, data in tick_messages(out.tick, f.dt_ns, out, odometry):
+                    for topic, data in tick_messages(out.tick, f.dt_ns, out, odometry, prefix):
                         recorder.write(topic, out.tick * f.dt_ns, data)
                     if markers is not None:
                         recorder.write(MARKERS_TOPIC, out.tick * f.dt_ns,
                                        markers.step(out.tick, out.leader, out.follower.state, out.sep_cmd, out.es))
+                if transforms is not None:
+                    for topic, data in transforms.step(out.tick, out.leader, out.follower.state):
+                        if topic in recorded:
+                            recorder.write(topic, out.tick * f.dt_ns, data)
             if (i + 1) % every == 0 and progress:
                 wall = time.perf_counter() - t0
                 bar.update(every)

@@ -1,11 +1,14 @@
-"""Standard ROS messages for viewers: each aircraft's nav_msgs/Odometry and a
-visualization_msgs/MarkerArray of the formation and the leader's wake (REP 103 / REP 105 frames).
+"""Standard ROS messages for viewers: each aircraft's nav_msgs/Odometry, a
+visualization_msgs/MarkerArray of the formation and the leader's wake, and the transform tree
+(/tf, /tf_static) that joins the viewers' frames to the thesis' (REP 103 / REP 105 frames).
 
 The thesis' topics keep its NED world ("ned") and FRD body frames ("leader/base_link_frd");
-these are in the ENU world frame ``WORLD_FRAME`` (x east, y north, z up, the same origin) with
+these are in the ENU world frame ``WORLD_FRAME`` ("map": x east, y north, z up, the same origin) with
 FLU body frames "leader/base_link", "follower/base_link" (x forward, y left, z up), which is what
 RViz and Foxglove's 3D panel draw. Odometry's twist is in the body frame (its child frame), as
-nav_msgs defines it. The messages are built and CDR-serialised with rosbags' Kilted type store (no
+nav_msgs defines it. /tf carries map -> each base_link at the Odometry's ticks, with its pose;
+/tf_static map -> ned and each base_link -> base_link_frd, so a tf2 listener resolves every frame
+the thesis' topics name. The messages are built and CDR-serialised with rosbags' Kilted type store (no
 rclpy), so the nodes and the in-process runner write the same bytes.
 """
 from __future__ import annotations
@@ -20,17 +23,25 @@ import numpy as np
 from ..models.separation import leader_track, wake_point_ned
 from ..models.wake import vortex_lines
 
-__all__ = ["WORLD_FRAME", "ODOMETRY_TYPE", "MARKERS_TYPE", "STANDARD_TOPICS", "VIEWER_EVERY_TICKS",
+__all__ = ["WORLD_FRAME", "NED_FRAME", "ODOMETRY_TYPE", "MARKERS_TYPE", "TF_TYPE", "TF_TOPIC", "TF_STATIC_TOPIC",
+           "STANDARD_TOPICS", "VIEWER_EVERY_TICKS", "transforms_message", "TransformView",
            "enu_position", "flu_orientation", "flu_twist", "odometry", "odometry_message", "MarkerScene",
            "marker_scene", "markers_message", "MarkerPacker", "standard_schema", "MarkerView", "MARKERS_TOPIC"]
 
-WORLD_FRAME = "world"
+WORLD_FRAME = "map"
+NED_FRAME = "ned"
+AIRCRAFT = ("leader", "follower")
 ODOMETRY_TYPE = "nav_msgs/msg/Odometry"
 MARKERS_TYPE = "visualization_msgs/msg/MarkerArray"
+TF_TYPE = "tf2_msgs/msg/TFMessage"
+TF_TOPIC = "/tf"
+#: the static transforms: once when the run starts and again at the first recorded tick (after a
+#: warm-up), transient-local, so a tf2 listener that joins later still has them
+TF_STATIC_TOPIC = "/tf_static"
 #: topic -> type, each every VIEWER_EVERY_TICKS ticks: the aircraft nodes publish their Odometry, the ES
-#: supervisor the markers
+#: supervisor the markers and the aircraft's transforms
 STANDARD_TOPICS = {"/leader/odom": ODOMETRY_TYPE, "/follower/odom": ODOMETRY_TYPE,
-                   "/formation/markers": MARKERS_TYPE}
+                   "/formation/markers": MARKERS_TYPE, TF_TOPIC: TF_TYPE}
 #: 5 Hz at the 50 Hz exchange rate: enough for a viewer (the thesis' own topics carry every tick)
 VIEWER_EVERY_TICKS = 10
 MARKERS_TOPIC = "/formation/markers"
@@ -108,19 +119,66 @@ def _pose(position, quaternion):
                                        t["geometry_msgs/msg/Quaternion"](*map(float, quaternion)))
 
 
-def odometry_message(k: int, dt_ns: int, state, aircraft: str) -> bytes:
+def odometry_message(k: int, dt_ns: int, state, aircraft: str, prefix: str = "") -> bytes:
     """nav_msgs/Odometry CDR of ``aircraft``'s State at tick k, built as a rosbags message (the
-    reference :func:`odometry` packs directly; no covariance: the simulation's truth)."""
+    reference :func:`odometry` packs directly; no covariance: the simulation's truth); the frame ids
+    after ``prefix`` (sim/topics.frame_prefix)."""
     t = _store().types
     linear, angular = flu_twist(state)
     zero = np.zeros(36)
     msg = t[ODOMETRY_TYPE](
-        _header(k, dt_ns, WORLD_FRAME), f"{aircraft}/base_link",
+        _header(k, dt_ns, prefix + WORLD_FRAME), f"{prefix}{aircraft}/base_link",
         t["geometry_msgs/msg/PoseWithCovariance"](_pose(enu_position(state), flu_orientation(state)), zero),
         t["geometry_msgs/msg/TwistWithCovariance"](
             t["geometry_msgs/msg/Twist"](_vector(t["geometry_msgs/msg/Vector3"], linear),
                                          _vector(t["geometry_msgs/msg/Vector3"], angular)), zero))
     return bytes(_store().serialize_cdr(msg, ODOMETRY_TYPE))
+
+
+def transforms_message(k: int, dt_ns: int, transforms) -> bytes:
+    """tf2_msgs/TFMessage CDR of ``transforms``, (parent, child, translation (3,) [m], rotation (x, y, z, w)),
+    each stamped at tick k, built as rosbags messages and padded to 4 bytes as DDS delivers it."""
+    t = _store().types
+    msg = t[TF_TYPE]([t["geometry_msgs/msg/TransformStamped"](
+        _header(k, dt_ns, parent), child,
+        t["geometry_msgs/msg/Transform"](_vector(t["geometry_msgs/msg/Vector3"], translation),
+                                         t["geometry_msgs/msg/Quaternion"](*map(float, rotation))))
+        for parent, child, translation, rotation in transforms])
+    data = bytes(_store().serialize_cdr(msg, TF_TYPE))
+    return data + b"\0" * (-len(data) % 4)
+
+
+def aircraft_transforms(k: int, dt_ns: int, leader, follower, prefix: str = "") -> bytes:
+    """/tf of tick k: map -> leader/base_link and map -> follower/base_link, the Odometry's poses (frame
+    ids after ``prefix``)."""
+    return transforms_message(k, dt_ns, [(prefix + WORLD_FRAME, f"{prefix}{name}/base_link", enu_position(s),
+                                          flu_orientation(s)) for name, s in zip(AIRCRAFT, (leader, follower))])
+
+
+def static_transforms(k: int, dt_ns: int, prefix: str = "") -> bytes:
+    """/tf_static stamped at tick k: map -> ned (the NED axes in ENU) and each base_link -> base_link_frd
+    (FRD in FLU: half a turn about x); frame ids after ``prefix``."""
+    zero = (0.0, 0.0, 0.0)
+    return transforms_message(k, dt_ns, [(prefix + WORLD_FRAME, prefix + NED_FRAME, zero, _Q_ENU_NED)]
+                              + [(f"{prefix}{a}/base_link", f"{prefix}{a}/base_link_frd", zero, _Q_FRD_FLU)
+                                 for a in AIRCRAFT])
+
+
+class TransformView:
+    """The transform tree of a run (the ES supervisor's, which has both aircraft's states): ``step(k,
+    leader, follower)`` gives [(topic, CDR)] of tick k: /tf every VIEWER_EVERY_TICKS ticks, /tf_static
+    at tick 0 and at the first recorded tick ``first_recorded``; frame ids after ``prefix``."""
+
+    def __init__(self, dt_ns: int, first_recorded: int, prefix: str = ""):
+        self.dt_ns, self.first_recorded, self.prefix = dt_ns, first_recorded, prefix
+
+    def step(self, k: int, leader, follower) -> list:
+        out = []
+        if k in (0, self.first_recorded):
+            out.append((TF_STATIC_TOPIC, static_transforms(k, self.dt_ns, self.prefix)))
+        if k % VIEWER_EVERY_TICKS == 0:
+            out.append((TF_TOPIC, aircraft_transforms(k, self.dt_ns, leader, follower, self.prefix)))
+        return out
 
 
 def _cdr_string(text: str, offset: int) -> bytes:
@@ -130,10 +188,10 @@ def _cdr_string(text: str, offset: int) -> bytes:
 
 
 @cache
-def _odometry_layout(aircraft: str) -> bytes:
+def _odometry_layout(aircraft: str, prefix: str) -> bytes:
     """The frame ids of an Odometry, CDR-aligned for the 85 doubles that follow (constant per aircraft)."""
-    body = _cdr_string(WORLD_FRAME, 8)
-    body += _cdr_string(f"{aircraft}/base_link", 8 + len(body))
+    body = _cdr_string(prefix + WORLD_FRAME, 8)
+    body += _cdr_string(f"{prefix}{aircraft}/base_link", 8 + len(body))
     return body + b"\0" * (-(8 + len(body)) % 8)
 
 
@@ -142,21 +200,21 @@ _ODOMETRY = struct.Struct("<85d")
 _NO_COVARIANCE = (0.0,) * 36
 
 
-def odometry(k: int, dt_ns: int, state, aircraft: str) -> bytes:
+def odometry(k: int, dt_ns: int, state, aircraft: str, prefix: str = "") -> bytes:
     """nav_msgs/Odometry CDR of ``aircraft``'s State at tick k: the bytes of :func:`odometry_message`,
     packed in one step (the layout is fixed: a stamp, two frame ids, 85 doubles)."""
     sec, nsec = divmod(k * dt_ns, 1_000_000_000)
     linear, angular = flu_twist(state)
-    return (_STAMP.pack(b"\x00\x01\x00\x00", sec, nsec) + _odometry_layout(aircraft)
+    return (_STAMP.pack(b"\x00\x01\x00\x00", sec, nsec) + _odometry_layout(aircraft, prefix)
             + _ODOMETRY.pack(*enu_position(state), *flu_orientation(state), *_NO_COVARIANCE, *linear, *angular,
                              *_NO_COVARIANCE))
 
 
-def _marker(stamp, ns, kind, pose, scale, points=(), delete=False):
+def _marker(stamp, ns, kind, pose, scale, points=(), delete=False, frame=WORLD_FRAME):
     t = _store().types
     M = t["visualization_msgs/msg/Marker"]
     P = t["geometry_msgs/msg/Point"]
-    header = t["std_msgs/msg/Header"](t["builtin_interfaces/msg/Time"](*stamp), WORLD_FRAME)
+    header = t["std_msgs/msg/Header"](t["builtin_interfaces/msg/Time"](*stamp), frame)
     return M(header, ns, 0, kind, M.DELETE if delete else M.ADD, _pose(pose[:3], pose[3:]),
              _vector(t["geometry_msgs/msg/Vector3"], scale), t["std_msgs/msg/ColorRGBA"](*_COLOURS[ns]),
              t["builtin_interfaces/msg/Duration"](0, 0), False, [_vector(P, p) for p in points], [], "",
@@ -202,19 +260,20 @@ def marker_scene(leader, follower, command, status, track: float, span: float, l
                        status.mode not in ("disengaged", "approach"))
 
 
-def markers_message(stamps, scene: MarkerScene, outline, wake_width_m: float, action=None) -> bytes:
+def markers_message(stamps, scene: MarkerScene, outline, wake_width_m: float, action=None,
+                    frame: str = WORLD_FRAME) -> bytes:
     """visualization_msgs/MarkerArray CDR of ``scene`` built as rosbags messages: the aircraft as line
     lists of ``outline`` (body-frame points), the vortex lines ``wake_width_m`` wide, the command and
-    the estimate as spheres; ``stamps``: (sec, nsec) of each of the five markers."""
+    the estimate as spheres, all in ``frame``; ``stamps``: (sec, nsec) of each of the five markers."""
     t = _store().types
     M = t["visualization_msgs/msg/Marker"]
     still = (0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 1.0)
-    out = [_marker(stamps[0], "leader", M.LINE_LIST, scene.leader, (0.5, 0, 0), outline),
-           _marker(stamps[1], "follower", M.LINE_LIST, scene.follower, (0.5, 0, 0), outline),
-           _marker(stamps[2], "wake", M.LINE_LIST, still, (wake_width_m, 0, 0), scene.wake),
-           _marker(stamps[3], "command", M.SPHERE, (*scene.command, *still[3:]), (_SPHERE_M,) * 3),
+    out = [_marker(stamps[0], "leader", M.LINE_LIST, scene.leader, (0.5, 0, 0), outline, frame=frame),
+           _marker(stamps[1], "follower", M.LINE_LIST, scene.follower, (0.5, 0, 0), outline, frame=frame),
+           _marker(stamps[2], "wake", M.LINE_LIST, still, (wake_width_m, 0, 0), scene.wake, frame=frame),
+           _marker(stamps[3], "command", M.SPHERE, (*scene.command, *still[3:]), (_SPHERE_M,) * 3, frame=frame),
            _marker(stamps[4], "estimate", M.SPHERE, (*scene.estimate, *still[3:]), (_SPHERE_M,) * 3,
-                   delete=not scene.seeking)]
+                   delete=not scene.seeking, frame=frame)]
     if action is not None:
         out[4].action = action
     data = bytes(_store().serialize_cdr(t[MARKERS_TYPE](out), MARKERS_TYPE))
@@ -232,7 +291,7 @@ class MarkerPacker:
 
     _BLOCKS = (("leader", 7), ("follower", 7), ("wake", 18), ("command", 3), ("estimate", 3))
 
-    def __init__(self, outline, wake_width_m: float):
+    def __init__(self, outline, wake_width_m: float, frame: str = WORLD_FRAME):
         doubles = iter(1.0e300 * (1.0 + i / 1024.0) for i in range(64))
         values = {name: tuple(next(doubles) for _ in range(n)) for name, n in self._BLOCKS}
         stamps = [(2_000_000_001 + i, 3_000_000_001 + i) for i in range(5)]
@@ -240,7 +299,7 @@ class MarkerPacker:
         wake = values["wake"]
         scene = MarkerScene(values["leader"], values["follower"], tuple(wake[i:i + 3] for i in range(0, 18, 3)),
                             values["command"], values["estimate"], True)
-        template = markers_message(stamps, scene, outline, wake_width_m, action)
+        template = markers_message(stamps, scene, outline, wake_width_m, action, frame)
         self.template = template
         self.stamps = [_offset(template, struct.pack("<iI", *st)) for st in stamps]
         self.blocks = [(_offset(template, struct.pack(f"<{n}d", *values[name])), struct.Struct(f"<{n}d"))
@@ -273,15 +332,16 @@ def _offset(data: bytes, pattern: bytes) -> int:
 
 class MarkerView:
     """The formation's markers, every VIEWER_EVERY_TICKS ticks (the ES supervisor's, which has its
-    command and estimate and takes the leader's state for the rest)."""
+    command and estimate and takes the leader's state for the rest), in the world frame after ``prefix``."""
 
-    def __init__(self, setup):
+    def __init__(self, setup, prefix: str = ""):
         m, scenario = setup.models, setup.scenario
         self.dt, self.dt_ns, self.span = setup.dt, setup.dt_ns, m.span
         self.scenario = scenario
         #: the trailing vortices drawn as far aft as the formation reaches [b]
         self.length_b = 2.0 * setup.max_xi
-        self.markers = MarkerPacker(_outline(m.airframe.geometry), 2.0 * m.wake_geometry.mu * self.span)
+        self.markers = MarkerPacker(_outline(m.airframe.geometry), 2.0 * m.wake_geometry.mu * self.span,
+                                    prefix + WORLD_FRAME)
 
     def step(self, k: int, leader, follower, command, status) -> bytes | None:
         """The MarkerArray CDR of tick k (None between the markers' ticks)."""

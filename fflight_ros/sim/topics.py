@@ -26,13 +26,14 @@ from ..models.separation import Separation
 from ..models.wake import Increments, increments
 from .messages import message_type, schema
 from .scenario import SeparationPoint
-from .standard import MARKERS_TOPIC, STANDARD_TOPICS, odometry
+from .standard import MARKERS_TOPIC, STANDARD_TOPICS, TF_STATIC_TOPIC, TF_TOPIC, TF_TYPE, odometry
 
 __all__ = ["TOPICS", "FRAMES", "CLOCK_TOPIC", "ROSOUT_TOPIC", "ROSOUT_TYPE",
            "EVENTS_TOPIC", "RECORDED_PROGRESS_TOPIC", "CLOCK_TYPE", "EVENT_TYPE",
            "topic_type", "check_topics", "check_definitions", "stamp", "stamp_ns", "header_ns", "message_ns",
            "encode", "decode",
-           "encode_clock", "encode_event", "decode_event", "Event", "tick_messages"]
+           "encode_clock", "encode_event", "decode_event", "Event", "tick_messages", "frame_prefix",
+           "SEQUENCE_TOPICS"]
 
 #: every data topic and its fflight_msgs type, in the order a tick produces them
 TOPICS = {
@@ -89,13 +90,15 @@ def topic_type(topic: str) -> str:
         return EVENT_TYPE
     if topic in STANDARD_TOPICS:
         return STANDARD_TOPICS[topic]
+    if topic == TF_STATIC_TOPIC:
+        return TF_TYPE
     return TOPICS[topic]
 
 
 def check_definitions() -> None:
     """Read every topic's message definition now, so a missing or unreadable msg_defs/ is refused
     before a run writes anything (FflightError naming the file)."""
-    for topic in (CLOCK_TOPIC, *TOPICS, *STANDARD_TOPICS):
+    for topic in (CLOCK_TOPIC, *TOPICS, *STANDARD_TOPICS, TF_STATIC_TOPIC):
         schema(topic_type(topic))
     schema(EVENT_TYPE)
 
@@ -125,10 +128,14 @@ def header_ns(data: bytes) -> int:
     return sec * 1_000_000_000 + nsec
 
 
+#: the topics whose messages are a sequence of stamped items (the stamp follows the sequence's length)
+SEQUENCE_TOPICS = (MARKERS_TOPIC, TF_TOPIC, TF_STATIC_TOPIC)
+
+
 def message_ns(topic: str, data: bytes) -> int:
-    """Sim time [ns] of a message of ``topic``: its header stamp (a MarkerArray's: its first marker's,
-    after the sequence length)."""
-    return header_ns(data[4:] if topic == MARKERS_TOPIC else data)
+    """Sim time [ns] of a message of ``topic``: its header stamp (a MarkerArray's and a TFMessage's: their
+    first item's, after the sequence length)."""
+    return header_ns(data[4:] if topic in SEQUENCE_TOPICS else data)
 
 
 def encode_event(tick: int, node: str, event: str, detail: str = "", dt_ns: int = 0) -> bytes:
@@ -195,57 +202,71 @@ _BODIES = {
 }
 
 
-def _constants(topic: str) -> dict:
-    """The fields of ``topic`` that hold the same value in every message."""
+def frame_prefix(namespace: str) -> str:
+    """What a run in ROS ``namespace`` puts before each frame id: "f2/" in /f2, nothing outside one, so
+    that two formations in one domain have disjoint frames (and their transform trees do not mix)."""
+    ns = namespace.strip("/")
+    return f"{ns}/" if ns else ""
+
+
+def _constants(topic: str, prefix: str) -> dict:
+    """The fields of ``topic`` that hold the same value in every message (frame ids after ``prefix``)."""
     kind = TOPICS[topic]
     if kind == "LinkFrame":
-        return {f"{_LEADER}header.frame_id": FRAMES[topic], f"{_LEADER}aircraft": _AIRCRAFT[topic]}
+        return {f"{_LEADER}header.frame_id": prefix + FRAMES[topic], f"{_LEADER}aircraft": _AIRCRAFT[topic]}
     return {"aircraft": _AIRCRAFT[topic]} if topic in _AIRCRAFT else {}
 
 
-#: topic -> encode(k, dt_ns, obj), made on first use
+#: (topic, frame prefix) -> encode(k, dt_ns, obj), made on first use
 _ENCODERS: dict = {}
 
 
-def _tick_pack(topic: str):
+def _tick_pack(topic: str, prefix: str):
     """``pack(sec, nanosec, k, dt_ns, obj)``: the CDR bytes of data topic ``topic`` (of TOPICS) at tick k,
     stamped (sec, nanosec), from the component output ``obj``."""
-    body, packed = _body_packer(topic)
+    body, packed = _body_packer(topic, prefix)
     if body is None:
         return lambda sec, nsec, k, dt_ns, obj: packed(sec, nsec, k, obj)
     return lambda sec, nsec, k, dt_ns, obj: packed(sec, nsec, k, body(obj, dt_ns))
 
 
-def _body_packer(topic: str):
-    """(body, tick packer) of data topic ``topic``: its values from the component output, and their bytes."""
+def _body_packer(topic: str, prefix: str = ""):
+    """(body, tick packer) of data topic ``topic``: its values from the component output, and their bytes
+    (the frame ids after ``prefix``, :func:`frame_prefix`)."""
     names, body = _BODIES[TOPICS[topic]]
-    return body, message_type(TOPICS[topic]).tick_packer(FRAMES[topic], names, _constants(topic))
+    frame = prefix + FRAMES[topic] if FRAMES[topic] else ""
+    return body, message_type(TOPICS[topic]).tick_packer(frame, names, _constants(topic, prefix))
 
 
-def _encoder(topic: str):
-    if topic in STANDARD_TOPICS:
-        aircraft = _AIRCRAFT.get(topic)
-        enc = (lambda k, dt_ns, markers: markers) if topic == MARKERS_TOPIC else (
-            lambda k, dt_ns, state: odometry(k, dt_ns, state, aircraft))
+def _encoder(topic: str, prefix: str):
+    if topic in (MARKERS_TOPIC, TF_TOPIC, TF_STATIC_TOPIC):
+        def enc(k: int, dt_ns: int, data: bytes) -> bytes:      # made by standard.MarkerView / TransformView
+            return data
+    elif topic in STANDARD_TOPICS:
+        aircraft = _AIRCRAFT[topic]
+
+        def enc(k: int, dt_ns: int, state) -> bytes:
+            return odometry(k, dt_ns, state, aircraft, prefix)
     else:
-        pack = _tick_pack(topic)
+        pack = _tick_pack(topic, prefix)
 
         def enc(k: int, dt_ns: int, obj) -> bytes:
             return pack(*stamp(k, dt_ns), k, dt_ns, obj)
-    _ENCODERS[topic] = enc
+    _ENCODERS[topic, prefix] = enc
     return enc
 
 
-def encode(topic: str, k: int, dt_ns: int, obj) -> bytes:
+def encode(topic: str, k: int, dt_ns: int, obj, prefix: str = "") -> bytes:
     """CDR bytes of ``topic`` at tick k from the component output ``obj``.
 
     obj: Gust - ndarray (6,); AircraftState - State; ActuatorCommand - Commands;
     Separation - (exact, effective, t_star); WakeLoads - (WakeLoads, follower's isolated C_L);
     SeparationCommand - SeparationPoint; EsStatus - EsStatus; LinkFrame - models.link.LinkFrame
     (the carried state keeps the stamp of the tick the leader measured it); LinkDiagnostics - itself;
-    an Odometry (sim/standard.py) - the aircraft's State; the markers - their bytes (standard.MarkerView).
+    an Odometry (sim/standard.py) - the aircraft's State; the markers and the transforms - their bytes
+    (standard.MarkerView, standard.TransformView). Frame ids come after ``prefix`` (:func:`frame_prefix`).
     """
-    return (_ENCODERS.get(topic) or _encoder(topic))(k, dt_ns, obj)
+    return (_ENCODERS.get((topic, prefix)) or _encoder(topic, prefix))(k, dt_ns, obj)
 
 
 def _link_frame(k: int, received: bool, fault: str, sent_tick: int, state) -> tuple:
@@ -304,25 +325,26 @@ _OUTPUT = {
 }
 
 
-def tick_messages(k: int, dt_ns: int, out, topics=TOPICS) -> list[tuple[str, bytes]]:
+def tick_messages(k: int, dt_ns: int, out, topics=TOPICS, prefix: str = "") -> list[tuple[str, bytes]]:
     """(topic, bytes) of the data ``topics`` (default: every one of TOPICS; also the Odometry, not the
-    markers) of one in-process tick (a runner.TickOutput)."""
-    return [(t, encode(t, k, dt_ns, _OUTPUT[t](out))) for t in topics]
+    markers) of one in-process tick (a runner.TickOutput), the frame ids after ``prefix``."""
+    return [(t, encode(t, k, dt_ns, _OUTPUT[t](out), prefix)) for t in topics]
 
 
 class TickEncoder:
     """The /clock message and the data ``topics``' (of TOPICS) of in-process ticks (runner.TickOutput):
-    ``encoder(out)`` gives the bytes :func:`encode_clock` and :func:`tick_messages` give, in the order
+    ``encoder(out)`` gives the bytes :func:`encode_clock` and :func:`tick_messages` give (frame ids after
+    ``prefix``), in the order
     of ``encoder.topics``, each topic's output and packer (:meth:`MessageType.tick_packer`) bound once,
     the stamp made once a tick."""
 
-    def __init__(self, topics, dt_ns: int):
+    def __init__(self, topics, dt_ns: int, prefix: str = ""):
         unknown = [t for t in topics if t not in TOPICS]
         if unknown:
             raise FflightError(f"{unknown[0]}: not a data topic of the tick")
         self.topics = (CLOCK_TOPIC, *topics)
         self.dt_ns = dt_ns
-        self._steps = tuple((_OUTPUT[t], *_body_packer(t)) for t in topics)
+        self._steps = tuple((_OUTPUT[t], *_body_packer(t, prefix)) for t in topics)
 
     def __call__(self, out) -> list:
         k, dt_ns = out.tick, self.dt_ns
@@ -336,7 +358,7 @@ class TickEncoder:
 
 def check_topics(names) -> tuple:
     """``names`` as a tuple of data topics in the graph's order; FflightError naming the first unknown one."""
-    known = (*TOPICS, *STANDARD_TOPICS)
+    known = (*TOPICS, *STANDARD_TOPICS, TF_STATIC_TOPIC)
     unknown = [n for n in names if n not in known]
     if unknown:
         raise FflightError(f"unknown topic '{unknown[0]}': the recorded topics are {', '.join(known)}")
