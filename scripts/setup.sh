@@ -6,7 +6,7 @@ root="$(cd "$(dirname "$0")/.." && pwd)"
 venv="$root/.venv"
 stamp="$venv/.fflight-stamp"
 want="$(cat "$root/requirements.txt" "$root/requirements-ros.txt" "$root/setup.py" "$0" \
-        "$root"/msg_defs/CMakeLists.txt "$root"/msg_defs/package.xml "$root"/msg_defs/msg/*.msg \
+        "$root"/msg_defs/CMakeLists.txt "$root"/msg_defs/pip_ros_targets.cmake "$root"/msg_defs/package.xml "$root"/msg_defs/msg/*.msg \
         "$root"/msg_defs/tf2_msgs/CMakeLists.txt "$root"/msg_defs/tf2_msgs/package.xml "$root"/msg_defs/tf2_msgs/msg/*.msg \
         | sha256sum | cut -d' ' -f1)"
 if [ -f "$stamp" ] && [ "$(cat "$stamp")" = "$want" ] && [ -x "$venv/bin/fflight" ]; then
