@@ -10,7 +10,7 @@ formation:
   xi_command_rate_m_s: 1.0         # command rate limiters outside the loops (zeta, eta: L1844, L1933; xi: not printed, the same)
   eta_command_rate_m_s: 1.0
   zeta_command_rate_m_s: 1.0
-  eta_retreat_rate_m_s: 6.0        # ... and eta's while the command says retreat (severe air; docs/extremum-seeking.md S17)
+  eta_retreat_rate_m_s: 30.0       # ... and eta's while the command says retreat (severe air; docs/extremum-seeking.md S17)
   cross_track_rate_from: course    # y-dot from the ground course or the heading (Eq. 5.32 as printed); docs K15
   roll_observer: true              # roll-axis disturbance observer: cancels its fast part with aileron (K18)
 complementary_filter:              # §6.2 (L1994-L2085); mode chosen per scenario

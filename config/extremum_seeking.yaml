@@ -33,9 +33,9 @@ zones:                            # Table 7.1 (L2362-L2369)
   gain_pitch_deg: 4.1             # yellow below 4.1 deg mean pitch
   optimum_pitch_deg: 3.9          # red below 3.9 deg: ES off, hold the estimate
 severe_air:                       # severe turbulence: ES stopped, the follower out of the strong wake (S17; L2425-L2429)
-  recognise_window_s: 5.0         # recognised when the vertical acceleration's spread over this window ...
-  recognise_accel_m_s2: 1.25      # ... exceeds this (5 s windows: moderate air below 0.9, severe's median 1.3)
-  calm_window_s: 60.0             # calm again once the spread over a whole window of this length ...
-  calm_accel_m_s2: 1.0            # ... is below this (60 s windows: moderate below 0.8, severe above 1.5)
+  recognise_window_s: 2.0         # recognised when the RMS of the gusts both aircraft measure over this window ...
+  recognise_gust_m_s: 3.0         # ... exceeds this (2 s windows: moderate air below 2.8 m/s, severe's median 4.4)
+  calm_window_s: 60.0             # calm again once the RMS over a whole window of this length ...
+  calm_gust_m_s: 2.5              # ... is below this (60 s windows: moderate below 1.7 m/s, severe above 3.5)
   retreat_margin_b: 0.5           # the retreat's command: this far beyond link.yaml's retreat.safe_eta_b
                                   # (about 6 sigma of the flown eta in severe air, 0.087 b)

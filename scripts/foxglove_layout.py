@@ -33,6 +33,7 @@ def layout() -> fl.Layout:
 
 
 if __name__ == "__main__":
-    out = Path(sys.argv[1]) if len(sys.argv) > 1 else Path(__file__).resolve().parents[1] / "docs" / "foxglove-layout.json"
+    default = Path(__file__).resolve().parents[1] / "docs" / "foxglove-layout.json"
+    out = Path(sys.argv[1]) if len(sys.argv) > 1 else default
     out.write_text(layout().to_json() + "\n")
     print(f"wrote {out}")

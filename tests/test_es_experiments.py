@@ -137,10 +137,16 @@ def test_moderate_turbulence_is_searched_safely(runs, seed):
 #: the outer wake the supervisor keeps the follower in while the air is severe (link.yaml retreat.safe_eta_b)
 SAFE_ETA_B = 1.5
 SEVERE_FROM_S, SEVERE_TO_S = 700.0, 1000.0     # es_severe_onset's turbulence schedule
-#: E8's time inside eta < 1 after the onset, at most [s]: the issue's 2 s is out of reach (the first gusts take
-#: the follower inside within 0.3 s, before any detector, and formation-hold needs about 9 s to bring it out);
-#: measured 11.4 / 13.2 / 11.4 s on seeds 1-3 (docs/extremum-seeking.md S17), asserted at the worst plus 10 %
-SEVERE_INSIDE_MAX_S = 14.5
+#: E8's time inside eta < 1 after the onset, at most [s]: the issue's 2 s is out of reach (the leader's first
+#: gusts take the follower inside within 0.5 s, and formation-hold's 30 s cross-track loop, its aileron on the
+#: limit, needs about 4 s to bring it out after the recognition); measured 4.1 / 5.6 / 4.0 s on seeds 1-3
+#: (docs/extremum-seeking.md S17), asserted at the worst plus 10 %
+SEVERE_INSIDE_MAX_S = 6.2
+#: the recognition after the onset, at most [s]: the leader's gusts over the link (measured 1.3 / 0.7 / 0.9 s)
+SEVERE_RECOGNISED_WITHIN_S = 2.0
+#: outside eta 1.5 after the onset, within [s]: the issue's 60 s; measured 21.0 / 21.1 / 20.9 s, asserted at the
+#: worst plus 10 %
+SEVERE_OUT_WITHIN_S = 23.2
 
 
 def _modes(path, t_from=0.0, t_to=float("inf")):
@@ -150,16 +156,16 @@ def _modes(path, t_from=0.0, t_to=float("inf")):
 @pytest.mark.parametrize("seed", E4_SEEDS)
 def test_severe_start_keeps_the_follower_in_the_outer_wake(runs, seed):
     """E7 (L2425-L2429, formation flight disengaged in severe turbulence): the follower comes in as in E6 in
-    severe air; the supervisor recognises the air from the follower's vertical acceleration within 15 s (the
-    follower still outside 1.5 b), stops the approach and retreats to 2.0 b (S17); from then on no tick is
-    inside eta 1.5, none inside eta 1 over the run, and in severe air it never seeks."""
+    severe air; the supervisor recognises the air from the gusts both aircraft measure within 8 s (measured
+    2.1 / 7.1 / 2.8 s; the follower still outside 1.5 b), stops the approach and retreats to 2.0 b (S17); from
+    then on no tick is inside eta 1.5, none inside eta 1 over the run, and in severe air it never seeks."""
     path = runs[f"es_severe_seed{seed}"]
     rep = summary(path)
     assert rep["controlled"] and rep["stopped"] == "" and rep["eta_min_b"] >= 1.0
     t, E = _modes(path)
     severe = E["mode"] == "severe_air"
     recognised = float(t[np.flatnonzero(severe)[0]])
-    assert recognised <= 15.0 and severe[t >= recognised].all()
+    assert recognised <= 8.0 and severe[t >= recognised].all()
     ts, S = read_topics(path, ["/follower/separation"], recognised)["/follower/separation"]
     assert S["eta_b"].min() >= SAFE_ETA_B
 
@@ -167,8 +173,9 @@ def test_severe_start_keeps_the_follower_in_the_outer_wake(runs, seed):
 @pytest.mark.parametrize("seed", E4_SEEDS)
 def test_severe_onset_at_the_hold_retreats_and_returns(runs, seed):
     """E8: severe air from 700 s to 1000 s while the follower holds E4's optimum. The supervisor recognises it
-    within 15 s and retreats at formation-hold's retreat rate (6 m/s): the follower is outside eta 1.5
-    within 60 s of the onset and inside eta < 1 for at most SEVERE_INSIDE_MAX_S, both aircraft controlled.
+    within SEVERE_RECOGNISED_WITHIN_S and retreats at formation-hold's retreat rate (30 m/s, in effect a step):
+    the follower is outside eta 1.5 within SEVERE_OUT_WITHIN_S of the onset and inside eta < 1 for at most
+    SEVERE_INSIDE_MAX_S, both aircraft controlled.
     Once a whole minute has been calm the supervisor approaches its old optimum, seeks again, reaches its
     hold in E1's box without a tick inside eta < 1, and from the new stop saves E4's 23.7 %."""
     path = runs[f"es_severe_onset_seed{seed}"]
@@ -178,10 +185,10 @@ def test_severe_onset_at_the_hold_retreats_and_returns(runs, seed):
     severe = E["mode"] == "severe_air"
     assert E["mode"][0] in ("optimum_hold", "phase_sync")          # held the optimum when the air changed
     recognised, calm = float(t[np.flatnonzero(severe)[0]]), float(t[np.flatnonzero(severe)[-1] + 1])
-    assert recognised <= SEVERE_FROM_S + 15.0 and SEVERE_TO_S < calm <= SEVERE_TO_S + 90.0
+    assert recognised <= SEVERE_FROM_S + SEVERE_RECOGNISED_WITHIN_S and SEVERE_TO_S < calm <= SEVERE_TO_S + 90.0
     ts, S = read_topics(path, ["/follower/separation"], SEVERE_FROM_S)["/follower/separation"]
     eta = S["eta_b"]
-    assert float(ts[np.flatnonzero(eta > SAFE_ETA_B)[0]]) <= SEVERE_FROM_S + 60.0
+    assert float(ts[np.flatnonzero(eta > SAFE_ETA_B)[0]]) <= SEVERE_FROM_S + SEVERE_OUT_WITHIN_S
     assert np.count_nonzero(eta < 1.0) * (ts[1] - ts[0]) <= SEVERE_INSIDE_MAX_S
     assert eta[ts >= calm].min() >= 1.0
     assert rep["es_converged"] and rep["es_final_mode"] == "optimum_hold"

@@ -161,10 +161,12 @@ def test_separation_demodulation_sees_through_the_axes_coupling():
 
 
 def test_severe_air_is_recognised_fast_and_left_only_after_a_calm_minute():
-    """control/rough_air.py (docs/extremum-seeking.md S17): white vertical acceleration of 0.6 m/s^2 (moderate
-    air's largest 5 s spread is 0.89) is never severe; 2 m/s^2 from 100 s is recognised within the 5 s window;
-    0.3 m/s^2 from 200 s is called calm on the first tick the last 60 s's standard deviation (computed here
-    from the samples) is below 1.0 m/s^2, and stays so."""
+    """control/rough_air.py (docs/extremum-seeking.md S17), on white gusts of the two aircraft (every fifth
+    tick the leader's missing, as over a lossy link): moderate air (1.3 m/s, config/turbulence.yaml) is never
+    severe; severe air (4.7 m/s) reaching the leader at 100 s and the follower 2.5 s later is recognised on
+    the first tick the RMS over the last 2 s of the samples passed (computed here) exceeds 3 m/s, before
+    the follower meets it; light air (0.06 m/s) from 200 s is called calm on the first tick the last 60 s's RMS is below
+    2.5 m/s, and stays so."""
     import numpy as np
 
     from fflight_ros.control.extremum_seeking import load_es
@@ -173,14 +175,53 @@ def test_severe_air_is_recognised_fast_and_left_only_after_a_calm_minute():
     watch = SevereAirWatch(load_es().severe_air, dt)
     rng = np.random.default_rng(7)
     t = np.arange(0.0, 400.0, dt)
-    sigma = np.where(t < 100.0, 0.6, np.where(t < 200.0, 2.0, 0.3))
-    severe = np.array([watch.step(a) for a in rng.standard_normal(t.size) * sigma])
+
+    def level(t_meet):
+        return np.where(t_meet < 100.0, 1.3, np.where(t_meet < 200.0, 4.7, 0.06))
+
+    leader = rng.standard_normal((t.size, 3)) * level(t)[:, None]
+    follower = rng.standard_normal((t.size, 3)) * level(t - 2.5)[:, None]
+    linked = np.arange(t.size) % 5 != 0
+    severe = np.array([watch.step([f, g] if ok else [f]) for f, g, ok in zip(follower, leader, linked)])
+    squares = (follower ** 2).sum(axis=1) + linked * (leader ** 2).sum(axis=1)
+    counts = 3 + 3 * linked
+
+    def rms(window_s):
+        n = int(round(window_s / dt))
+        c_sq, c_n = np.concatenate([[0.0], np.cumsum(squares)]), np.concatenate([[0], np.cumsum(counts)])
+        return t[n - 1:], np.sqrt((c_sq[n:] - c_sq[:-n]) / (c_n[n:] - c_n[:-n]))
+
     assert not severe[t < 100.0].any()
     on = t[np.flatnonzero(severe)[0]]
     off = t[np.flatnonzero(severe)[-1] + 1]
-    assert 100.0 < on <= 105.0 and severe[(t >= on) & (t < 200.0)].all()
-    a = np.random.default_rng(7).standard_normal(t.size) * sigma
-    n = int(round(60.0 / dt))
-    spread = np.array([a[i - n + 1:i + 1].std() for i in range(n - 1, t.size)])
-    calm = t[n - 1:][(t[n - 1:] >= 200.0) & (spread < 1.0)][0]
+    ts, short = rms(2.0)
+    assert on == ts[(ts >= 100.0) & (short > 3.0)][0] and on < 102.0
+    assert severe[(t >= on) & (t < 200.0)].all()
+    ts, long = rms(60.0)
+    calm = ts[(ts >= 200.0) & (long < 2.5)][0]
     assert off == calm and 230.0 < off < 260.0 and not severe[t >= off].any()
+
+
+def test_a_gust_is_the_inertial_velocity_minus_the_air_relative_one():
+    """models.aerodynamics.gust_velocity inverts air_data: air data of (u, v, w) - gust give the gust back."""
+    from fflight_ros.models.aerodynamics import air_data, gust_velocity
+    u, v, w, gust = 250.0, 3.0, 12.0, (1.5, -4.0, 2.5)
+    air = air_data(u - gust[0], v - gust[1], w - gust[2])
+    assert gust_velocity(u, v, w, *air) == pytest.approx(gust, abs=1e-9)
+
+
+def test_severe_air_pools_only_plausible_linked_gusts(models):
+    """The supervisor pools the linked leader's gust with the follower's only when the frame arrived and its
+    air data pass the receiver's ranges (config/link.yaml): a corrupted alpha (NaN or 1e9, models/link.py)
+    is not read as a gust."""
+    from fflight_ros.models.link import LinkFrame
+    from fflight_ros.sim.components import RunSetup, SeparationCommander
+    from fflight_ros.sim.scenario import load_scenario
+    s = RunSetup(models, load_scenario("es_severe"))
+    commander = SeparationCommander(s)
+    leader, follower = s.initial_reports
+    ok = LinkFrame(True, "none", 0, leader)
+    assert len(commander._gusts(follower, ok)) == 2
+    for bad in (ok._replace(received=False), ok._replace(state=leader._replace(alpha_rad=float("nan"))),
+                ok._replace(state=leader._replace(alpha_rad=1.0e9)), None):
+        assert len(commander._gusts(follower, bad)) == 1

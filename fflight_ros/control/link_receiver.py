@@ -25,7 +25,7 @@ from ..models.separation import state_ned_velocity
 from .blocks import low_pass_step
 
 __all__ = ["ReceiverParams", "RetreatParams", "LinkConfig", "load_link", "LinkDiagnostics", "LeaderReceiver",
-           "retreat", "LOST_STATUSES"]
+           "plausible", "retreat", "LOST_STATUSES"]
 
 #: receiver statuses in which the follower must not rely on the leader's data
 LOST_STATUSES = ("lost", "recovering")
@@ -90,6 +90,12 @@ class LinkDiagnostics(NamedTuple):
     rejected_range: int
     rejected_stale: int
     last_rejection: str
+
+
+def plausible(state: State, limits: dict[str, tuple[float, float]], fields) -> bool:
+    """Each of ``fields`` of a linked ``state`` inside its ``limits`` range (ReceiverParams.limits; a NaN
+    never is): the receiver's content check, for a reader that needs only those fields."""
+    return all(limits[f][0] <= getattr(state, f) <= limits[f][1] for f in fields)
 
 
 class LeaderReceiver:

@@ -16,7 +16,7 @@ import numpy as np
 
 from ._jit import jitable, njit
 
-__all__ = ["AERO_CONSTANTS", "aero_constants", "air_data", "stability_coefficients"]
+__all__ = ["AERO_CONSTANTS", "aero_constants", "air_data", "gust_velocity", "stability_coefficients"]
 
 #: layout of the aero constant vector; rate derivatives are pre-multiplied by c/(2V) or b/(2V)
 AERO_CONSTANTS = (
@@ -64,6 +64,14 @@ def air_data(U: float, V: float, W: float) -> tuple[float, float, float]:
     """Airspeed [m/s], alpha [rad], beta [rad] from air-relative body velocities (Table 3.1)."""
     Vt = math.sqrt(U * U + V * V + W * W)
     return Vt, math.atan2(W, U), math.asin(V / Vt)
+
+
+def gust_velocity(u: float, v: float, w: float, airspeed: float, alpha: float, beta: float):
+    """Body-axis gust (u_g, v_g, w_g) [m/s] from inertial body velocities [m/s] and air data (airspeed
+    [m/s], alpha, beta [rad]): the inertial velocity minus the air-relative one, :func:`air_data` inverted
+    (the wind triangle, as an air-data computer estimates the wind)."""
+    along = airspeed * math.cos(beta)
+    return u - along * math.cos(alpha), v - airspeed * math.sin(beta), w - along * math.sin(alpha)
 
 
 @njit

@@ -41,7 +41,7 @@ class ComplementaryFilterNode(TickNode):
 
 class EsSupervisorNode(TickNode):
     """/follower/separation, /follower/state (k), /follower/command, /follower/link_diagnostics (k-1),
-    /leader/state (k) -> separation command, ES status (k), and every tenth tick the formation's
+    /leader/state, /link/leader_state (k) -> separation command, ES status (k), and every tenth tick the formation's
     markers (both aircraft, the wake, its command and estimate) and the aircraft's transforms (/tf;
     /tf_static at the start and at the first recorded tick; sim/standard.py)."""
 
@@ -53,11 +53,11 @@ class EsSupervisorNode(TickNode):
         self.transforms = TransformView(setup.dt_ns, setup.warmup_ticks, self.frame_prefix)
         self.mode = None
 
-    def on_tick(self, k, separation, own, previous_command, previous_link, leader):
+    def on_tick(self, k, separation, own, previous_command, previous_link, leader, frame):
         if previous_command is not None:
             self.es.observe(previous_command)
         command, status = self.es.step(k, separation[0], own,
-                                       previous_link.status if previous_link is not None else None)
+                                       previous_link.status if previous_link is not None else None, frame)
         if status.mode != self.mode:
             self.get_logger().info(f"tick {k}: ES mode {self.mode or 'start'} -> {status.mode}")
             self.mode = status.mode

@@ -20,7 +20,7 @@ GRAPH = {
                  ("/follower/state", "/follower/separation", "/follower/wake_loads", "/follower/gust",
                   "/follower/odom")),
     "es_supervisor": (("/follower/separation", "/follower/state", "/follower/command",
-                       "/follower/link_diagnostics", "/leader/state"),
+                       "/follower/link_diagnostics", "/leader/state", "/link/leader_state"),
                       ("/follower/separation_command", "/follower/es_status", "/formation/markers", TF_TOPIC,
                        TF_STATIC_TOPIC)),
     "formation_hold": (("/follower/state", "/link/leader_state", "/follower/separation_command"),

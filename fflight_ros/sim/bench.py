@@ -138,7 +138,7 @@ def timed_ticks(formation, ticks: int) -> dict:
         t4 = clock()
         rep = f.follower.report(k, g_l, s_l)
         t5 = clock()
-        sep_cmd, _ = f.es.step(k, rep.sep, rep.state, f._link_status)
+        sep_cmd, _ = f.es.step(k, rep.sep, rep.state, f._link_status, link)
         t6 = clock()
         demand, diag = f.hold.step(k, rep.state, link, f._sep_cmd)
         t7 = clock()

@@ -33,8 +33,9 @@ from ..control.complementary_filter import ComplementaryFilter, rudder_gearing, 
 from ..control.extremum_seeking import EsStatus, ExtremumSeeker, Mode, eta_floor
 from ..control.formation_hold import FormationHold
 from ..control.gains import Gains
-from ..control.link_receiver import LOST_STATUSES, LeaderReceiver, LinkDiagnostics, retreat
+from ..control.link_receiver import LOST_STATUSES, LeaderReceiver, LinkDiagnostics, plausible, retreat
 from ..control.rough_air import SevereAirWatch
+from ..models.aerodynamics import gust_velocity
 from ..models.aircraft import Aircraft, Commands, State
 from ..models.encounter import ENCOUNTER_FIELDS, LEADER_FIELDS, NEGATIVE_DELAY, OK, encounter
 from ..models.lift_balance import wake_lift_alpha
@@ -49,6 +50,10 @@ __all__ = ["IDLE_STATUS", "LOSS_OF_CONTROL_BANK_DEG", "RunStopped", "RunSetup", 
            "LeaderWithAutopilot", "Link", "FollowerReport", "FollowerInWake", "SeparationCommander",
            "LinkedFormationHold", "formation_hold", "complementary_filter", "stop_reason",
            "LINK_SEED_STREAM"]
+
+#: the State fields an aircraft's gust is measured from (models.aerodynamics.gust_velocity's arguments)
+GUST_FIELDS = ("u_m_s", "v_m_s", "w_m_s", "airspeed_m_s", "alpha_rad", "beta_rad")
+_gust_fields = attrgetter(*GUST_FIELDS)
 
 #: bank angle [deg] beyond which a run counts as out of control and stops
 LOSS_OF_CONTROL_BANK_DEG = 60.0
@@ -315,14 +320,15 @@ class SeparationCommander:
     link receiver's status of tick k-1 (None at tick 0): while it says lost or recovering the
     supervisor stops seeking and holds the last command moved out to the safe lateral separation;
     when the link is back, a fresh ES approaches the optimum it had estimated and seeks again. Severe
-    air (control/rough_air.py, from the follower's vertical acceleration) does the same, further out,
-    until the air has calmed.
+    air (control/rough_air.py, from the gusts the follower measures and the linked leader's: ``frame``,
+    the link's LinkFrame of tick k) does the same, further out, until the air has calmed.
     """
 
     def __init__(self, s: RunSetup):
         self.dt = s.dt
         self.scenario = s.scenario
-        self.retreat = s.config("es_supervisor", "link").retreat
+        link = s.config("es_supervisor", "link")
+        self.retreat, self._link_limits = link.retreat, link.receiver.limits
         self.params = s.es_params
         fol_trim = s.follower_trim
         self.last_cmd = (fol_trim.delta_e, fol_trim.T_h)
@@ -354,9 +360,18 @@ class SeparationCommander:
             es.observer.settle(*self.last_cmd)
         return es
 
-    def step(self, k: int, sep: Separation, state, link_status: str | None = None):
-        """(SeparationPoint, EsStatus) of tick k from the follower's separation and State."""
-        severe = self.severe_air is not None and self.severe_air.step(state.down_accel_m_s2)
+    def _gusts(self, state: State, frame: LinkFrame | None) -> list:
+        """The follower's gust [m/s], and the leader's when the link delivered a state whose air data
+        pass the receiver's range checks (a corrupt field must not read as a gust)."""
+        gusts = [gust_velocity(*_gust_fields(state))]
+        if frame is not None and frame.received and plausible(frame.state, self._link_limits, GUST_FIELDS):
+            gusts.append(gust_velocity(*_gust_fields(frame.state)))
+        return gusts
+
+    def step(self, k: int, sep: Separation, state, link_status: str | None = None, frame: LinkFrame | None = None):
+        """(SeparationPoint, EsStatus) of tick k from the follower's separation and State, the link
+        receiver's status of tick k-1 and the link's frame of tick k."""
+        severe = self.severe_air is not None and self.severe_air.step(self._gusts(state, frame))
         if severe or link_status in LOST_STATUSES:
             # severe air's wider retreat wins over a lost link's (docs/extremum-seeking.md S17)
             mode = Mode.SEVERE_AIR.value if severe else Mode.LINK_LOST.value

@@ -84,7 +84,7 @@ class Formation:
         s_l, cmd_l = self.leader.step(k, g_l)
         link = self.link.step(k, s_l)
         rep = self.follower.report(k, g_l, s_l)
-        sep_cmd, status = self.es.step(k, rep.sep, rep.state, self._link_status)
+        sep_cmd, status = self.es.step(k, rep.sep, rep.state, self._link_status, link)
         demand, diag = self.hold.step(k, rep.state, link, self._sep_cmd)
         cmd = self.cf.step(demand)
         self.es.observe(cmd)
