@@ -229,16 +229,22 @@ def small_disk(tmp_path):
 
 @pytest.mark.parametrize("how", ["launch", "in-process"])
 def test_full_disk_stops_the_run_with_one_line_and_a_readable_file(small_disk, how):
-    """A recording onto a disk that fills mid-run: exit 1, one line naming the recording and the disk,
-    no traceback, and the file written reads with its summary (the report too)."""
+    """A recording onto a disk that fills mid-run: exit 1, one line naming the recording and the disk and
+    nothing else on stderr (besides the launcher's first line, or the in-process run's progress bar), and
+    the file written reads with its summary (the report too)."""
     from mcap.reader import make_reader
     bag = small_disk / "full.mcap"
     cmd = [FFLIGHT, "launch", "es_nominal", "--bag", str(bag), "--quiet"] if how == "launch" else \
         [FFLIGHT, "run", "es_nominal", "--in-process", "--bag", str(bag)]
     done = subprocess.run(cmd, capture_output=True, text=True, timeout=600)
-    assert done.returncode == 1 and "Traceback" not in done.stderr
-    (line,) = [ln for ln in done.stderr.replace("\r", "\n").splitlines() if "run failed" in ln]
+    assert done.returncode == 1
+    *before, line = [ln for ln in done.stderr.replace("\r", "\n").splitlines() if ln.strip()]
+    assert line.startswith("fflight: run failed: ")
     assert f"recording {bag}: No space left on device on the disk of {small_disk}" in line
+    if how == "launch":
+        assert len(before) == 1 and before[0].startswith("fflight launch: es_nominal "), before
+    else:
+        assert all(ln.startswith("es_nominal: ") and "tick/s" in ln for ln in before), before
     with open(bag, "rb") as fh:
         reader = make_reader(fh)
         summary = reader.get_summary()

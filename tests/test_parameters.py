@@ -42,6 +42,11 @@ formation_hold:
   ros__parameters:
     gains.xi_hold.K_xi: {k_xi!r}
 """
+#: the same gain alone
+GAIN_ONLY = """formation_hold:
+  ros__parameters:
+    gains.xi_hold.K_xi: {k_xi!r}
+"""
 
 
 def _flat(prefix, value):
@@ -186,14 +191,17 @@ def _dither_period(path) -> float:
 
 @pytest.fixture(scope="module")
 def green_runs(models, tmp_path_factory):
-    """In-process runs without and with the params file, and the nine-process launch with it."""
+    """In-process runs without and with the params file and with the gain alone, and the nine-process
+    launch with the params file."""
     d = tmp_path_factory.mktemp("params")
-    scenario, params = d / "green.yaml", d / "params.yaml"
+    scenario, params, gain_only = d / "green.yaml", d / "params.yaml", d / "gain.yaml"
     scenario.write_text(GREEN)
     k_xi = RunSetup(models, load_scenario(str(scenario))).config("formation_hold", "gains").xi_hold.K_xi
     params.write_text(PARAMS.format(k_xi=1.5 * k_xi))
+    gain_only.write_text(GAIN_ONLY.format(k_xi=1.5 * k_xi))
     runs = {}
-    for name, extra in (("default", []), ("in_process", ["--params-file", str(params)])):
+    for name, extra in (("default", []), ("in_process", ["--params-file", str(params)]),
+                        ("gain", ["--params-file", str(gain_only)])):
         p = subprocess.run([FFLIGHT, "run", str(scenario), "--in-process", "--quiet", "--bag", str(d / f"{name}.mcap"),
                             *extra], capture_output=True, text=True, timeout=600)
         assert p.returncode == 0, p.stderr[-2000:]
@@ -213,10 +221,15 @@ def test_params_file_sets_the_recorded_dither_period(green_runs):
 
 
 def test_params_file_gain_changes_the_recorded_command(green_runs):
+    """The xi gain alone in the file: the follower's command differs from the default run's, the ES's
+    dither is the YAML's 30 s, and the recording says the gain was 1.5x."""
     command = "/follower/command"
     a = read_topics(green_runs["default"], [command])[command][1]
-    b = read_topics(green_runs["launch"], [command])[command][1]
+    b = read_topics(green_runs["gain"], [command])[command][1]
     assert any(not np.array_equal(a[f], b[f]) for f in a)
+    assert _dither_period(green_runs["gain"]) == pytest.approx(30.0, abs=0.1)
+    recorded = recording_metadata(green_runs["gain"])["fflight_parameters"]
+    assert json.loads(recorded["formation_hold"])["gains.xi_hold.K_xi"] == green_runs["k_xi"]
 
 
 def test_params_file_gives_the_same_run_distributed_and_in_process(green_runs):
