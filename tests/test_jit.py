@@ -3,7 +3,6 @@ import json
 import os
 import subprocess
 import sys
-from pathlib import Path
 
 import numpy as np
 
@@ -39,16 +38,54 @@ def test_jit_matches_python():
     np.testing.assert_array_equal(compiled["x"], plain["x"])
 
 
+#: a run through every mode of the ES supervisor and every path of the link receiver: still air, the
+#: search from inside the green zone to its stop (es_heldout_b's start), a faulty link (late, jittered,
+#: lost and corrupted states: rejected as stale, non-finite and out of range) with a blackout after the
+#: stop (link lost, recovering, a fresh approach), then severe air (retreat, a calm minute, the approach)
+EVERY_PATH = """description: "every ES mode and link path, for the JIT identity (tests/test_jit.py)"
+duration_s: 460.0
+seed: 2
+turbulence: none
+turbulence_schedule:
+  - {time_s: 330.0, level: severe}
+  - {time_s: 345.0, level: none}
+initial: {xi_b: 10.0, eta_b: 1.3, zeta_b: 0.2}
+complementary_filter: {mode: rudder_thrust, diff_thrust_limit_fraction: 0.10, steady_aileron: allocated}
+extremum_seeking: {enabled: true}
+link: {latency_ticks: 2, jitter_ticks: 3, dropout_probability: 0.1, corruption_probability: 0.01,
+       corruption: mixed, blackouts: [{start_s: 290.0, duration_s: 3.0}]}
+"""
+#: the run in-process, then the kernels it never called (numba's dispatchers without a signature)
+RUN_AND_COVER = r"""
+import json, sys
+from fflight_ros import cli
+from fflight_ros.models import _jit
+code = cli.main(["run", sys.argv[1], "--in-process", "--quiet", "--bag", sys.argv[2]])
+print(json.dumps({"code": code, "uncalled": _jit.uncalled_kernels()}))
+"""
+
+
 def test_recordings_identical_with_and_without_jit(tmp_path):
-    """A whole run (turbulence, wake, every controller, the recorder) gives the same bytes either way."""
-    fflight = Path(sys.executable).with_name("fflight")
-    bags = {}
+    """A whole run through every ES mode and link path (EVERY_PATH: turbulence, wake, every controller,
+    the recorder) gives the same bytes either way, and the compiled run called every kernel."""
+    from fflight_ros.control.extremum_seeking import MODES
+    from fflight_ros.sim.report import read_topics
+    scenario = tmp_path / "every_path.yaml"
+    scenario.write_text(EVERY_PATH)
+    bags, out = {}, {}
     for jit in ("1", "0"):
         bags[jit] = tmp_path / f"jit{jit}" / "run.mcap"    # one file name: the rosbag2 metadata holds it
         bags[jit].parent.mkdir()
-        subprocess.run([str(fflight), "run", "hold_light", "--in-process", "--duration", "20", "--quiet",
-                        "--bag", str(bags[jit])], env=dict(os.environ, FFLIGHT_JIT=jit), check=True,
-                       capture_output=True)
+        done = subprocess.run([sys.executable, "-c", RUN_AND_COVER, str(scenario), str(bags[jit])],
+                              env=dict(os.environ, FFLIGHT_JIT=jit), capture_output=True, text=True, timeout=900)
+        assert done.returncode == 0, done.stderr[-2000:]
+        out[jit] = json.loads(done.stdout.splitlines()[-1])
+    assert out["1"] == {"code": 0, "uncalled": []} and out["0"]["code"] == 0
+    got = read_topics(bags["1"], ["/follower/es_status", "/follower/link_diagnostics"])
+    assert set(got["/follower/es_status"][1]["mode"]) == set(MODES) - {"disengaged"}
+    diag = got["/follower/link_diagnostics"][1]
+    assert set(diag["status"]) == {"ok", "extrapolating", "lost", "recovering"}
+    assert min(diag["rejected_nonfinite"][-1], diag["rejected_range"][-1], diag["rejected_stale"][-1]) > 0
     assert bags["1"].read_bytes() == bags["0"].read_bytes()
 
 

@@ -24,13 +24,14 @@ import os
 import sys
 import threading
 
-__all__ = ["ENABLED", "njit", "jitable"]
+__all__ = ["ENABLED", "njit", "jitable", "uncalled_kernels"]
 
 ENABLED = importlib.util.find_spec("numba") is not None and os.environ.get("FFLIGHT_JIT", "1") != "0"
 
 _numba = None               # the numba module, once a kernel has been called
 _pending: list = []         # stand-ins made before that
 _plain: list = []           # jitable functions registered before that
+_kernels: list = []         # every kernel: (qualified name, stand-in or dispatcher)
 _lock = threading.Lock()
 
 
@@ -77,8 +78,21 @@ def njit(fn):
         if _numba is None:
             kernel = _Kernel(fn)
             _pending.append(kernel)
-            return kernel
-    return _numba.njit(cache=True, nogil=True)(fn)
+        else:
+            kernel = _numba.njit(cache=True, nogil=True)(fn)
+        _kernels.append((f"{fn.__module__}.{fn.__name__}", kernel))
+        return kernel
+
+
+def uncalled_kernels() -> list[str]:
+    """The kernels (module.name) not called in this process so far, directly or from another kernel: a
+    dispatcher without a compiled signature, or a stand-in never compiled. Empty when the JIT is off."""
+    out = []
+    for name, kernel in _kernels:
+        dispatcher = kernel.dispatcher if type(kernel) is _Kernel else kernel
+        if dispatcher is None or not dispatcher.signatures:
+            out.append(name)
+    return out
 
 
 def jitable(fn):
