@@ -55,7 +55,9 @@ extremum_seeking: {enabled: true}
 link: {latency_ticks: 2, jitter_ticks: 3, dropout_probability: 0.1, corruption_probability: 0.01,
        corruption: mixed, blackouts: [{start_s: 290.0, duration_s: 3.0}]}
 """
-#: the run in-process, then the kernels it never called (numba's dispatchers without a signature)
+#: the run in-process, then the kernels it never called (numba's dispatchers without a signature; the
+#: compiled run gets an empty cache, since a kernel loaded from the cache leaves the kernels it calls
+#: without one)
 RUN_AND_COVER = r"""
 import json, sys
 from fflight_ros import cli
@@ -76,8 +78,9 @@ def test_recordings_identical_with_and_without_jit(tmp_path):
     for jit in ("1", "0"):
         bags[jit] = tmp_path / f"jit{jit}" / "run.mcap"    # one file name: the rosbag2 metadata holds it
         bags[jit].parent.mkdir()
-        done = subprocess.run([sys.executable, "-c", RUN_AND_COVER, str(scenario), str(bags[jit])],
-                              env=dict(os.environ, FFLIGHT_JIT=jit), capture_output=True, text=True, timeout=900)
+        env = dict(os.environ, FFLIGHT_JIT=jit, NUMBA_CACHE_DIR=str(tmp_path / "numba_cache"))
+        done = subprocess.run([sys.executable, "-c", RUN_AND_COVER, str(scenario), str(bags[jit])], env=env,
+                              capture_output=True, text=True, timeout=900)
         assert done.returncode == 0, done.stderr[-2000:]
         out[jit] = json.loads(done.stdout.splitlines()[-1])
     assert out["1"] == {"code": 0, "uncalled": []} and out["0"]["code"] == 0
