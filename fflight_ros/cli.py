@@ -513,6 +513,29 @@ def _bench_compare(args) -> int:
     return 0
 
 
+def _bench_kills(m, args) -> int:
+    """`fflight bench --kills N`: the stop after a killed node, per node (nodes/kills.py)."""
+    if args.kills < 1:
+        raise FflightError(f"--kills must be at least 1 (got {args.kills})")
+    if args.soak or args.distributed or args.sweep or args.breakdown:
+        raise FflightError("--kills excludes --soak, --distributed, --sweep and --breakdown (it launches by itself)")
+    from .nodes.kills import bench_kills
+    result = bench_kills(m, args.scenario or "es_nominal", args.kills, progress=not args.json)
+    if args.json:
+        print(json.dumps(result, indent=2))
+    else:
+        print(f"{result['kills']} kills of {result['scenario']} ({result['rounds']} per node): seconds from the kill "
+              "to every process stopped")
+        print(f"{'node':>22s}  {'median':>7s}  {'p99':>7s}  {'max':>7s}")
+        for name in (*(k for k in result if isinstance(result[k], dict) and k != "all"), "all"):
+            f = result[name]
+            print(f"{name:>22s}  " + ("  ".join(f"{f[k]:7.3f}" for k in ("median_s", "p99_s", "max_s")) if f
+                                     else "no stop measured"))
+    for reason in result["failed"]:
+        print(f"fflight: kill failed: {reason}", file=sys.stderr)
+    return 1 if result["failed"] else 0
+
+
 #: a soak's default length [simulated s]: two hours
 SOAK_DURATION_S = 7200.0
 
@@ -525,6 +548,8 @@ def cmd_bench(args) -> int:
     if args.compare is not None:
         return _bench_compare(args)
     m = _models(args)
+    if args.kills is not None:
+        return _bench_kills(m, args)
     if args.soak:
         if args.distributed:
             raise FflightError("--soak and --distributed exclude each other (a soak is distributed)")
@@ -758,6 +783,9 @@ def build_parser() -> argparse.ArgumentParser:
     b.add_argument("--soak", action="store_true",
                    help="the scenario (default es_light) distributed in lockstep for hours: lost or reordered "
                         "messages, node memory growth (exit 1 if any)")
+    b.add_argument("--kills", type=int, metavar="N",
+                   help="kill every node of the scenario (default es_nominal) N times mid-run: seconds from the "
+                        "kill to everything stopped, median, p99 and max per node (exit 1 if a stop failed)")
     b.add_argument("--breakdown", action="store_true",
                    help="with --scenario: microseconds per tick of each component, in-process")
     b.add_argument("--sweep", action="store_true",

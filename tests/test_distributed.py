@@ -317,26 +317,31 @@ def test_two_runs_at_once_do_not_see_each_other(tmp_path):
         assert len(a[topic]) == count(topic, 200) and a[topic] == b[topic], topic   # nobody heard the other run
 
 
-def test_two_formations_share_one_domain_under_namespaces(models, tmp_path, faulty):
-    """Two launches at once on this session's domain, /f1 (nine processes) and /f2 (composed, another
-    seed): each recording holds its own run, byte for byte the in-process one with the namespace's frame
-    ids (f1/map, f1/leader/base_link, ...), under its namespace, and only its own nodes' log; the two
-    transform trees share no frame."""
+#: the formations flown at once on one domain: (namespace, seed, composed)
+FORMATIONS = (("f1", 1, False), ("f2", 2, True), ("f3", 3, True), ("f4", 4, True))
+
+
+def test_four_formations_share_one_domain_under_namespaces(models, tmp_path, faulty):
+    """Four launches at once on this session's domain, /f1 (nine processes) and /f2-/f4 (composed, each its
+    own seed): each recording holds its own run, byte for byte the in-process one with the namespace's
+    frame ids (f1/map, f1/leader/base_link, ...), under its namespace, and only its own nodes' log; no two
+    transform trees share a frame."""
     from rclpy.serialization import deserialize_message
 
     from fflight_ros.nodes.base import msg_class
     reference = {ns: messages(record(str(faulty), str(tmp_path / f"in_process_{ns}.mcap"),
-                                     {"duration_s": DURATION_S, **changes}, models, namespace=ns)[0])
-                 for ns, changes in (("f1", {}), ("f2", {"seed": 2}))}
+                                     {"duration_s": DURATION_S, "seed": seed}, models, namespace=ns)[0])
+                 for ns, seed, _ in FORMATIONS}
     cmds = [[FFLIGHT, "launch", str(faulty), "--duration", str(DURATION_S), "--bag", str(tmp_path / f"{ns}.mcap"),
-             "--quiet", "--namespace", ns, *extra] for ns, extra in (("f1", []), ("f2", ["--seed", "2", "--composed"]))]
+             "--quiet", "--namespace", ns, "--seed", str(seed), *(["--composed"] if composed else [])]
+            for ns, seed, composed in FORMATIONS]
     procs = [subprocess.Popen(c, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True) for c in cmds]
-    outs = [p.communicate(timeout=600) for p in procs]
+    outs = [p.communicate(timeout=900) for p in procs]
     # whole: the clock's start-up timeout names the nodes it still waits for
-    assert [p.returncode for p in procs] == [0, 0], "\n".join(
-        f"--- /{ns}: exit {p.returncode}, stderr:\n{err}" for ns, p, (_, err) in zip(("f1", "f2"), procs, outs))
+    assert [p.returncode for p in procs] == [0] * len(FORMATIONS), "\n".join(
+        f"--- /{ns}: exit {p.returncode}, stderr:\n{err}" for (ns, _, _), p, (_, err) in zip(FORMATIONS, procs, outs))
     frames = {}
-    for ns in ("f1", "f2"):
+    for ns, _, _ in FORMATIONS:
         got = messages(tmp_path / f"{ns}.mcap")
         for topic in RECORDED_TOPICS:
             assert got[f"/{ns}{topic}"] == reference[ns][topic], (ns, topic)
@@ -346,7 +351,8 @@ def test_two_formations_share_one_domain_under_namespaces(models, tmp_path, faul
                 for topic in ("/tf", "/tf_static") for _, d in got[f"/{ns}{topic}"]]
         frames[ns] = {f for ts in tree for t in ts for f in (t.header.frame_id, t.child_frame_id)}
         assert frames[ns] and all(f.startswith(f"{ns}/") for f in frames[ns]), ns
-    assert not frames["f1"] & frames["f2"]
+    names = [ns for ns, _, _ in FORMATIONS]
+    assert all(not frames[a] & frames[b] for i, a in enumerate(names) for b in names[i + 1:])
 
 
 def test_topic_tools_on_a_live_graph(distributed):

@@ -23,8 +23,9 @@ from runs import record
 FFLIGHT = str(Path(sys.executable).parent / "fflight")
 #: the variables that isolate a ROS 2 run; a user's shell may have none of them
 ISOLATION = ("ROS_DOMAIN_ID", "ROS_AUTOMATIC_DISCOVERY_RANGE", "ROS_LOCALHOST_ONLY", "ROS_STATIC_PEERS")
-#: from a node's death to the launcher's exit, everything stopped [s] (README, docs/faults.md)
-STOP_BOUND_S = 2.0
+#: the launcher must have stopped everything this long [s] after the kill: a functional bound (a loaded
+#: machine must not break it); how fast it stops is `fflight bench --kills N` (docs/faults.md)
+STOPPED_WITHIN_S = 30.0
 #: a Message record's bytes besides its data (opcode, length, channel, sequence, two times)
 MESSAGE_RECORD_BYTES = 1 + 8 + 2 + 4 + 8 + 8
 
@@ -44,11 +45,11 @@ def _node(launcher, name, deadline) -> int:
 
 
 @pytest.mark.parametrize("node", list(GRAPH))
-def test_killed_node_stops_everything_within_the_bound(tmp_path, node):
+def test_killed_node_stops_everything(tmp_path, node):
     """kill -9 of each node mid-run, from a shell without any ROS isolation variable: every node ran
     with localhost-only discovery on a domain the launcher holds for itself; the launcher exits 1
-    naming the node within STOP_BOUND_S, no child is left, and the recording reads (finalized, or
-    the recorder's own: up to its last whole chunk)."""
+    naming the node, no child is left, and the recording reads (finalized, or the recorder's own: up
+    to its last whole chunk)."""
     bag = tmp_path / "killed.mcap"
     launcher = _launch(bag, {k: v for k, v in os.environ.items() if k not in ISOLATION})
     try:
@@ -64,15 +65,12 @@ def test_killed_node_stops_everything_within_the_bound(tmp_path, node):
             with pytest.raises(BlockingIOError):                      # held by the launcher
                 fcntl.flock(lock, fcntl.LOCK_EX | fcntl.LOCK_NB)
         os.kill(victim, signal.SIGKILL)
-        t_kill = time.monotonic()
-        _, err = launcher.communicate(timeout=30)
-        took = time.monotonic() - t_kill
+        _, err = launcher.communicate(timeout=STOPPED_WITHIN_S)
     finally:
         if launcher.poll() is None:
             launcher.kill()
     assert launcher.returncode == 1 and f"node '{node}' exited with status -9" in err, err[-500:]
     assert f"on ROS domain {domain}" in err and "Traceback" not in err
-    assert took < STOP_BOUND_S, f"{took:.2f} s"
     assert len(kids) == len(GRAPH) and not any(alive(k) for k in kids)
     if node == "recorder":
         assert len(_read_until_cut(bag)) > 10_000
@@ -152,11 +150,11 @@ def test_dead_participants_shared_memory_is_removed_and_the_living_kept(tmp_path
     assert all(p.exists() for p in young + living + other)
 
 
-def test_killed_recorder_loses_at_most_its_open_chunk(tmp_path, models):
-    """kill -9 of the recorder with the graph held still (the clock stopped, every tick it published
-    answered and delivered): each message the file holds equals the in-process run's at that tick, and
-    what it lacks of them (the open chunk's, 200 ticks after a chunk was written) fits in one chunk
-    (sim/recorder.py CHUNK_SIZE_BYTES)."""
+def _kill_recorder_with_the_graph_still(tmp_path, env=None, hold=None) -> tuple:
+    """Launch es_nominal; once two chunks are in the file (``hold``: then create that file, so that the
+    next chunk's compression waits) let 200 ticks more pass (``hold``: 600, a full chunk held and part
+    of the next), stop the clock, let the ticks in flight be answered and recorded, kill -9 the
+    recorder. (bag, the last tick's time [ns], the file's size when ``hold`` was created and at the end)."""
     import rclpy
     from rclpy.experimental import EventsExecutor
 
@@ -171,16 +169,20 @@ def test_killed_recorder_loses_at_most_its_open_chunk(tmp_path, models):
                               DATA_QOS, raw=True)
     executor = EventsExecutor(context=context)
     executor.add_node(probe)
-    launcher = _launch(bag)
-    clock = None
+    launcher = _launch(bag, env)
+    clock, held_size = None, None
     try:
         deadline = time.monotonic() + 120
         recorder, clock = _node(launcher, "recorder", deadline), _node(launcher, "clock", deadline)
         while time.monotonic() < deadline and not (bag.exists() and bag.stat().st_size > 500_000):
             executor.spin_once(timeout_sec=0.1)
-        # two chunks are in the file (it grows a chunk at a time); 200 ticks more fill part of the third
+        # two chunks are in the file (it grows a chunk at a time)
+        if hold is not None:
+            hold.touch()
+            held_size = bag.stat().st_size
         flushed_ns = max(clock_ns)
-        while time.monotonic() < deadline and max(clock_ns) < flushed_ns + 200 * 20_000_000:
+        ticks = 600 if hold is not None else 200
+        while time.monotonic() < deadline and max(clock_ns) < flushed_ns + ticks * 20_000_000:
             executor.spin_once(timeout_sec=0.01)
         os.kill(clock, signal.SIGSTOP)
         settle = time.monotonic() + 2.0          # the ticks in flight answered and recorded
@@ -199,17 +201,47 @@ def test_killed_recorder_loses_at_most_its_open_chunk(tmp_path, models):
         executor.shutdown()
         probe.destroy_node()
         rclpy.try_shutdown(context=context)
+    return bag, last_ns, held_size, bag.stat().st_size
+
+
+def _lost_against_the_reference(bag, last_ns, tmp_path, models) -> tuple:
+    """Every message the killed recording holds on a topic the in-process run records equals that run's
+    at its tick, none after the last tick; (messages missing, their record bytes, the largest record)."""
     dt_ns = 20_000_000
     ref_path, _ = record("es_nominal", str(tmp_path / "reference.mcap"), {"duration_s": (last_ns + dt_ns) / 1e9},
                          models)
-    reference = {(topic, t): data for topic, msgs in messages(ref_path).items() for t, data in msgs if t <= last_ns}
-    kept = [(topic, t, data) for topic, t, data in _read_until_cut(bag) if (topic, t) in reference or t > last_ns]
-    assert kept and all(t <= last_ns for _, t, _ in kept)
-    assert all(data == reference[(topic, t)] for topic, t, data in kept)
+    recorded = messages(ref_path)
+    reference = {(topic, t): data for topic, msgs in recorded.items() for t, data in msgs if t <= last_ns}
+    kept = [(topic, t, data) for topic, t, data in _read_until_cut(bag) if topic in recorded]
+    assert kept and all(reference.get((topic, t)) == data for topic, t, data in kept)
     missing = set(reference) - {(topic, t) for topic, t, _ in kept}
     lost_bytes = sum(MESSAGE_RECORD_BYTES + len(reference[key]) for key in missing)
-    largest = max(MESSAGE_RECORD_BYTES + len(d) for d in reference.values())
+    return missing, lost_bytes, max(MESSAGE_RECORD_BYTES + len(d) for d in reference.values())
+
+
+def test_killed_recorder_loses_at_most_its_open_chunk(tmp_path, models):
+    """kill -9 of the recorder with the graph held still (the clock stopped, every tick it published
+    answered and delivered): each message the file holds equals the in-process run's at that tick, and
+    what it lacks of them (the open chunk's, 200 ticks after a chunk was written) fits in one chunk
+    (sim/recorder.py CHUNK_SIZE_BYTES)."""
+    bag, last_ns, _, _ = _kill_recorder_with_the_graph_still(tmp_path)
+    missing, lost_bytes, largest = _lost_against_the_reference(bag, last_ns, tmp_path, models)
     assert missing and lost_bytes <= CHUNK_SIZE_BYTES + largest, (len(missing), lost_bytes)
+
+
+def test_recorder_killed_in_the_compression_window_loses_at_most_two_chunks(tmp_path, models):
+    """docs/faults.md: killed while a chunk's compression is in flight, the recorder loses that chunk and
+    the open one. The test hook (sim/mcap_writer.py HOLD_COMPRESSION_ENV) holds every compression from
+    when two chunks are in the file; 600 ticks later (a chunk and a half of records) the file has not
+    grown, the kill comes, each message left equals the in-process run's, and what is missing is more
+    than one chunk and fits in two."""
+    from fflight_ros.sim.mcap_writer import HOLD_COMPRESSION_ENV
+    hold = tmp_path / "hold"
+    bag, last_ns, held_size, final_size = _kill_recorder_with_the_graph_still(
+        tmp_path, dict(os.environ, **{HOLD_COMPRESSION_ENV: str(hold)}), hold)
+    assert final_size == held_size          # the chunk filled meanwhile never reached the file
+    missing, lost_bytes, largest = _lost_against_the_reference(bag, last_ns, tmp_path, models)
+    assert CHUNK_SIZE_BYTES < lost_bytes <= 2 * (CHUNK_SIZE_BYTES + largest), (len(missing), lost_bytes)
 
 
 @pytest.fixture

@@ -9,10 +9,15 @@ so on two cores the simulation goes on meanwhile), and leaves everything else (s
 metadata, chunk and message index records, statistics, summary, footer) to the mcap library's
 record classes, laid out as ``Writer`` lays them out with its defaults (zstd chunks, every index,
 CRCs): tests/test_recording.py checks that both write the same bytes for the same calls.
+
+A test hook: with ``FFLIGHT_TEST_HOLD_COMPRESSION`` naming a path, a chunk's compression waits while
+that file exists, so a test can kill the recorder with a chunk in flight (tests/test_node_faults.py).
 """
 from __future__ import annotations
 
+import os
 import struct
+import time
 import zlib
 from collections import defaultdict
 from concurrent.futures import ThreadPoolExecutor
@@ -36,7 +41,10 @@ from mcap.records import (
 )
 from mcap.writer import MCAP0_MAGIC
 
-__all__ = ["ChunkWriter"]
+__all__ = ["ChunkWriter", "HOLD_COMPRESSION_ENV"]
+
+#: the test hook's environment variable (module docstring)
+HOLD_COMPRESSION_ENV = "FFLIGHT_TEST_HOLD_COMPRESSION"
 
 #: a Message record's opcode, length, channel id, sequence, log time and publish time
 _MESSAGE = struct.Struct("<BQHIQQ")
@@ -84,6 +92,7 @@ class ChunkWriter:
         self._compressor = zstandard.ZstdCompressor()
         self._pool = ThreadPoolExecutor(max_workers=1, thread_name_prefix="mcap-zstd")
         self._pending = None            # (future of the compression, the chunk's bookkeeping) in flight
+        self._hold = os.environ.get(HOLD_COMPRESSION_ENV)   # the test hook's file (module docstring)
         self._layouts: dict = {}        # (channels, message lengths) -> add_messages' layout
         self._new_chunk()
 
@@ -286,6 +295,8 @@ class ChunkWriter:
 
     def _compress(self, records: bytearray) -> tuple:
         """The chunk's zstd frame (``zstandard.compress``'s bytes) and CRC, off the interpreter's lock."""
+        while self._hold and os.path.exists(self._hold):
+            time.sleep(0.005)
         compressed = self._compressor.multi_compress_to_buffer([records])[0].tobytes()
         return compressed, zlib.crc32(records), len(records)
 
