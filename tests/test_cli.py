@@ -60,6 +60,8 @@ def test_wake_and_linearize_json(capsys):
     (["replay", str(ROOT / "README.md"), "--rate", "0"], "must be positive"),
     (["replay", str(ROOT / "README.md")], "not a readable MCAP recording"),
     (["topic", "echo"], "name the topic"),
+    (["bench", "--kills", "0"], "--kills must be at least 1"),
+    (["bench", "--kills", "2", "--soak"], "--kills excludes --soak"),
 ])
 def test_bad_input_one_line_exit_2(capsys, argv, needle):
     rc, out, err = _run(capsys, *argv)
