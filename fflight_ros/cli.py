@@ -527,8 +527,7 @@ def _bench_kills(m, args) -> int:
         print(f"{result['kills']} kills of {result['scenario']} ({result['rounds']} per node): seconds from the kill "
               "to every process stopped")
         print(f"{'node':>22s}  {'median':>7s}  {'p99':>7s}  {'max':>7s}")
-        for name in (*(k for k in result if isinstance(result[k], dict) and k != "all"), "all"):
-            f = result[name]
+        for name, f in (*result["nodes"].items(), ("all", result["all"])):
             print(f"{name:>22s}  " + ("  ".join(f"{f[k]:7.3f}" for k in ("median_s", "p99_s", "max_s")) if f
                                      else "no stop measured"))
     for reason in result["failed"]:

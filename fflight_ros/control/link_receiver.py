@@ -25,7 +25,7 @@ from ..models.separation import state_ned_velocity
 from .blocks import low_pass_step
 
 __all__ = ["ReceiverParams", "RetreatParams", "LinkConfig", "load_link", "LinkDiagnostics", "LeaderReceiver",
-           "plausible", "retreat", "LOST_STATUSES"]
+           "limit_indices", "out_of_range", "retreat", "LOST_STATUSES"]
 
 #: receiver statuses in which the follower must not rely on the leader's data
 LOST_STATUSES = ("lost", "recovering")
@@ -92,10 +92,19 @@ class LinkDiagnostics(NamedTuple):
     last_rejection: str
 
 
-def plausible(state: State, limits: dict[str, tuple[float, float]], fields) -> bool:
-    """Each of ``fields`` of a linked ``state`` inside its ``limits`` range (ReceiverParams.limits; a NaN
-    never is): the receiver's content check, for a reader that needs only those fields."""
-    return all(limits[f][0] <= getattr(state, f) <= limits[f][1] for f in fields)
+def limit_indices(limits: dict[str, tuple[float, float]], fields=None) -> list[tuple[int, float, float]]:
+    """(State index, low, high) of each of ``fields`` (default: every one ``limits`` has), from
+    ReceiverParams.limits: the range checks in the form the per-tick checks index with."""
+    return [(State._fields.index(n), *limits[n]) for n in (limits if fields is None else fields)]
+
+
+def out_of_range(state: State, indices) -> int | None:
+    """The State index of the first field of ``indices`` (:func:`limit_indices`) outside its range (a NaN
+    always is), or None: the receiver's content check."""
+    for i, lo, hi in indices:
+        if not lo <= state[i] <= hi:
+            return i
+    return None
 
 
 class LeaderReceiver:
@@ -112,7 +121,7 @@ class LeaderReceiver:
         self.last, self.last_tick = initial, 0
         self._linked = False        # a state of the link accepted yet (else ``last`` is the briefing's)
         self.velocity = state_ned_velocity(initial)
-        self._limits = [(State._fields.index(n), lo, hi) for n, (lo, hi) in params.limits.items()]
+        self._limits = limit_indices(params.limits)
         self._recover_ticks = int(round(params.recovered_after_s / dt))
         self._velocity_step = low_pass_step(params.velocity_time_constant_s, dt)
         self._good_ticks = 0
@@ -140,9 +149,10 @@ class LeaderReceiver:
             for name, value in zip(State._fields, s):
                 if not math.isfinite(value):
                     return "rejected_nonfinite", f"tick {k}: {name} is {value}"
-        for i, lo, hi in self._limits:
-            if not lo <= s[i] <= hi:
-                return "rejected_range", f"tick {k}: {State._fields[i]} = {s[i]:g} outside [{lo:g}, {hi:g}]"
+        i = out_of_range(s, self._limits)
+        if i is not None:
+            lo, hi = self.params.limits[State._fields[i]]
+            return "rejected_range", f"tick {k}: {State._fields[i]} = {s[i]:g} outside [{lo:g}, {hi:g}]"
         jump = math.dist((s.north_m, s.east_m, s.down_m), self._position(sent_tick))
         gap = abs(sent_tick - self.last_tick) * self.dt
         allowed = self.params.max_position_jump_m + self.params.position_jump_growth_m_s * gap

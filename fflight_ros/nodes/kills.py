@@ -54,8 +54,9 @@ def _figures(times: list[float]) -> dict:
 
 
 def bench_kills(models, scenario_ref: str, rounds: int, progress: bool = True) -> dict:
-    """Kill every node ``rounds`` times (module docstring); {'rounds', 'kills', node: figures, 'all':
-    figures, 'failed': [reasons]}. Figures are seconds from the kill to the launcher's return."""
+    """Kill every node ``rounds`` times (module docstring); {'scenario', 'rounds', 'kills', 'nodes': {node:
+    figures or None}, 'all': figures or None, 'failed': [reasons]}. Figures are seconds from the kill to
+    the launcher's return."""
     source = scenario_path(scenario_ref, models.dir)
     scen = dataclasses.replace(models.config.scenario(str(source)), warmup_s=0.0)
     s = RunSetup(models, scen)
@@ -79,20 +80,21 @@ def bench_kills(models, scenario_ref: str, rounds: int, progress: bool = True) -
                     killer.join()
                     os.unlink(bag)
                 alive = [n for n, p in launch.children.items() if p.poll() is None]
+                took = None
                 if "t_kill" not in out:
                     failed.append(f"round {r + 1}, {name}: not killed ({stats['error'] or 'the run ended first'})")
                 elif f"node '{name}' exited with status -9" not in stats["error"] or alive:
                     failed.append(f"round {r + 1}, {name}: {stats['error'] or 'no error'}; alive: {alive}")
                 else:
-                    times[name].append(t_end - out["t_kill"])
+                    took = t_end - out["t_kill"]
+                    times[name].append(took)
                 if progress:
-                    took = f"{times[name][-1]:.3f} s" if times[name] and "t_kill" in out else "failed"
-                    print(f"round {r + 1}/{rounds} {name}: {took}", file=sys.stderr, flush=True)
+                    shown = "failed" if took is None else f"{took:.3f} s"
+                    print(f"round {r + 1}/{rounds} {name}: {shown}", file=sys.stderr, flush=True)
     finally:
         os.unlink(scenario_file)
-    result = {"scenario": scen.name, "rounds": rounds, "kills": sum(len(t) for t in times.values())}
-    for name, t in times.items():
-        result[name] = _figures(t) if t else None
+    result = {"scenario": scen.name, "rounds": rounds, "kills": sum(len(t) for t in times.values()),
+              "nodes": {name: _figures(t) if t else None for name, t in times.items()}}
     every = [x for t in times.values() for x in t]
     result["all"] = _figures(every) if every else None
     result["failed"] = failed

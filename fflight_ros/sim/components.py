@@ -33,7 +33,7 @@ from ..control.complementary_filter import ComplementaryFilter, rudder_gearing, 
 from ..control.extremum_seeking import EsStatus, ExtremumSeeker, Mode, eta_floor
 from ..control.formation_hold import FormationHold
 from ..control.gains import Gains
-from ..control.link_receiver import LOST_STATUSES, LeaderReceiver, LinkDiagnostics, plausible, retreat
+from ..control.link_receiver import LOST_STATUSES, LeaderReceiver, LinkDiagnostics, limit_indices, out_of_range, retreat
 from ..control.rough_air import SevereAirWatch
 from ..models.aerodynamics import gust_velocity
 from ..models.aircraft import Aircraft, Commands, State
@@ -328,7 +328,7 @@ class SeparationCommander:
         self.dt = s.dt
         self.scenario = s.scenario
         link = s.config("es_supervisor", "link")
-        self.retreat, self._link_limits = link.retreat, link.receiver.limits
+        self.retreat, self._gust_limits = link.retreat, limit_indices(link.receiver.limits, GUST_FIELDS)
         self.params = s.es_params
         fol_trim = s.follower_trim
         self.last_cmd = (fol_trim.delta_e, fol_trim.T_h)
@@ -364,7 +364,7 @@ class SeparationCommander:
         """The follower's gust [m/s], and the leader's when the link delivered a state whose air data
         pass the receiver's range checks (a corrupt field must not read as a gust)."""
         gusts = [gust_velocity(*_gust_fields(state))]
-        if frame is not None and frame.received and plausible(frame.state, self._link_limits, GUST_FIELDS):
+        if frame is not None and frame.received and out_of_range(frame.state, self._gust_limits) is None:
             gusts.append(gust_velocity(*_gust_fields(frame.state)))
         return gusts
 
