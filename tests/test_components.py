@@ -162,3 +162,72 @@ def test_autopilot_kernels_take_the_state_fields_by_name():
     assert params(formation_hold._hold_step)[10:] == own + lead
     assert params(autopilot.conventional_measurement)[3:] == own
     assert params(autopilot._conventional_step)[9:] == own
+
+
+def _flown(path, ticks: int, dt: float, start, velocity, chi: float):
+    """Lay ``ticks`` points of a leader flying straight from ``start`` (N, E, D) [m] at ``velocity`` [m/s]
+    on course ``chi`` [rad] into ``path``; returns the last position."""
+    from fflight_ros.models.separation import lay_point
+    p = np.asarray(start, dtype=float)
+    for _ in range(ticks):
+        p = p + dt * np.asarray(velocity)
+        lay_point(path.rows[path.advance()], p, chi)
+    return p
+
+
+def test_wake_laid_along_the_leader_path():
+    """docs/model-choices.md D10: eta and zeta from where the leader was t* earlier.
+
+    On a straight path (any course, the trimmed history before tick 0 included) they equal Eq. 3.14's.
+    When the leader's course turns by 5 mrad, Eq. 3.14's eta at xi = 10 b swings by xi times the turn at
+    once (the wake 10 spans behind turning with the leader), the path frame's not at all until the
+    leader's new track has been flown for t*."""
+    from fflight_ros.models.separation import LeaderPath, from_path, lay_point, wake_point_ned
+    from fflight_ros.models.turbulence import delayed_into
+    dt, span, V, chi = 0.02, 59.7, 236.0, 0.7
+    vel = (V * math.cos(chi), V * math.sin(chi), 0.0)
+    t_star = time_separation(10.0, span, V)
+    path = LeaderPath(dt, 4.0 * t_star, (0.0, 0.0, 0.0), vel, chi)
+
+    def both(leader_ned, track, fol):
+        laid = np.empty(5)
+        assert delayed_into(path.rows, path.newest, len(path.rows), t_star / dt, laid)
+        sep = separation(leader_ned, track, fol, span)
+        return sep, from_path(laid, fol, sep.xi, span)
+
+    fol = wake_point_ned((0.0, 0.0, 0.0), chi, 10.0, 1.05, -0.1, span)
+    # tick 0: the leader's point laid, the trimmed history behind it
+    lay_point(path.rows[path.advance()], (0.0, 0.0, 0.0), chi)
+    exact, laid = both((0.0, 0.0, 0.0), chi, fol)
+    assert tuple(laid) == pytest.approx(tuple(exact), abs=1e-9) and exact == pytest.approx((10.0, 1.05, -0.1))
+    here = _flown(path, 500, dt, (0.0, 0.0, 0.0), vel, chi)
+    fol = wake_point_ned(here, chi, 10.0, 1.05, -0.1, span)
+    exact, laid = both(here, chi, fol)
+    assert tuple(laid) == pytest.approx(tuple(exact), abs=1e-9)
+    turned = chi + 0.005
+    exact, laid = both(here, turned, fol)
+    assert exact.eta - 1.05 == pytest.approx(10.0 * 0.005, rel=1e-3)
+    assert laid.eta == pytest.approx(1.05, abs=1e-9)
+    vel2 = (V * math.cos(turned), V * math.sin(turned), 0.0)
+    here = _flown(path, int(round(t_star / dt)) + 2, dt, here, vel2, turned)
+    fol = wake_point_ned(here, turned, 10.0, 1.05, -0.1, span)
+    exact, laid = both(here, turned, fol)
+    assert laid.eta == pytest.approx(exact.eta, abs=2e-4) and laid.zeta == pytest.approx(exact.zeta, abs=1e-9)
+
+
+def test_path_frame_changes_nothing_in_still_air(models):
+    """In still air the leader flies straight: the follower's separation and wake loads with
+    ``wake_frame: path`` equal Eq. 3.14's over an approach with the ES supervisor (es_nominal, 60 s)."""
+    import dataclasses
+
+    from fflight_ros.sim.runner import Formation
+    from fflight_ros.sim.scenario import load_scenario
+    scen = load_scenario("es_nominal")
+    track, path = Formation(models, scen), Formation(models, dataclasses.replace(scen, wake_frame="path"))
+    worst = 0.0
+    for _ in range(3000):
+        a, b_ = track.tick().follower, path.tick().follower
+        assert a.sep.xi == b_.sep.xi
+        worst = max(worst, abs(a.sep.eta - b_.sep.eta), abs(a.sep.zeta - b_.sep.zeta))
+        assert a.wake.dCl == pytest.approx(b_.wake.dCl, abs=1e-7)
+    assert worst < 1e-6

@@ -137,16 +137,15 @@ def test_moderate_turbulence_is_searched_safely(runs, seed):
 #: the outer wake the supervisor keeps the follower in while the air is severe (link.yaml retreat.safe_eta_b)
 SAFE_ETA_B = 1.5
 SEVERE_FROM_S, SEVERE_TO_S = 700.0, 1000.0     # es_severe_onset's turbulence schedule
-#: E8's time inside eta < 1 after the onset, at most [s]: the issue's 2 s is out of reach (the leader's first
-#: gusts take the follower inside within 0.5 s, and formation-hold's 30 s cross-track loop, its aileron on the
-#: limit, needs about 4 s to bring it out after the recognition); measured 4.1 / 5.6 / 4.0 s on seeds 1-3
-#: (docs/extremum-seeking.md S17), asserted at the worst plus 10 %
-SEVERE_INSIDE_MAX_S = 6.2
+#: E8's time inside eta < 1 after the onset, at most [s]: the issue's 2 s. The wake is laid where the leader
+#: flew (``wake_frame: path``, docs/model-choices.md D10), and the follower's eta from it stays at or above
+#: 1.008 / 1.010 / 1.006 b in severe air on seeds 1-3, no tick inside (docs/extremum-seeking.md S17)
+SEVERE_INSIDE_MAX_S = 2.0
 #: the recognition after the onset, at most [s]: the leader's gusts over the link (measured 1.3 / 0.7 / 0.9 s)
 SEVERE_RECOGNISED_WITHIN_S = 2.0
-#: outside eta 1.5 after the onset, within [s]: the issue's 60 s; measured 21.0 / 21.1 / 20.9 s, asserted at the
+#: outside eta 1.5 after the onset, within [s]: the issue's 60 s; measured 20.3 / 20.5 / 19.6 s, asserted at the
 #: worst plus 10 %
-SEVERE_OUT_WITHIN_S = 23.2
+SEVERE_OUT_WITHIN_S = 22.6
 
 
 def _modes(path, t_from=0.0, t_to=float("inf")):

@@ -41,7 +41,8 @@ def test_jit_matches_python():
 #: a run through every mode of the ES supervisor and every path of the link receiver: still air, the
 #: search from inside the green zone to its stop (es_heldout_b's start), a faulty link (late, jittered,
 #: lost and corrupted states: rejected as stale, non-finite and out of range) with a blackout after the
-#: stop (link lost, recovering, a fresh approach), then severe air (retreat, a calm minute, the approach)
+#: stop (link lost, recovering, a fresh approach), then severe air (retreat, a calm minute, the approach); the
+#: wake laid along the leader's path
 EVERY_PATH = """description: "every ES mode and link path, for the JIT identity (tests/test_jit.py)"
 duration_s: 460.0
 seed: 2
@@ -54,6 +55,7 @@ complementary_filter: {mode: rudder_thrust, diff_thrust_limit_fraction: 0.10, st
 extremum_seeking: {enabled: true}
 link: {latency_ticks: 2, jitter_ticks: 3, dropout_probability: 0.1, corruption_probability: 0.01,
        corruption: mixed, blackouts: [{start_s: 290.0, duration_s: 3.0}]}
+wake_frame: path
 """
 #: the run in-process, then the kernels it never called (numba's dispatchers without a signature; the
 #: compiled run gets an empty cache, since a kernel loaded from the cache leaves the kernels it calls

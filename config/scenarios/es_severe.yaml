@@ -7,3 +7,5 @@ commands:
   - {time_s: 0.0, xi_b: 10.0, eta_b: 1.45, zeta_b: -0.45}
 complementary_filter: {mode: rudder_thrust, diff_thrust_limit_fraction: 0.10}
 extremum_seeking: {enabled: true}
+# the wake where the leader flew t* earlier: its course swings 0.035 b of Eq. 3.14's eta here (docs/model-choices.md D10)
+wake_frame: path

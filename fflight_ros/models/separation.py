@@ -10,16 +10,27 @@ lateral gust angle, counting the gust a second time after Eq. 3.15 (0.05 b of et
 xi = 10 in moderate turbulence; docs/model-choices.md D9). Scenarios choose.
 The effective separation shifts the wake with the air: under frozen turbulence the
 wake now at the follower drifted for t* = xi b / V with the local gust.
+
+The wake the follower meets was laid t* earlier, where the leader was then. Eq. 3.14 puts it on
+the leader's present track; a scenario's ``wake_frame: path`` measures eta and zeta from the
+leader's position and course t* earlier instead (:class:`LeaderPath`), so a turn of the leader's
+course does not swing the wake 10 spans behind it (docs/model-choices.md D10).
 """
 from __future__ import annotations
 
 import math
 from typing import NamedTuple
 
+import numpy as np
+
 from ._jit import jitable
 
 __all__ = ["Separation", "ned_velocity", "state_ned_velocity", "course", "state_course", "motion", "track_angle",
-           "leader_track", "separation", "separation_rate", "effective", "time_separation"]
+           "leader_track", "separation", "separation_rate", "effective", "time_separation", "PATH_FIELDS", "LeaderPath",
+           "lay_point", "from_path"]
+
+#: a row of :class:`LeaderPath`: the leader's position [m] and the cosine and sine of its ground course
+PATH_FIELDS = ("north_m", "east_m", "down_m", "cos_course", "sin_course")
 
 
 class Separation(NamedTuple):
@@ -137,3 +148,41 @@ def effective(sep: Separation, v_gust: float, w_gust: float, airspeed: float) ->
 def time_separation(xi: float, span: float, airspeed: float) -> float:
     """t* = xi b / V [s]: how long the frozen field takes from leader to follower."""
     return xi * span / airspeed
+
+
+class LeaderPath:
+    """Where the leader flew: a ring of :data:`PATH_FIELDS` rows, one per tick, ``rows`` (n, 5).
+
+    Before tick 0 the leader is taken to have flown straight at its initial ground velocity (a
+    trimmed start), so the ring is full from the first tick. ``advance()`` gives the row the
+    tick's point goes into (:func:`lay_point`); ``newest`` is that row.
+    """
+
+    def __init__(self, dt: float, max_delay_s: float, leader_ned, leader_velocity_ned, leader_course: float):
+        n = int(math.ceil(max_delay_s / dt)) + 2
+        ago = dt * np.arange(n)[:, None]               # row j: j ticks before tick 0
+        self.rows = np.empty((n, len(PATH_FIELDS)))
+        self.rows[(-np.arange(n)) % n, :3] = np.asarray(leader_ned) - ago * np.asarray(leader_velocity_ned)
+        self.rows[:, 3], self.rows[:, 4] = math.cos(leader_course), math.sin(leader_course)
+        self.newest = n - 1          # the row of one tick before tick 0
+
+    def advance(self) -> int:
+        """The row of the next tick (it overwrites the oldest)."""
+        self.newest = (self.newest + 1) % len(self.rows)
+        return self.newest
+
+
+@jitable
+def lay_point(row, leader_ned, leader_course: float) -> None:
+    """Write the leader's position (N, E, D) [m] and ground course [rad] into ``row`` (5,) of :class:`LeaderPath`."""
+    row[0], row[1], row[2] = leader_ned[0], leader_ned[1], leader_ned[2]
+    row[3], row[4] = math.cos(leader_course), math.sin(leader_course)
+
+
+@jitable
+def from_path(point, follower_ned, xi: float, span: float) -> Separation:
+    """(xi, eta, zeta) [b] with eta and zeta measured from where the leader was: ``point`` (5,), a
+    :class:`LeaderPath` row (interpolated), and its course there; ``xi`` [b] is kept (Eq. 3.14's, the
+    wake's age times V / b)."""
+    at = separation((point[0], point[1], point[2]), math.atan2(point[4], point[3]), follower_ned, span)
+    return Separation(xi, at.eta, at.zeta)

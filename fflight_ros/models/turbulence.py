@@ -147,10 +147,10 @@ class Turbulence:
 
 @jitable
 def delayed_into(samples, newest: int, count: int, ticks: float, out) -> bool:
-    """The sample ``ticks`` [ticks, >= 0] older than the newest into ``out`` (6,), linearly interpolated
+    """The sample ``ticks`` [ticks, >= 0] older than the newest into ``out`` (m,), linearly interpolated
     (zero before the history is that long); False when that is beyond the delay line.
 
-    samples : (n, 6), a ring whose row ``newest`` is the newest of ``count`` samples.
+    samples : (n, m), a ring whose row ``newest`` is the newest of ``count`` samples.
     """
     n = samples.shape[0]
     i = int(ticks)
@@ -161,7 +161,7 @@ def delayed_into(samples, newest: int, count: int, ticks: float, out) -> bool:
         return True
     f = ticks - i
     a, b = samples[(newest - i) % n], samples[(newest - i - 1) % n]
-    for j in range(6):
+    for j in range(out.shape[0]):
         out[j] = a[j] + f * (b[j] - a[j])
     return True
 

@@ -40,7 +40,7 @@ from ..models.aircraft import Aircraft, Commands, State
 from ..models.encounter import ENCOUNTER_FIELDS, LEADER_FIELDS, NEGATIVE_DELAY, OK, encounter
 from ..models.lift_balance import wake_lift_alpha
 from ..models.link import Channel, LinkFrame
-from ..models.separation import Separation
+from ..models.separation import LeaderPath, Separation, state_course, state_ned_velocity
 from ..models.turbulence import FrozenField, Turbulence
 from ..models.wake import WakeLoads
 from .parameters import check_overrides, configure, tunables
@@ -274,6 +274,12 @@ class FollowerInWake:
         self.max_xi = s.max_xi
         self.scenario = s.scenario
         self._air_track = s.scenario.separation_track == "air"
+        self.path = None
+        if s.scenario.wake_frame == "path":
+            leader = s.initial_reports[0]
+            self.path = LeaderPath(s.dt, self.field.samples.shape[0] * s.dt,
+                                   (leader.north_m, leader.east_m, leader.down_m), state_ned_velocity(leader),
+                                   state_course(leader))
         self._encounter = np.empty(len(ENCOUNTER_FIELDS))
         self._total_lift = s.models.wake_geometry.total_lift
         self._geometry = s.models.wake_geometry.vector()
@@ -286,7 +292,9 @@ class FollowerInWake:
         field.push(leader_gust)
         g_f, wv = np.empty(6), np.empty(8)
         d_eta, d_zeta = self.scenario.wake_offset(t)
-        outcome = encounter(self._air_track, field.samples, field.newest, field.count, self.dt, self.models.span,
+        path = self.path
+        outcome = encounter(self._air_track, None if path is None else path.rows, 0 if path is None else path.advance(),
+                            field.samples, field.newest, field.count, self.dt, self.models.span,
                             d_eta, d_zeta, self._geometry, ac.plant.c, ac.x, ac.u, ac.engines.states,
                             ac.sensed_gusts, out, g_f, wv, ac.report_values, *_encounter_leader(leader))
         xi, eta, zeta, xi_eff, eta_eff, zeta_eff, t_star = out.tolist()

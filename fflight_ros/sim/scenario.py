@@ -70,6 +70,9 @@ class Scenario:
     ``link``: faults of the air-to-air link (models/link.py; the ideal link when absent).
     ``separation_track``: Eq. 3.14's Psi* from the leader's ground course ('ground', the default)
     or its air-data sideslip ('air', the thesis read literally), for the wake and formation-hold alike;
+    ``wake_frame``: the follower meets the wake on the leader's present track ('track', Eq. 3.14, the
+    default) or where the leader was t* earlier ('path', models/separation.LeaderPath;
+    docs/model-choices.md D10); formation-hold measures Eq. 3.14 from the link either way;
     ``cross_track_rate_from``: formation-hold's y-dot for this run ('heading' | 'course'),
     instead of config/autopilot.yaml's (docs/controller-design.md K15, docs/model-choices.md D9);
     ``gust_injection``: config/turbulence.yaml's key for this run ('aerodynamics' | 'states').
@@ -88,6 +91,7 @@ class Scenario:
     wake_shift: SeparationShift | None = None
     link: LinkFaults = LinkFaults()
     separation_track: str = field(default="ground", metadata={"choices": ("air", "ground")})
+    wake_frame: str = field(default="track", metadata={"choices": ("track", "path")})
     cross_track_rate_from: str | None = field(default=None, metadata={"choices": ("heading", "course")})
     gust_injection: str | None = field(default=None, metadata={"choices": ("aerodynamics", "states")})
     turbulence_schedule: tuple = ()
