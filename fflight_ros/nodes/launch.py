@@ -30,6 +30,11 @@ __all__ = ["node_main", "check_nodes", "check_namespace", "choose_domain", "Laun
 
 #: after SIGINT, a child has this long [s] before SIGKILL
 GRACE_S = 3.0
+#: after a failure (a node died, the clock overdue, Ctrl-C), a child other than the recorder has this
+#: long [s] after SIGINT: one blocked in a reliable publish towards the dead node's reader takes the
+#: signal only when Fast DDS gives up waiting for that reader's acknowledgement, about 1 s later
+#: (docs/faults.md); the recorder (and a composed graph, which holds it) keeps GRACE_S to finalize its file
+FAILED_GRACE_S = 0.3
 
 #: the launcher's own bound [s] beyond the clock's start and stall timeouts: the clock reports those
 #: itself, so only a clock that cannot (its process stuck, its events undelivered) meets this one
@@ -292,7 +297,8 @@ class Launch:
 
     def _stop_all(self) -> bool:
         """After a normal end let the children exit by themselves; then SIGINT (the recorder last, it
-        finalizes its file on it) and SIGKILL whatever is still there after the grace period.
+        finalizes its file on it) and SIGKILL whatever is still there after the grace period (after a
+        failure, FAILED_GRACE_S for all but the recorder).
         Whether any child ended by a signal, this launcher's or another's."""
         order = [n for n in self.children if n != "recorder"] + (["recorder"] if "recorder" in self.children else [])
         if self.done is not None and not self.error:
@@ -302,6 +308,12 @@ class Launch:
             if self.children[name].poll() is None:
                 self.children[name].send_signal(signal.SIGINT)
                 signalled = True
+        if self.error:
+            others = [self.children[n] for n in order if n not in ("recorder", "composed")]
+            _wait_all(others, FAILED_GRACE_S)
+            for p in others:
+                if p.poll() is None:
+                    p.kill()
         _wait_all([self.children[n] for n in order], GRACE_S)
         for p in self.children.values():
             if p.poll() is None:
