@@ -192,11 +192,10 @@ def es_signals(t, E, ts, S, band_passed, zones):
     return fig
 
 
-def sweep_figure(summary: dict, rows: list[dict], groups: list[str]):
-    """Figure: the distributions over a sweep's ok cases of the headline report keys it has
-    (sim/sweep.HEADLINE_KEYS), one histogram per grid point; None when no case is ok."""
-    from .sim.sweep import HEADLINE_KEYS
-    keys = [k for k in HEADLINE_KEYS if summary["keys"].get(k, {}).get("n")]
+def sweep_figure(summary: dict, rows: list[dict], groups: list[str], keys):
+    """Figure: the distributions over a sweep's ok cases of the report ``keys`` it has (the sweep's
+    headline keys), one histogram per grid point; None when no case is ok."""
+    keys = [k for k in keys if summary["keys"].get(k, {}).get("n")]
     if not keys:
         return None
     plt = _pyplot()

@@ -96,3 +96,50 @@ def test_package_xml_lists_every_dependency():
     depends = {e.text for e in ET.parse(ROOT / "package.xml").getroot() if e.tag == "exec_depend"}
     wanted = {ROSDEP_KEYS.get(m, m) for m in third_party | messages | {"builtin_interfaces"}}
     assert wanted <= depends, sorted(wanted - depends)
+
+
+def _module_imports() -> dict[str, set[str]]:
+    """fflight_ros module -> the fflight_ros modules it imports anywhere in its file (function-level
+    imports too: a lazy import still ties the two modules together)."""
+    files = {}
+    for path in PKG.rglob("*.py"):
+        parts = list(path.relative_to(ROOT).with_suffix("").parts)
+        files[".".join(parts[:-1] if parts[-1] == "__init__" else parts)] = path
+    graph = {}
+    for name, path in files.items():
+        package = name.split(".") if path.name == "__init__.py" else name.split(".")[:-1]
+        deps = set()
+        for node in ast.walk(ast.parse(path.read_text())):
+            if isinstance(node, ast.Import):
+                targets = [a.name for a in node.names]
+            elif isinstance(node, ast.ImportFrom):
+                base = ".".join((package[:len(package) - node.level + 1] if node.level else [])
+                                + ([node.module] if node.module else []))
+                targets = [f"{base}.{a.name}" if f"{base}.{a.name}" in files else base for a in node.names]
+            else:
+                continue
+            for target in targets:
+                while target and target not in files:
+                    target = target.rpartition(".")[0]
+                if target and target != name:
+                    deps.add(target)
+        graph[name] = deps
+    return graph
+
+
+def test_no_import_circle():
+    """No fflight_ros module reaches itself through its imports (docs/architecture.md: the layers)."""
+    graph = _module_imports()
+    assert "fflight_ros.sim.components" in graph["fflight_ros.sim.runner"]      # the walk sees imports
+    circles = []
+    for start in graph:
+        stack, seen = [(start, (start,))], set()
+        while stack:
+            node, path = stack.pop()
+            for dep in graph[node]:
+                if dep == start:
+                    circles.append(" -> ".join((*path, start)))
+                elif dep not in seen:
+                    seen.add(dep)
+                    stack.append((dep, (*path, dep)))
+    assert not circles, circles[:3]

@@ -312,7 +312,7 @@ def run_sweep(sweep: Sweep, out: Path, workers: int | None = None, scheduler: st
     summary = store.write_tables(cases, rows)
     if "summary.png" not in os.listdir(store.out) or todo:
         from ..plots import sweep_figure
-        fig = sweep_figure(summary, [rows[c.id] for c in cases], [c.group for c in cases])
+        fig = sweep_figure(summary, [rows[c.id] for c in cases], [c.group for c in cases], HEADLINE_KEYS)
         if fig is not None:
             fig.savefig(store.out / "summary.png.tmp", dpi=100, format="png")
             os.replace(store.out / "summary.png.tmp", store.out / "summary.png")
