@@ -172,6 +172,22 @@ def test_clock_waits_for_ready_then_for_the_command_of_each_tick(models, ros):
         assert _spin_until(executor, lambda k=k: len(ticks) == k + 2)   # ... until command(k) is in
 
 
+def test_private_rclpy_attributes_the_nodes_rely_on(ros):
+    """nodes/base.py reads two attributes rclpy does not publish: a Node's given parameter overrides
+    (``_parameter_overrides``) and its TimeSource (``_time_source``). A command-line use_sim_time:=false
+    keeps the node on the wall clock, and one without it runs on sim time with no /clock subscription:
+    if rclpy moves either attribute this fails here first."""
+    context, executor, probe, _ = ros
+    plain = _add(ros, Node("plain", context=context, cli_args=["--ros-args", "-p", "use_sim_time:=false"]))
+    assert isinstance(plain._parameter_overrides, dict) and "use_sim_time" in plain._parameter_overrides
+    assert callable(plain._time_source.detach_node)
+    wall = _add(ros, LeaderNode(context=context, cli_args=[*ARGS, "-p", "use_sim_time:=false"]))
+    assert wall.get_parameter("use_sim_time").value is False and wall.sim_clock is None
+    sim = _add(ros, LeaderNode(context=context, cli_args=ARGS))
+    assert sim.get_parameter("use_sim_time").value is True and sim.sim_clock is not None
+    assert not [s for s in sim.subscriptions if s.topic_name == CLOCK_TOPIC]     # TimeSource detached
+
+
 def test_a_node_runs_on_the_sim_time_of_the_tick_it_works_on(ros):
     """use_sim_time: each node's ROS clock reads the sim time of the tick it last worked on, with
     no /clock subscription of its own for it (only the turbulence node takes /clock, as data)."""

@@ -139,6 +139,19 @@ def check_messages() -> None:
     msg_class(EVENT_TYPE)
 
 
+def _given_overrides(node: Node) -> dict:
+    """The parameter values the command line and params files gave ``node``. rclpy has no public
+    getter for them; its Node keeps them in ``_parameter_overrides`` (rclpy is pinned, and
+    tests/test_nodes.py fails when that changes)."""
+    return node._parameter_overrides
+
+
+def _time_source(node: Node):
+    """``node``'s rclpy TimeSource, which subscribes to /clock when use_sim_time is set. rclpy has no
+    public accessor for it: ``Node._time_source`` (tests/test_nodes.py fails when that changes)."""
+    return node._time_source
+
+
 class FlightNode(Node):
     """An fflight node: run parameters, raw publishers, run events and the ready handshake.
 
@@ -152,16 +165,15 @@ class FlightNode(Node):
     def __init__(self, name: str, *, context=None, cli_args=None, sim_time: bool = True):
         # every topic is relative (ros_name), so `-r __ns:=/f2` moves the whole run
         super().__init__(name, context=context, cli_args=cli_args)
-        # sim time unless the command line or a params file says otherwise (rclpy is pinned: its
-        # Node keeps the overrides it was given in _parameter_overrides)
-        if "use_sim_time" not in self._parameter_overrides:
+        # sim time unless the command line or a params file says otherwise
+        if "use_sim_time" not in _given_overrides(self):
             self.set_parameters([Parameter("use_sim_time", value=sim_time)])
         #: the node's ROS clock when it runs on sim time: set to the sim time of each tick the node
-        #: works on (set_sim_time), instead of by a /clock subscription per node (rclpy's TimeSource,
-        #: Node._time_source: one delivery per node and tick that nothing computed depends on)
+        #: works on (set_sim_time), instead of by a /clock subscription per node (rclpy's TimeSource:
+        #: one delivery per node and tick that nothing computed depends on)
         self.sim_clock = None
         if self.get_parameter("use_sim_time").value:
-            self._time_source.detach_node()
+            _time_source(self).detach_node()
             self.sim_clock = self.get_clock()
         self.role = name
         #: before each frame id of what the node publishes: its namespace's (sim/topics.frame_prefix)
