@@ -47,7 +47,7 @@ def test_actuator_limits(models):
     assert pos[0] == pytest.approx(math.radians(40) * 0.02)  # 40 deg/s rate limit
 
 
-def test_thrust_gains_match_digest(models):
+def test_thrust_gains_match_table_a2(models):
     g = thrust_gains(models.airframe.engines)
     # the C1 load set (docs/model-choices.md) evaluated from Table A.2 outside this code
     assert g.M_Th == pytest.approx(2.3605, abs=1e-4)

@@ -106,7 +106,7 @@ def test_wake_optimum_near_eta_0_78(models, leader):
         assert models.follower_trim(float(eta_opt), z).T_h > models.follower_trim(float(eta_opt), 0.0).T_h
 
 
-def test_wake_trim_table_digest(models, leader):
+def test_wake_trim_thrust_savings_of_chapter_6(models, leader):
     # rudder filter with beta capped at 1.5 deg -> "42 kN ... a 23 % thrust saving" (L2020), and
     # rudder + delta_T capped at 31 kN -> follower ~130 kN (L2158). L2020's two figures disagree
     # (42 kN of 175.8 is 23.9 %); the level trim gives 40.4 kN, 23.0 %: the percentage is checked,

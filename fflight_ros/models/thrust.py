@@ -33,8 +33,8 @@ def thrust_gains(engines) -> ThrustGains:
     aox, aoy, aoz = engines.outboard_m
     cc = math.cos(th) * math.cos(ps)
     if engines.model == "thesis":
-        # Digest §6.3: the printed equations with the tilt roles made consistent and the
-        # rolling arm cos(theta)cos(psi)(a_iy + a_oy) that Table 4.1 Cond. Four needs.
+        # Eqs. 3.7-3.8 (L723-L740) with the tilt roles made consistent and the
+        # rolling arm cos(theta)cos(psi)(a_iy + a_oy) that Table 4.1 Cond. Four needs (docs/model-choices.md C1).
         return ThrustGains(
             X_Th=cc,
             Z_Th=-math.sin(ps),

@@ -1,4 +1,4 @@
-"""The components of one formation run, each the science of one node (DESIGN.md).
+"""The components of one formation run, each the science of one node (docs/architecture.md).
 
 Every class here is what one ROS 2 node wraps and what the in-process runner calls
 in its tick order; they hold no rclpy. Each takes only what travels on the topics

@@ -1,6 +1,6 @@
 """The in-process runner: every component stepped in the tick order of the distributed system.
 
-Tick k (DESIGN.md): turbulence gives the leader's gusts and the follower's (the same
+Tick k (docs/architecture.md): turbulence gives the leader's gusts and the follower's (the same
 frozen field t* later); the leader reports state(k) and its autopilot answers; the
 air-to-air link carries the leader's state (with the scenario's faults); the follower
 reports state(k), its separation and the wake loads; the ES supervisor answers with the
