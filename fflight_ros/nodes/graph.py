@@ -1,33 +1,38 @@
 """The graph of a distributed run: which node subscribes and publishes which topic (no rclpy).
 
 The launcher, the ready handshake (how many subscribers a publisher must see before
-the clock starts) and the docs all read this one table.
+the clock starts) and the docs all read this one table; who publishes a data topic is its record's
+(sim/topics.DATA_TOPICS).
 """
 from __future__ import annotations
 
-from ..sim.standard import STANDARD_TOPICS, TF_STATIC_TOPIC, TF_TOPIC
-from ..sim.topics import CLOCK_TOPIC, RECORDED_PROGRESS_TOPIC, TOPICS
+from ..sim.standard import MARKERS_TOPIC, STANDARD_TOPICS, TF_STATIC_TOPIC, TF_TOPIC
+from ..sim.topics import CLOCK_TOPIC, DATA_TOPICS, RECORDED_PROGRESS_TOPIC, TOPICS
 
 __all__ = ["GRAPH", "PREVIOUS_TICK", "NODES", "RECORDED_TOPICS", "TICK_TOPICS", "expected_subscribers"]
 
-#: node -> (subscribed topics, published topics); the recorder takes every data topic and /clock
-GRAPH = {
-    "clock": (("/follower/command", RECORDED_PROGRESS_TOPIC), (CLOCK_TOPIC,)),
-    "turbulence": ((CLOCK_TOPIC,), ("/leader/gust",)),
-    "leader": (("/leader/gust",), ("/leader/state", "/leader/command", "/leader/odom")),
-    "state_link": (("/leader/state",), ("/link/leader_state",)),
-    "follower": (("/leader/gust", "/leader/state", "/follower/command"),
-                 ("/follower/state", "/follower/separation", "/follower/wake_loads", "/follower/gust",
-                  "/follower/odom")),
-    "es_supervisor": (("/follower/separation", "/follower/state", "/follower/command",
-                       "/follower/link_diagnostics", "/leader/state", "/link/leader_state"),
-                      ("/follower/separation_command", "/follower/es_status", "/formation/markers", TF_TOPIC,
-                       TF_STATIC_TOPIC)),
-    "formation_hold": (("/follower/state", "/link/leader_state", "/follower/separation_command"),
-                       ("/follower/demand", "/follower/link_diagnostics")),
-    "complementary_filter": (("/follower/demand",), ("/follower/command",)),
-    "recorder": ((CLOCK_TOPIC, *TOPICS, *STANDARD_TOPICS, TF_STATIC_TOPIC), (RECORDED_PROGRESS_TOPIC,)),
+#: what a node publishes besides its data topics (sim/topics.DATA_TOPICS name their publishers)
+_ALSO_PUBLISHED = {
+    "clock": (CLOCK_TOPIC,), "leader": ("/leader/odom",), "follower": ("/follower/odom",),
+    "es_supervisor": (MARKERS_TOPIC, TF_TOPIC, TF_STATIC_TOPIC), "recorder": (RECORDED_PROGRESS_TOPIC,),
 }
+#: node -> the topics it subscribes to, in the order its on_tick takes them; the recorder takes every
+#: data topic and /clock
+_SUBSCRIBED = {
+    "clock": ("/follower/command", RECORDED_PROGRESS_TOPIC),
+    "turbulence": (CLOCK_TOPIC,),
+    "leader": ("/leader/gust",),
+    "state_link": ("/leader/state",),
+    "follower": ("/leader/gust", "/leader/state", "/follower/command"),
+    "es_supervisor": ("/follower/separation", "/follower/state", "/follower/command", "/follower/link_diagnostics",
+                      "/leader/state", "/link/leader_state"),
+    "formation_hold": ("/follower/state", "/link/leader_state", "/follower/separation_command"),
+    "complementary_filter": ("/follower/demand",),
+    "recorder": (CLOCK_TOPIC, *TOPICS, *STANDARD_TOPICS, TF_STATIC_TOPIC),
+}
+#: node -> (subscribed topics, published topics)
+GRAPH = {name: (subscribed, (*(t.name for t in DATA_TOPICS if t.publisher == name), *_ALSO_PUBLISHED.get(name, ())))
+         for name, subscribed in _SUBSCRIBED.items()}
 
 #: inputs a node takes from the previous tick (the follower's command of k-1 feeds tick k; the ES
 #: supervisor reacts to the link receiver's status of k-1 and formation-hold follows the ES

@@ -11,6 +11,7 @@ never a node's clock reading: that keeps runs reproducible to the bit.
 from __future__ import annotations
 
 import struct
+from collections.abc import Callable
 from functools import partial
 from operator import attrgetter
 from typing import NamedTuple
@@ -28,44 +29,63 @@ from .messages import message_type, schema
 from .scenario import SeparationPoint
 from .standard import MARKERS_TOPIC, STANDARD_TOPICS, TF_STATIC_TOPIC, TF_TOPIC, TF_TYPE, odometry
 
-__all__ = ["TOPICS", "FRAMES", "CLOCK_TOPIC", "ROSOUT_TOPIC", "ROSOUT_TYPE",
+__all__ = ["Topic", "DATA_TOPICS", "TOPICS", "FRAMES", "CLOCK_TOPIC", "ROSOUT_TOPIC", "ROSOUT_TYPE",
            "EVENTS_TOPIC", "RECORDED_PROGRESS_TOPIC", "CLOCK_TYPE", "EVENT_TYPE",
            "topic_type", "check_topics", "check_definitions", "stamp", "stamp_ns", "header_ns", "message_ns",
            "encode", "decode",
            "encode_clock", "encode_event", "decode_event", "Event", "tick_messages", "frame_prefix",
            "SEQUENCE_TOPICS"]
 
+class Topic(NamedTuple):
+    """One data topic of the tick: what every other table of a topic derives from.
+
+    ``name``; ``type``, its fflight_msgs type; ``frame``, its header.frame_id (before a namespace's
+    prefix, :func:`frame_prefix`); ``aircraft``, the message's ``aircraft`` field ("" for none);
+    ``publisher``, the node that publishes it (nodes/graph.py); ``output``, the object
+    :func:`encode` takes, from an in-process tick's output (a runner.TickOutput).
+    """
+
+    name: str
+    type: str
+    frame: str
+    aircraft: str
+    publisher: str
+    output: Callable
+
+
+#: every data topic, in the order a tick produces them
+DATA_TOPICS = (
+    Topic("/leader/gust", "Gust", "leader/base_link_frd", "leader", "turbulence", attrgetter("gust_leader")),
+    Topic("/follower/gust", "Gust", "follower/base_link_frd", "follower", "follower", attrgetter("follower.gust")),
+    Topic("/leader/state", "AircraftState", "ned", "leader", "leader", attrgetter("leader")),
+    Topic("/leader/command", "ActuatorCommand", "leader/base_link_frd", "leader", "leader",
+          attrgetter("leader_cmd")),
+    Topic("/link/leader_state", "LinkFrame", "ned", "leader", "state_link", attrgetter("link")),
+    Topic("/follower/state", "AircraftState", "ned", "follower", "follower", attrgetter("follower.state")),
+    Topic("/follower/separation", "Separation", "leader/track", "", "follower",
+          lambda out: (out.follower.sep, out.follower.eff, out.follower.t_star)),
+    Topic("/follower/wake_loads", "WakeLoads", "follower/stability", "", "follower",
+          lambda out: (out.follower.wake, out.follower.state.lift_coefficient)),
+    Topic("/follower/separation_command", "SeparationCommand", "leader/track", "", "es_supervisor",
+          attrgetter("sep_cmd")),
+    Topic("/follower/demand", "ActuatorCommand", "follower/base_link_frd", "follower", "formation_hold",
+          attrgetter("demand")),
+    Topic("/follower/command", "ActuatorCommand", "follower/base_link_frd", "follower", "complementary_filter",
+          attrgetter("cmd")),
+    Topic("/follower/es_status", "EsStatus", "leader/track", "", "es_supervisor", attrgetter("es")),
+    Topic("/follower/link_diagnostics", "LinkDiagnostics", "", "", "formation_hold",
+          attrgetter("link_diagnostics")),
+)
 #: every data topic and its fflight_msgs type, in the order a tick produces them
-TOPICS = {
-    "/leader/gust": "Gust",
-    "/follower/gust": "Gust",
-    "/leader/state": "AircraftState",
-    "/leader/command": "ActuatorCommand",
-    "/link/leader_state": "LinkFrame",
-    "/follower/state": "AircraftState",
-    "/follower/separation": "Separation",
-    "/follower/wake_loads": "WakeLoads",
-    "/follower/separation_command": "SeparationCommand",
-    "/follower/demand": "ActuatorCommand",
-    "/follower/command": "ActuatorCommand",
-    "/follower/es_status": "EsStatus",
-    "/follower/link_diagnostics": "LinkDiagnostics",
-}
-
-#: header.frame_id of each topic
-FRAMES = {
-    "/leader/gust": "leader/base_link_frd", "/follower/gust": "follower/base_link_frd",
-    "/leader/state": "ned", "/leader/command": "leader/base_link_frd", "/link/leader_state": "ned",
-    "/follower/state": "ned", "/follower/separation": "leader/track", "/follower/wake_loads": "follower/stability",
-    "/follower/separation_command": "leader/track", "/follower/demand": "follower/base_link_frd",
-    "/follower/command": "follower/base_link_frd", "/follower/es_status": "leader/track",
-    "/follower/link_diagnostics": "",
-}
-
-_AIRCRAFT = {"/leader/gust": "leader", "/follower/gust": "follower", "/leader/state": "leader",
-             "/leader/command": "leader", "/link/leader_state": "leader", "/follower/state": "follower",
-             "/follower/demand": "follower", "/follower/command": "follower", "/leader/odom": "leader",
-             "/follower/odom": "follower"}
+TOPICS = {t.name: t.type for t in DATA_TOPICS}
+#: header.frame_id of each data topic
+FRAMES = {t.name: t.frame for t in DATA_TOPICS}
+#: the Odometry topics (sim/standard.py): their aircraft and their value in a runner.TickOutput
+_ODOMETRY = {"/leader/odom": ("leader", attrgetter("leader")),
+             "/follower/odom": ("follower", attrgetter("follower.state"))}
+_AIRCRAFT = {**{t.name: t.aircraft for t in DATA_TOPICS if t.aircraft}, **{n: a for n, (a, _) in _ODOMETRY.items()}}
+#: topic -> the object :func:`encode` takes, from an in-process tick's output (a runner.TickOutput)
+_OUTPUT = {**{t.name: t.output for t in DATA_TOPICS}, **{n: get for n, (_, get) in _ODOMETRY.items()}}
 
 CLOCK_TOPIC = "/clock"
 #: the nodes' log (rclpy's rosout), recorded by the recorder node as ros2 bag record does
@@ -309,20 +329,6 @@ def _decoder(topic: str):
 def decode(topic: str, data: bytes):
     """(tick, object) from CDR bytes of ``topic``: the inverse of :func:`encode` (WakeLoads: Increments)."""
     return (_DECODERS.get(topic) or _decoder(topic))(data)
-
-
-#: topic -> the object :func:`encode` takes, from an in-process tick's output (a runner.TickOutput)
-_OUTPUT = {
-    "/leader/gust": attrgetter("gust_leader"), "/follower/gust": attrgetter("follower.gust"),
-    "/leader/state": attrgetter("leader"), "/leader/command": attrgetter("leader_cmd"),
-    "/link/leader_state": attrgetter("link"), "/follower/state": attrgetter("follower.state"),
-    "/follower/separation": lambda out: (out.follower.sep, out.follower.eff, out.follower.t_star),
-    "/follower/wake_loads": lambda out: (out.follower.wake, out.follower.state.lift_coefficient),
-    "/follower/separation_command": attrgetter("sep_cmd"), "/follower/demand": attrgetter("demand"),
-    "/follower/command": attrgetter("cmd"), "/follower/es_status": attrgetter("es"),
-    "/follower/link_diagnostics": attrgetter("link_diagnostics"),
-    "/leader/odom": attrgetter("leader"), "/follower/odom": attrgetter("follower.state"),
-}
 
 
 def tick_messages(k: int, dt_ns: int, out, topics=TOPICS, prefix: str = "") -> list[tuple[str, bytes]]:
