@@ -157,14 +157,19 @@ class LateralAutopilot:
         self.trim = trim
         self.roll_observer = roll_observer
         (Ka, Kr), (Ma, Mr) = gains.K_dpdr, gains.M_dpdr
-        values = (*Ka, *Kr, *Ma, *Mr, gains.K_ydot, gains.K_y, gains.K_y_pid_p, gains.K_y_pid_i, gains.K_y_pid_d,
-                  math.radians(limits.roll_command_max_deg), trim.beta, trim.phi, trim.delta_a, trim.delta_r,
-                  math.radians(aileron.min_deg), math.radians(aileron.max_deg), math.radians(rudder.min_deg),
-                  math.radians(rudder.max_deg), low_pass_step(sideslip_tau, dt) if sideslip_tau > 0.0 else 0.0,
-                  *gains.roll_model, gains.T_roll_observer, low_pass_step(gains.T_roll_observer, dt),
-                  low_pass_step(gains.T_roll_observer_washout, dt), dt,
-                  float(pid), float(sideslip_tau > 0.0), float(roll_observer))
-        self.params = np.array(values, dtype=np.float64)
+        values = {**dict(zip(PARAMS[K_BETA_A:K_PHI_R + 1], (*Ka, *Kr), strict=True)),
+                  **dict(zip(PARAMS[M_PHI_A:M_BETA_R + 1], (*Ma, *Mr), strict=True)),
+                  **{name: getattr(gains, name) for name in PARAMS[K_YDOT:K_Y_PID_D + 1]},
+                  "phi_c_max": math.radians(limits.roll_command_max_deg), "beta_trim": trim.beta,
+                  "phi_trim": trim.phi, "delta_a_trim": trim.delta_a, "delta_r_trim": trim.delta_r,
+                  "delta_a_min": math.radians(aileron.min_deg), "delta_a_max": math.radians(aileron.max_deg),
+                  "delta_r_min": math.radians(rudder.min_deg), "delta_r_max": math.radians(rudder.max_deg),
+                  "blend_step": low_pass_step(sideslip_tau, dt) if sideslip_tau > 0.0 else 0.0,
+                  **dict(zip(PARAMS[L_BETA:L_DR + 1], gains.roll_model, strict=True)),
+                  "T_observer": gains.T_roll_observer, "observer_step": low_pass_step(gains.T_roll_observer, dt),
+                  "washout_step": low_pass_step(gains.T_roll_observer_washout, dt), "dt": dt,
+                  "pid": float(pid), "blend": float(sideslip_tau > 0.0), "observer": float(roll_observer)}
+        self.params = np.array([values[name] for name in PARAMS], dtype=np.float64)
         self.x = np.zeros(5)
 
     x_y = property(lambda self: float(self.x[X_Y]), lambda self, v: self.x.__setitem__(X_Y, v),

@@ -125,8 +125,7 @@ def report(c, x, u, engines, gust, wake, sensed_gusts, out):
     ay = xdot[1] + R * U - P * W
     az = xdot[2] + P * V - Q * U
     Ur, Vr, Wr = U - gust[0], V - gust[1], W - gust[2]
-    Vt = math.sqrt(Ur * Ur + Vr * Vr + Wr * Wr)
-    alpha, beta = math.atan2(Wr, Ur), math.asin(Vr / Vt)
+    Vt, alpha, beta = air_data(Ur, Vr, Wr)
     CL = stability_coefficients(c, Vt, alpha, beta, P - gust[3], Q - gust[4], R - gust[5],
                                 alpha_dot, u[0], u[1], u[2])[0]
     if sensed_gusts:

@@ -79,7 +79,8 @@ def derivatives(c, x, u, gust, wake):
     U, V, W, P, Q, R, phi, theta, psi = x[0], x[1], x[2], x[3], x[4], x[5], x[6], x[7], x[8]
     de, da, dr, Th, dT = u[0], u[1], u[2], u[3], u[4]
     m = c[K_m]
-    # air-relative motion (Table 3.1)
+    # air-relative motion (Table 3.1): aerodynamics.air_data's, with U^2 + W^2 kept for alpha-dot
+    # (summed in this order, so the airspeed here may differ from air_data's in its last bit)
     Ur, Vr, Wr = U - gust[0], V - gust[1], W - gust[2]
     Vuw2 = Ur * Ur + Wr * Wr
     Vt = math.sqrt(Vuw2 + Vr * Vr)

@@ -16,6 +16,7 @@ from typing import NamedTuple
 
 import numpy as np
 
+from .aerodynamics import air_data
 from .dynamics import NO_GUST, Plant, derivatives
 from .wake import NO_WAKE
 
@@ -38,9 +39,7 @@ class LinearModel(NamedTuple):
 
 def _polar(x):
     """(V, alpha, beta, p, q, r, phi, theta, psi, N, E, D) from the body state."""
-    U, V, W = x[0], x[1], x[2]
-    Vt = math.sqrt(U * U + V * V + W * W)
-    return [Vt, math.atan2(W, U), math.asin(V / Vt), *x[3:12]]
+    return [*air_data(x[0], x[1], x[2]), *x[3:12]]
 
 
 def _body(z):
