@@ -98,12 +98,12 @@ def limit_indices(limits: dict[str, tuple[float, float]], fields=None) -> list[t
     return [(State._fields.index(n), *limits[n]) for n in (limits if fields is None else fields)]
 
 
-def out_of_range(state: State, indices) -> int | None:
-    """The State index of the first field of ``indices`` (:func:`limit_indices`) outside its range (a NaN
-    always is), or None: the receiver's content check."""
-    for i, lo, hi in indices:
-        if not lo <= state[i] <= hi:
-            return i
+def out_of_range(state: State, indices) -> tuple[int, float, float] | None:
+    """The entry (State index, low, high) of ``indices`` (:func:`limit_indices`) whose field is the first
+    outside its range (a NaN always is), or None: the receiver's content check."""
+    for entry in indices:
+        if not entry[1] <= state[entry[0]] <= entry[2]:
+            return entry
     return None
 
 
@@ -149,9 +149,9 @@ class LeaderReceiver:
             for name, value in zip(State._fields, s):
                 if not math.isfinite(value):
                     return "rejected_nonfinite", f"tick {k}: {name} is {value}"
-        i = out_of_range(s, self._limits)
-        if i is not None:
-            lo, hi = self.params.limits[State._fields[i]]
+        outside = out_of_range(s, self._limits)
+        if outside is not None:
+            i, lo, hi = outside
             return "rejected_range", f"tick {k}: {State._fields[i]} = {s[i]:g} outside [{lo:g}, {hi:g}]"
         jump = math.dist((s.north_m, s.east_m, s.down_m), self._position(sent_tick))
         gap = abs(sent_tick - self.last_tick) * self.dt
